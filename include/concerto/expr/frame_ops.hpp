@@ -1,0 +1,225 @@
+// Frame expressions: a frame from a rotation and an origin, composition, inverse,
+// applying a frame to a point, the origin, rotation and unit axes of a frame, and the
+// 6-vector pose difference. Derivative rows are the twist [v; w] of the frame's origin,
+// both in base coordinates.
+#pragma once
+
+#include "concerto/expr/constant.hpp"
+#include "concerto/expr/expression.hpp"
+#include "concerto/expr/rotation_ops.hpp"
+#include "concerto/expr/vector_ops.hpp"
+#include "concerto/math/so3.hpp"
+
+namespace concerto::expr {
+
+template <class A>
+concept FrameExpression = ExpressionOf<A, FrameKind>;
+
+// Frame with rotation R and origin p: twist [dp; wR].
+template <class R, class P>
+struct MakeFrame {
+  static_assert(std::is_same_v<KindOf<R>, Rotation> && std::is_same_v<KindOf<P>, Vector3>,
+                "concerto: a frame is made of a rotation and a 3-vector origin");
+  static constexpr bool kIsExpression = true;
+  using Kind = FrameKind;
+  using Cols = Union<ColsOf<R>, ColsOf<P>>;
+  R rotation;
+  P origin;
+
+  template <class Context>
+  [[nodiscard]] Result<Kind, Cols> eval(const Context& ctx) const noexcept {
+    const auto rr = rotation.eval(ctx);
+    const auto rp = origin.eval(ctx);
+    Result<Kind, Cols> r;
+    r.value = Frame{rr.value, rp.value};
+    spread<Cols, ColsOf<P>>(r.jacobian.template topRows<3>(), rp.jacobian);
+    spread<Cols, ColsOf<R>>(r.jacobian.template bottomRows<3>(), rr.jacobian);
+    return r;
+  }
+};
+
+// Ta * Tb: v = va + wa x (Ra pb) + Ra vb, w = wa + Ra wb.
+template <class A, class B>
+struct FrameCompose {
+  static constexpr bool kIsExpression = true;
+  using Kind = FrameKind;
+  using Cols = Union<ColsOf<A>, ColsOf<B>>;
+  A a;
+  B b;
+
+  template <class Context>
+  [[nodiscard]] Result<Kind, Cols> eval(const Context& ctx) const noexcept {
+    const auto ra = a.eval(ctx);
+    const auto rb = b.eval(ctx);
+    Result<Kind, Cols> r;
+    const Eigen::Vector3d arm = ra.value.rotation * rb.value.origin;
+    r.value = Frame{ra.value.rotation * rb.value.rotation, ra.value.origin + arm};
+    Eigen::Matrix<double, 6, 6> ma = Eigen::Matrix<double, 6, 6>::Identity();
+    ma.template topRightCorner<3, 3>() = -so3::skew(arm);
+    Eigen::Matrix<double, 6, 6> mb = Eigen::Matrix<double, 6, 6>::Zero();
+    mb.template topLeftCorner<3, 3>() = ra.value.rotation;
+    mb.template bottomRightCorner<3, 3>() = ra.value.rotation;
+    r.jacobian.setZero();
+    accumulate<Cols, ColsOf<A>>(r.jacobian, ma, ra.jacobian);
+    accumulate<Cols, ColsOf<B>>(r.jacobian, mb, rb.jacobian);
+    return r;
+  }
+};
+
+// T^-1 = (R', -R' p): w = -R' wT, v = (R' w) x (R' p) - R' v.
+template <class A>
+struct FrameInverse {
+  static constexpr bool kIsExpression = true;
+  using Kind = FrameKind;
+  using Cols = ColsOf<A>;
+  A a;
+
+  template <class Context>
+  [[nodiscard]] Result<Kind, Cols> eval(const Context& ctx) const noexcept {
+    const auto ra = a.eval(ctx);
+    Result<Kind, Cols> r;
+    r.value = ra.value.inverse();
+    const Eigen::Matrix3d& rt = r.value.rotation;
+    Eigen::Matrix<double, 6, 6> m;
+    m.template topLeftCorner<3, 3>() = -rt;
+    m.template topRightCorner<3, 3>() = so3::skew(r.value.origin) * rt;  // -[R'p]x R' w with R'p = -origin
+    m.template bottomLeftCorner<3, 3>().setZero();
+    m.template bottomRightCorner<3, 3>() = -rt;
+    r.jacobian.noalias() = m * ra.jacobian;
+    return r;
+  }
+};
+
+// T x for a point x in T's child coordinates: d = v + w x (R x) + R dx.
+template <class A, class V>
+struct FrameApply {
+  static_assert(std::is_same_v<KindOf<V>, Vector3>, "concerto: a frame applies to a 3-vector point");
+  static constexpr bool kIsExpression = true;
+  using Kind = Vector3;
+  using Cols = Union<ColsOf<A>, ColsOf<V>>;
+  A a;
+  V v;
+
+  template <class Context>
+  [[nodiscard]] Result<Kind, Cols> eval(const Context& ctx) const noexcept {
+    const auto ra = a.eval(ctx);
+    const auto rv = v.eval(ctx);
+    Result<Kind, Cols> r;
+    const Eigen::Vector3d arm = ra.value.rotation * rv.value;
+    r.value = ra.value.origin + arm;
+    Eigen::Matrix<double, 3, 6> m;
+    m.template leftCols<3>().setIdentity();
+    m.template rightCols<3>() = -so3::skew(arm);
+    r.jacobian.setZero();
+    accumulate<Cols, ColsOf<A>>(r.jacobian, m, ra.jacobian);
+    accumulate<Cols, ColsOf<V>>(r.jacobian, ra.value.rotation, rv.jacobian);
+    return r;
+  }
+};
+
+// The origin (rows v) or the rotation (rows w) of a frame.
+template <class A, bool kRotation>
+struct FramePart {
+  static constexpr bool kIsExpression = true;
+  using Kind = std::conditional_t<kRotation, Rotation, Vector3>;
+  using Cols = ColsOf<A>;
+  A a;
+
+  template <class Context>
+  [[nodiscard]] Result<Kind, Cols> eval(const Context& ctx) const noexcept {
+    const auto ra = a.eval(ctx);
+    if constexpr (kRotation) {
+      return {ra.value.rotation, ra.jacobian.template bottomRows<3>()};
+    } else {
+      return {ra.value.origin, ra.jacobian.template topRows<3>()};
+    }
+  }
+};
+
+template <class R, class P>
+[[nodiscard]] auto make_frame(const R& rotation, const P& origin) noexcept {
+  return MakeFrame<ExpressionType<R>, ExpressionType<P>>{as_expression(rotation), as_expression(origin)};
+}
+template <FrameExpression A, FrameExpression B>
+[[nodiscard]] auto compose(const A& a, const B& b) noexcept {
+  return FrameCompose<A, B>{a, b};
+}
+template <FrameExpression A>
+[[nodiscard]] auto inverse(const A& a) noexcept {
+  return FrameInverse<A>{a};
+}
+template <FrameExpression A, class V>
+[[nodiscard]] auto apply(const A& a, const V& point) noexcept {
+  return FrameApply<A, ExpressionType<V>>{a, as_expression(point)};
+}
+template <FrameExpression A>
+[[nodiscard]] auto origin(const A& a) noexcept {
+  return FramePart<A, false>{a};
+}
+template <FrameExpression A>
+[[nodiscard]] auto rotation(const A& a) noexcept {
+  return FramePart<A, true>{a};
+}
+
+// Unit axes of a rotation or of a frame's rotation, in base coordinates.
+template <int kAxis, class A>
+[[nodiscard]] auto unit_axis(const A& a) noexcept {
+  static_assert(kAxis >= 0 && kAxis < 3, "concerto: unit axes are 0 (x), 1 (y), 2 (z)");
+  if constexpr (FrameExpression<A>) {
+    return UnitAxis<FramePart<A, true>, kAxis>{rotation(a)};
+  } else {
+    static_assert(RotationExpression<A>, "concerto: unit axes belong to a rotation or a frame");
+    return UnitAxis<A, kAxis>{a};
+  }
+}
+template <class A>
+[[nodiscard]] auto unit_x(const A& a) noexcept {
+  return unit_axis<0>(a);
+}
+template <class A>
+[[nodiscard]] auto unit_y(const A& a) noexcept {
+  return unit_axis<1>(a);
+}
+template <class A>
+[[nodiscard]] auto unit_z(const A& a) noexcept {
+  return unit_axis<2>(a);
+}
+
+// The pose error from frame a to frame b as one 6-vector in base coordinates:
+// [pb - pa; psi] with psi = Ra log(Ra' Rb) = log(Rb Ra'), the rotation vector of the
+// relative rotation in base coordinates. With J = J_l^-1(psi):
+// d = [vb - va; J wb - (J + [psi]x) wa]; near zero it is the relative twist.
+template <class A, class B>
+struct PoseDifference {
+  static constexpr bool kIsExpression = true;
+  using Kind = Vector6;
+  using Cols = Union<ColsOf<A>, ColsOf<B>>;
+  A a;
+  B b;
+
+  template <class Context>
+  [[nodiscard]] Result<Kind, Cols> eval(const Context& ctx) const noexcept {
+    const auto ra = a.eval(ctx);
+    const auto rb = b.eval(ctx);
+    Result<Kind, Cols> r;
+    const Eigen::Vector3d psi = so3::log(rb.value.rotation * ra.value.rotation.transpose());
+    r.value << rb.value.origin - ra.value.origin, psi;
+    const Eigen::Matrix3d jinv = so3::left_jacobian_inverse(psi);
+    Eigen::Matrix<double, 6, 6> mb = Eigen::Matrix<double, 6, 6>::Zero();
+    mb.template topLeftCorner<3, 3>().setIdentity();
+    mb.template bottomRightCorner<3, 3>() = jinv;
+    Eigen::Matrix<double, 6, 6> ma = Eigen::Matrix<double, 6, 6>::Zero();
+    ma.template topLeftCorner<3, 3>() = -Eigen::Matrix3d::Identity();
+    ma.template bottomRightCorner<3, 3>() = -(jinv + so3::skew(psi));
+    r.jacobian.setZero();
+    accumulate<Cols, ColsOf<A>>(r.jacobian, ma, ra.jacobian);
+    accumulate<Cols, ColsOf<B>>(r.jacobian, mb, rb.jacobian);
+    return r;
+  }
+};
+template <FrameExpression A, FrameExpression B>
+[[nodiscard]] auto pose_difference(const A& a, const B& b) noexcept {
+  return PoseDifference<A, B>{a, b};
+}
+
+}  // namespace concerto::expr

@@ -1,0 +1,207 @@
+// Forward kinematics of one serial chain: every link frame, the joint axes and the
+// geometric flange Jacobian from one pass over the joints, with no heap.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "concerto/kinematics/serial_chain.hpp"
+#include "concerto/math/frame.hpp"
+#include "concerto/math/so3.hpp"
+
+namespace concerto {
+
+enum class ChainStatus : std::uint8_t {
+  kOk,
+  kEmpty,           // no moving joint
+  kTooManyJoints,   // more moving joints than the kinematics' capacity
+  kBadAxis,         // a moving joint's axis has zero length
+  kNotFinite,       // a NaN or infinity in the geometry
+};
+
+[[nodiscard]] constexpr const char* to_string(ChainStatus s) noexcept {
+  switch (s) {
+    case ChainStatus::kOk: return "ok";
+    case ChainStatus::kEmpty: return "the chain has no moving joint";
+    case ChainStatus::kTooManyJoints: return "the chain has more moving joints than the kinematics' capacity";
+    case ChainStatus::kBadAxis: return "a moving joint has a zero-length axis";
+    case ChainStatus::kNotFinite: return "the chain geometry holds a NaN or an infinity";
+  }
+  return "unknown";
+}
+
+// Kinematics of a chain of at most kMaxDof moving joints. configure() (not RT, once)
+// folds the fixed segments into their neighbours and classifies each axis; update()
+// (RT) computes, from joint positions q (rad or m):
+//   link_frame(j)       pose of joint j's child link in the base frame,
+//   joint_axis(j)       the unit axis of joint j in base coordinates,
+//   joint_origin(j)     a point on that axis in base coordinates,
+//   flange()            pose of the chain's last frame,
+//   flange_jacobian()   6 x kMaxDof geometric Jacobian, rows [v; w]: v the velocity of the
+//                       flange origin, w the angular velocity, both in base coordinates;
+//                       columns past dof() are zero.
+// Cost of update(): O(dof), about 80 flops per joint.
+template <int kMaxDof>
+class ChainKinematics {
+ public:
+  static_assert(kMaxDof > 0, "a chain has at least one joint");
+  static constexpr int kCapacity = kMaxDof;
+  using Jacobian = Eigen::Matrix<double, 6, kMaxDof>;
+
+  template <int kMaxSegments>
+  [[nodiscard]] ChainStatus configure(const SerialChain<kMaxSegments>& chain) noexcept {
+    *this = ChainKinematics{};
+    Frame pending;  // fixed transforms not yet attached to a joint
+    int n = 0;
+    for (int i = 0; i < chain.segment_count; ++i) {
+      const ChainSegment& s = chain.segments[i];
+      for (double v : {s.xyz[0], s.xyz[1], s.xyz[2], s.rpy[0], s.rpy[1], s.rpy[2]})
+        if (!std::isfinite(v)) return ChainStatus::kNotFinite;
+      const Frame origin = segment_origin(s);
+      if (s.type == JointType::kFixed) {
+        pending = pending * origin;
+        continue;
+      }
+      if (n == kMaxDof) return ChainStatus::kTooManyJoints;
+      Eigen::Vector3d axis(s.axis[0], s.axis[1], s.axis[2]);
+      if (!axis.allFinite()) return ChainStatus::kNotFinite;
+      if (axis.norm() < 1e-12) return ChainStatus::kBadAxis;
+      axis.normalize();
+      Joint& joint = joints_[n++];
+      joint.origin = pending * origin;
+      joint.origin_is_translation = joint.origin.rotation.isIdentity(0.0);
+      joint.axis = axis;
+      joint.prismatic = s.type == JointType::kPrismatic;
+      classify_axis(axis, joint);
+      pending = Frame{};
+    }
+    if (n == 0) return ChainStatus::kEmpty;
+    dof_ = n;
+    tip_ = pending;
+    Eigen::Matrix<double, kMaxDof, 1> zero = Eigen::Matrix<double, kMaxDof, 1>::Zero();
+    update(zero.data());
+    return ChainStatus::kOk;
+  }
+
+  [[nodiscard]] int dof() const noexcept { return dof_; }
+
+  // q: dof() joint positions. Real-time: no heap, no branches on data beyond the axis kind.
+  void update(const double* q) noexcept {
+    Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int j = 0; j < dof_; ++j) {
+      const Joint& joint = joints_[j];
+      p += r * joint.origin.origin;
+      if (!joint.origin_is_translation) r = r * joint.origin.rotation;
+      axes_[j] = r * joint.axis;
+      origins_[j] = p;
+      if (joint.prismatic) {
+        p += axes_[j] * q[j];
+      } else {
+        rotate_about_joint_axis(joint, q[j], r);
+      }
+      links_[j].rotation = r;
+      links_[j].origin = p;
+    }
+    flange_.origin = p + r * tip_.origin;
+    flange_.rotation = r * tip_.rotation;
+    for (int j = 0; j < dof_; ++j) {
+      if (joints_[j].prismatic) {
+        jacobian_.col(j).template head<3>() = axes_[j];
+        jacobian_.col(j).template tail<3>().setZero();
+      } else {
+        jacobian_.col(j).template head<3>() = axes_[j].cross(flange_.origin - origins_[j]);
+        jacobian_.col(j).template tail<3>() = axes_[j];
+      }
+    }
+  }
+
+  [[nodiscard]] const Frame& link_frame(int j) const noexcept { return links_[j]; }
+  [[nodiscard]] const Frame& flange() const noexcept { return flange_; }
+  [[nodiscard]] const Jacobian& flange_jacobian() const noexcept { return jacobian_; }
+  [[nodiscard]] const Eigen::Vector3d& joint_axis(int j) const noexcept { return axes_[j]; }
+  [[nodiscard]] const Eigen::Vector3d& joint_origin(int j) const noexcept { return origins_[j]; }
+  [[nodiscard]] bool prismatic(int j) const noexcept { return joints_[j].prismatic; }
+
+  // Geometric Jacobian of a point rigidly attached to link `link` (given in base
+  // coordinates), rows [v; w]; columns past `link` are zero.
+  void point_jacobian(int link, const Eigen::Vector3d& point, Jacobian& out) const noexcept {
+    out.setZero();
+    for (int j = 0; j <= link; ++j) {
+      if (joints_[j].prismatic) {
+        out.col(j).template head<3>() = axes_[j];
+      } else {
+        out.col(j).template head<3>() = axes_[j].cross(point - origins_[j]);
+        out.col(j).template tail<3>() = axes_[j];
+      }
+    }
+  }
+
+ private:
+  // How to right-multiply the rotation by Rot(axis, q): about a principal axis only two
+  // columns change, which is most of the speed of update().
+  enum class AxisKind : std::uint8_t { kX, kY, kZ, kGeneral };
+
+  struct Joint {
+    Frame origin;                       // fixed transform from the previous joint's link frame
+    bool origin_is_translation = true;  // origin.rotation is exactly the identity
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // unit, in the joint frame
+    bool prismatic = false;
+    AxisKind kind = AxisKind::kGeneral;
+    double sign = 1.0;  // +1 or -1 for a principal axis pointing the negative way
+  };
+
+  static Frame segment_origin(const ChainSegment& s) noexcept {
+    Frame f;
+    f.origin = Eigen::Vector3d(s.xyz[0], s.xyz[1], s.xyz[2]);
+    if (s.rpy[0] != 0.0 || s.rpy[1] != 0.0 || s.rpy[2] != 0.0) {
+      f.rotation = so3::rotation_about(Eigen::Vector3d::UnitZ(), s.rpy[2]) *
+                   so3::rotation_about(Eigen::Vector3d::UnitY(), s.rpy[1]) *
+                   so3::rotation_about(Eigen::Vector3d::UnitX(), s.rpy[0]);
+    }
+    return f;
+  }
+
+  static void classify_axis(const Eigen::Vector3d& axis, Joint& joint) noexcept {
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(axis[k]) == 1.0) {
+        joint.kind = static_cast<AxisKind>(k);
+        joint.sign = axis[k];
+        return;
+      }
+    }
+    joint.kind = AxisKind::kGeneral;
+  }
+
+  static void rotate_about_joint_axis(const Joint& joint, double q, Eigen::Matrix3d& r) noexcept {
+    if (joint.kind == AxisKind::kGeneral) {
+      r = r * so3::rotation_about(joint.axis, q);
+      return;
+    }
+    const double c = std::cos(q);
+    const double s = joint.sign * std::sin(q);
+    // r * Rot(e_k, q): columns a, b (the two others, in cyclic order) turn in their plane.
+    const int k = static_cast<int>(joint.kind);
+    const int a = (k + 1) % 3;
+    const int b = (k + 2) % 3;
+    const Eigen::Vector3d ca = r.col(a);
+    const Eigen::Vector3d cb = r.col(b);
+    r.col(a) = c * ca + s * cb;
+    r.col(b) = c * cb - s * ca;
+  }
+
+  std::array<Joint, kMaxDof> joints_{};
+  Frame tip_;
+  int dof_ = 0;
+  std::array<Frame, kMaxDof> links_{};
+  std::array<Eigen::Vector3d, kMaxDof> axes_{};
+  std::array<Eigen::Vector3d, kMaxDof> origins_{};
+  Frame flange_;
+  Jacobian jacobian_ = Jacobian::Zero();
+};
+
+}  // namespace concerto
