@@ -1,1 +1,33 @@
-# filled in by the compile_fail work
+# Compile-fail tests: each source must fail to compile with the named static_assert text
+# (so a typo or an unrelated error cannot pass), and its twin must compile.
+get_target_property(concerto_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+set(concerto_check_flags -std=c++20 -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/board)
+foreach(dir IN LISTS concerto_eigen_dirs)
+  list(APPEND concerto_check_flags -isystem ${dir})
+endforeach()
+
+# concerto_compile_check(NAME SOURCE pass|fail [MESSAGE])
+function(concerto_compile_check name source expect)
+  set(message "${ARGV3}")
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} "-DFLAGS=${concerto_check_flags}"
+                   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/${source} -DEXPECT=${expect} "-DMESSAGE=${message}"
+                   -P ${PROJECT_SOURCE_DIR}/cmake/compile_check.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS compile_check)
+endfunction()
+
+concerto_compile_check(compile_fail.frame_plus_scalar frame_plus_scalar_fail.cpp fail
+                       "concerto: operator\\+ adds two scalars or two vectors of one size")
+concerto_compile_check(compile_fail.frame_plus_scalar_twin frame_origins_sum_pass.cpp pass)
+concerto_compile_check(compile_fail.rotation_minus_rotation rotation_minus_rotation_fail.cpp fail
+                       "concerto: operator- subtracts two scalars or two vectors of one size")
+concerto_compile_check(compile_fail.rotation_minus_rotation_twin rotation_difference_pass.cpp pass)
+concerto_compile_check(compile_fail.frame_times_scalar frame_times_scalar_fail.cpp fail
+                       "concerto: operator\\* takes a scalar and a scalar or vector")
+concerto_compile_check(compile_fail.frame_times_scalar_twin frame_times_point_pass.cpp pass)
+concerto_compile_check(compile_fail.joint_of_feature_group joint_of_feature_group_fail.cpp fail
+                       "concerto: joint\\(\\) reads a JointGroup")
+concerto_compile_check(compile_fail.joint_of_feature_group_twin feature_of_feature_group_pass.cpp pass)
+concerto_compile_check(compile_fail.group_outside_space group_outside_space_fail.cpp fail
+                       "concerto: the group is not in this context's variable space")
+concerto_compile_check(compile_fail.group_outside_space_twin group_inside_space_pass.cpp pass)

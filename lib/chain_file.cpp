@@ -1,0 +1,199 @@
+// Reader of the chain-table text format: tokenising, number checks and the line-numbered
+// error messages of include/concerto/io/chain_file.hpp. Not RT.
+#include "concerto/io/chain_file.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+
+namespace concerto::io {
+
+namespace {
+
+constexpr int kFieldsPerRow = 14;
+constexpr std::array<const char*, kFieldsPerRow> kFieldNames{
+    "name", "type", "x", "y", "z", "roll", "pitch", "yaw", "axis_x", "axis_y", "axis_z", "lower", "upper", "velocity"};
+constexpr int kFirstNumber = 2;  // fields before this are name and type
+
+// The blank-separated fields of one line; blanks are spaces, tabs and a trailing '\r'
+// (files written on Windows).
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t i = 0;
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (i < line.size()) {
+    while (i < line.size() && blank(line[i])) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && !blank(line[i])) ++i;
+    if (i > start) fields.push_back(line.substr(start, i - start));
+  }
+  return fields;
+}
+
+// The whole field must be a number; from_chars takes no '+', so one is skipped here.
+std::optional<double> parse_number(std::string_view field) {
+  if (field.size() > 1 && field[0] == '+' && field[1] != '-') field.remove_prefix(1);
+  double value = 0.0;
+  const char* end = field.data() + field.size();
+  const auto [ptr, ec] = std::from_chars(field.data(), end, value);
+  if (ec != std::errc{} || ptr != end) return std::nullopt;
+  return value;
+}
+
+std::optional<JointType> parse_type(std::string_view field, bool& continuous) {
+  continuous = field == "continuous";
+  if (field == "revolute" || continuous) return JointType::kRevolute;
+  if (field == "prismatic") return JointType::kPrismatic;
+  if (field == "fixed") return JointType::kFixed;
+  return std::nullopt;
+}
+
+ChainFileResult failure(ChainFileStatus status, const std::string& source, int line, const std::string& reason) {
+  ChainFileResult r;
+  r.status = status;
+  r.line = line;
+  r.error = line > 0 ? source + ":" + std::to_string(line) + ": " + reason : source + ": " + reason;
+  return r;
+}
+
+std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+}  // namespace
+
+const char* to_string(ChainFileStatus status) noexcept {
+  switch (status) {
+    case ChainFileStatus::kOk: return "ok";
+    case ChainFileStatus::kFileNotFound: return "no such file";
+    case ChainFileStatus::kFileUnreadable: return "the file cannot be read";
+    case ChainFileStatus::kFieldCount: return "a row does not have 14 fields";
+    case ChainFileStatus::kUnknownType: return "unknown joint type";
+    case ChainFileStatus::kBadNumber: return "a field is not a number";
+    case ChainFileStatus::kNotFinite: return "a geometry field is not finite or a limit is NaN";
+    case ChainFileStatus::kZeroAxis: return "a moving joint has a zero axis";
+    case ChainFileStatus::kLimitsReversed: return "lower limit above upper limit";
+    case ChainFileStatus::kNegativeVelocity: return "negative velocity limit";
+    case ChainFileStatus::kDuplicateName: return "duplicate segment name";
+    case ChainFileStatus::kTooManySegments: return "too many segments";
+    case ChainFileStatus::kNoMovingJoint: return "no moving joint";
+  }
+  return "unknown";
+}
+
+ChainFileResult parse_chain(std::istream& in, const std::string& source) {
+  SerialChain<kChainFileMaxSegments> chain;
+  std::vector<std::string> names;
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    const std::vector<std::string_view> fields = split_fields(text);
+    if (fields.empty() || fields[0].front() == '#') continue;
+    if (fields.size() != kFieldsPerRow) {
+      return failure(ChainFileStatus::kFieldCount, source, line,
+                     "expected 14 fields (name type x y z roll pitch yaw axis_x axis_y axis_z lower upper "
+                     "velocity), found " +
+                         std::to_string(fields.size()));
+    }
+    if (chain.segment_count == kChainFileMaxSegments) {
+      return failure(ChainFileStatus::kTooManySegments, source, line,
+                     "more than " + std::to_string(kChainFileMaxSegments) + " segments");
+    }
+    for (const std::string& other : names) {
+      if (other == fields[0]) {
+        return failure(ChainFileStatus::kDuplicateName, source, line, "duplicate segment name " + quoted(fields[0]));
+      }
+    }
+    bool continuous = false;
+    const std::optional<JointType> type = parse_type(fields[1], continuous);
+    if (!type) {
+      return failure(ChainFileStatus::kUnknownType, source, line,
+                     "unknown joint type " + quoted(fields[1]) + " (revolute, prismatic, continuous or fixed)");
+    }
+    std::array<double, kFieldsPerRow> v{};
+    for (int k = kFirstNumber; k < kFieldsPerRow; ++k) {
+      const std::optional<double> x = parse_number(fields[static_cast<std::size_t>(k)]);
+      if (!x) {
+        return failure(ChainFileStatus::kBadNumber, source, line,
+                       std::string(kFieldNames[static_cast<std::size_t>(k)]) + " is not a number: " +
+                           quoted(fields[static_cast<std::size_t>(k)]));
+      }
+      v[static_cast<std::size_t>(k)] = *x;
+    }
+    for (int k = kFirstNumber; k < 11; ++k) {  // x .. axis_z
+      if (!std::isfinite(v[static_cast<std::size_t>(k)])) {
+        return failure(ChainFileStatus::kNotFinite, source, line,
+                       std::string(kFieldNames[static_cast<std::size_t>(k)]) + " must be finite, found " +
+                           quoted(fields[static_cast<std::size_t>(k)]));
+      }
+    }
+    ChainSegment s;
+    s.type = *type;
+    s.xyz = {v[2], v[3], v[4]};
+    s.rpy = {v[5], v[6], v[7]};
+    s.axis = {v[8], v[9], v[10]};
+    if (s.type != JointType::kFixed) {
+      // The same threshold as ChainKinematics::configure, so a chain read here configures.
+      if (std::hypot(v[8], v[9], v[10]) < 1e-12) {
+        return failure(ChainFileStatus::kZeroAxis, source, line,
+                       "the axis of moving joint " + quoted(fields[0]) + " is zero (length below 1e-12)");
+      }
+      // NaN would slip through every comparison below, so it is refused first.
+      for (int k = continuous ? 13 : 11; k < kFieldsPerRow; ++k) {
+        if (std::isnan(v[static_cast<std::size_t>(k)])) {
+          return failure(ChainFileStatus::kNotFinite, source, line,
+                         std::string(kFieldNames[static_cast<std::size_t>(k)]) + " of moving joint " +
+                             quoted(fields[0]) + " is NaN");
+        }
+      }
+      if (continuous) {
+        v[11] = -std::numeric_limits<double>::infinity();
+        v[12] = std::numeric_limits<double>::infinity();
+      } else if (v[11] > v[12]) {
+        return failure(ChainFileStatus::kLimitsReversed, source, line,
+                       "lower limit " + quoted(fields[11]) + " is above upper limit " + quoted(fields[12]));
+      }
+      if (v[13] < 0.0) {
+        return failure(ChainFileStatus::kNegativeVelocity, source, line,
+                       "velocity limit " + quoted(fields[13]) + " is negative");
+      }
+      s.lower = v[11];
+      s.upper = v[12];
+      s.velocity = v[13];
+    }
+    chain.segments[static_cast<std::size_t>(chain.segment_count++)] = s;
+    names.emplace_back(fields[0]);
+  }
+  if (in.bad()) return failure(ChainFileStatus::kFileUnreadable, source, 0, "read error after line " + std::to_string(line));
+  if (chain.joint_count() == 0) {
+    return failure(ChainFileStatus::kNoMovingJoint, source, 0,
+                   "no moving joint (revolute, prismatic or continuous row) in " + std::to_string(chain.segment_count) +
+                       " segments");
+  }
+  ChainFileResult r;
+  r.chain = chain;
+  r.names = std::move(names);
+  return r;
+}
+
+ChainFileResult parse_chain_text(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  return parse_chain(in, source);
+}
+
+ChainFileResult read_chain_file(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(st)) return failure(ChainFileStatus::kFileNotFound, source, 0, "no such file");
+  if (std::filesystem::is_directory(st)) return failure(ChainFileStatus::kFileUnreadable, source, 0, "is a directory");
+  std::ifstream in(path);
+  if (!in) return failure(ChainFileStatus::kFileUnreadable, source, 0, "cannot open the file for reading");
+  return parse_chain(in, source);
+}
+
+}  // namespace concerto::io

@@ -1,0 +1,1 @@
+concerto_add_test(port_types_test port_types_test.cpp)
