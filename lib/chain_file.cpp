@@ -53,15 +53,24 @@ std::optional<JointType> parse_type(std::string_view field, bool& continuous) {
   return std::nullopt;
 }
 
+// Messages are built by appending: GCC 12 warns (-Wrestrict, a false positive) on
+// `"literal" + std::string` at -O3.
+template <class... Parts>
+std::string concat(const Parts&... parts) {
+  std::string s;
+  (s.append(std::string_view(parts)), ...);
+  return s;
+}
+
+std::string quoted(std::string_view s) { return concat("'", s, "'"); }
+
 ChainFileResult failure(ChainFileStatus status, const std::string& source, int line, const std::string& reason) {
   ChainFileResult r;
   r.status = status;
   r.line = line;
-  r.error = line > 0 ? source + ":" + std::to_string(line) + ": " + reason : source + ": " + reason;
+  r.error = line > 0 ? concat(source, ":", std::to_string(line), ": ", reason) : concat(source, ": ", reason);
   return r;
 }
-
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 }  // namespace
 
@@ -95,40 +104,41 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
     if (fields.empty() || fields[0].front() == '#') continue;
     if (fields.size() != kFieldsPerRow) {
       return failure(ChainFileStatus::kFieldCount, source, line,
-                     "expected 14 fields (name type x y z roll pitch yaw axis_x axis_y axis_z lower upper "
-                     "velocity), found " +
-                         std::to_string(fields.size()));
+                     concat("expected 14 fields (name type x y z roll pitch yaw axis_x axis_y axis_z lower upper "
+                            "velocity), found ",
+                            std::to_string(fields.size())));
     }
     if (chain.segment_count == kChainFileMaxSegments) {
       return failure(ChainFileStatus::kTooManySegments, source, line,
-                     "more than " + std::to_string(kChainFileMaxSegments) + " segments");
+                     concat("more than ", std::to_string(kChainFileMaxSegments), " segments"));
     }
     for (const std::string& other : names) {
       if (other == fields[0]) {
-        return failure(ChainFileStatus::kDuplicateName, source, line, "duplicate segment name " + quoted(fields[0]));
+        return failure(ChainFileStatus::kDuplicateName, source, line,
+                       concat("duplicate segment name ", quoted(fields[0])));
       }
     }
     bool continuous = false;
     const std::optional<JointType> type = parse_type(fields[1], continuous);
     if (!type) {
       return failure(ChainFileStatus::kUnknownType, source, line,
-                     "unknown joint type " + quoted(fields[1]) + " (revolute, prismatic, continuous or fixed)");
+                     concat("unknown joint type ", quoted(fields[1]), " (revolute, prismatic, continuous or fixed)"));
     }
     std::array<double, kFieldsPerRow> v{};
     for (int k = kFirstNumber; k < kFieldsPerRow; ++k) {
-      const std::optional<double> x = parse_number(fields[static_cast<std::size_t>(k)]);
+      const auto u = static_cast<std::size_t>(k);
+      const std::optional<double> x = parse_number(fields[u]);
       if (!x) {
         return failure(ChainFileStatus::kBadNumber, source, line,
-                       std::string(kFieldNames[static_cast<std::size_t>(k)]) + " is not a number: " +
-                           quoted(fields[static_cast<std::size_t>(k)]));
+                       concat(kFieldNames[u], " is not a number: ", quoted(fields[u])));
       }
-      v[static_cast<std::size_t>(k)] = *x;
+      v[u] = *x;
     }
     for (int k = kFirstNumber; k < 11; ++k) {  // x .. axis_z
-      if (!std::isfinite(v[static_cast<std::size_t>(k)])) {
+      const auto u = static_cast<std::size_t>(k);
+      if (!std::isfinite(v[u])) {
         return failure(ChainFileStatus::kNotFinite, source, line,
-                       std::string(kFieldNames[static_cast<std::size_t>(k)]) + " must be finite, found " +
-                           quoted(fields[static_cast<std::size_t>(k)]));
+                       concat(kFieldNames[u], " must be finite, found ", quoted(fields[u])));
       }
     }
     ChainSegment s;
@@ -140,14 +150,14 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
       // The same threshold as ChainKinematics::configure, so a chain read here configures.
       if (std::hypot(v[8], v[9], v[10]) < 1e-12) {
         return failure(ChainFileStatus::kZeroAxis, source, line,
-                       "the axis of moving joint " + quoted(fields[0]) + " is zero (length below 1e-12)");
+                       concat("the axis of moving joint ", quoted(fields[0]), " is zero (length below 1e-12)"));
       }
       // NaN would slip through every comparison below, so it is refused first.
       for (int k = continuous ? 13 : 11; k < kFieldsPerRow; ++k) {
-        if (std::isnan(v[static_cast<std::size_t>(k)])) {
+        const auto u = static_cast<std::size_t>(k);
+        if (std::isnan(v[u])) {
           return failure(ChainFileStatus::kNotFinite, source, line,
-                         std::string(kFieldNames[static_cast<std::size_t>(k)]) + " of moving joint " +
-                             quoted(fields[0]) + " is NaN");
+                         concat(kFieldNames[u], " of moving joint ", quoted(fields[0]), " is NaN"));
         }
       }
       if (continuous) {
@@ -155,11 +165,11 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
         v[12] = std::numeric_limits<double>::infinity();
       } else if (v[11] > v[12]) {
         return failure(ChainFileStatus::kLimitsReversed, source, line,
-                       "lower limit " + quoted(fields[11]) + " is above upper limit " + quoted(fields[12]));
+                       concat("lower limit ", quoted(fields[11]), " is above upper limit ", quoted(fields[12])));
       }
       if (v[13] < 0.0) {
         return failure(ChainFileStatus::kNegativeVelocity, source, line,
-                       "velocity limit " + quoted(fields[13]) + " is negative");
+                       concat("velocity limit ", quoted(fields[13]), " is negative"));
       }
       s.lower = v[11];
       s.upper = v[12];
@@ -168,11 +178,13 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
     chain.segments[static_cast<std::size_t>(chain.segment_count++)] = s;
     names.emplace_back(fields[0]);
   }
-  if (in.bad()) return failure(ChainFileStatus::kFileUnreadable, source, 0, "read error after line " + std::to_string(line));
+  if (in.bad()) {
+    return failure(ChainFileStatus::kFileUnreadable, source, 0, concat("read error after line ", std::to_string(line)));
+  }
   if (chain.joint_count() == 0) {
     return failure(ChainFileStatus::kNoMovingJoint, source, 0,
-                   "no moving joint (revolute, prismatic or continuous row) in " + std::to_string(chain.segment_count) +
-                       " segments");
+                   concat("no moving joint (revolute, prismatic or continuous row) in ",
+                          std::to_string(chain.segment_count), " segments"));
   }
   ChainFileResult r;
   r.chain = chain;

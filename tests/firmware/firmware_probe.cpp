@@ -17,10 +17,10 @@ EvalContext<Space, 16, 16> context;
 
 }  // namespace
 
-// Sets both robots to q (7 + 7 values) and chi to `feature`, then returns the sum of a
+// Sets both robots to q (7 + 7 values) and chi to `chi_value`, then returns the sum of a
 // pose difference between the flanges, its Jacobian entries and a scalar expression of
 // time and the feature; 0 when a chain fails to configure.
-extern "C" double concerto_firmware_probe(const double* q, double feature, double t) {
+extern "C" double concerto_firmware_probe(const double* q, double chi_value, double t) {
   if (!context.chain_configured<Iiwa>() &&
       context.set_chain<Iiwa>(concerto::robots::kKukaIiwa14) != concerto::ChainStatus::kOk)
     return 0.0;
@@ -29,7 +29,7 @@ extern "C" double concerto_firmware_probe(const double* q, double feature, doubl
     return 0.0;
   context.set_values<Iiwa>(q);
   context.set_values<Lwr>(q + 7);
-  const double chi[1] = {feature};
+  const double chi[1] = {chi_value};
   context.set_values<Chi>(chi);
   context.set_time(t);
   const auto e = pose_difference(flange<Iiwa>(), flange<Lwr>() * constant(concerto::Frame{}));

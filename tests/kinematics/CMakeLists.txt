@@ -1,1 +1,15 @@
-# filled in by the kinematics work
+# Kinematics suites: chain kinematics vs refdata and vs Orocos KDL at test time, the chain
+# file reader, and the concerto-kin host tool.
+find_package(orocos_kdl REQUIRED)
+
+concerto_add_test(chain_kinematics_test chain_kinematics_test.cpp)
+target_include_directories(chain_kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(chain_kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
+
+concerto_add_test(chain_file_test chain_file_test.cpp)
+
+if(TARGET concerto-kin)
+  concerto_add_test(concerto_kin_test concerto_kin_test.cpp)
+  target_compile_definitions(concerto_kin_test PRIVATE CONCERTO_KIN_PATH="$<TARGET_FILE:concerto-kin>")
+  add_dependencies(concerto_kin_test concerto-kin)
+endif()

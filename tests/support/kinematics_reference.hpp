@@ -2,6 +2,7 @@
 // row, `idx, q1..qn, T (4x4 row-major), J (6 x n row-major)`.
 #pragma once
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,7 +19,7 @@ struct KinematicsSample {
   Eigen::MatrixXd jacobian;  // 6 x n
 };
 
-// n: joint count. Returns an empty vector when a row does not have 1 + n + 16 + 6n fields.
+// n: joint count. Returns an empty vector when a row does not have 1 + n + 16 + 6n numbers.
 inline std::vector<KinematicsSample> read_kinematics_reference(const std::filesystem::path& file, int n) {
   std::vector<KinematicsSample> out;
   std::ifstream in(file);
@@ -28,7 +29,11 @@ inline std::vector<KinematicsSample> read_kinematics_reference(const std::filesy
     std::vector<double> v;
     std::stringstream ss(line);
     std::string field;
-    while (std::getline(ss, field, ',')) v.push_back(std::stod(field));
+    while (std::getline(ss, field, ',')) {
+      char* end = nullptr;
+      v.push_back(std::strtod(field.c_str(), &end));
+      if (end == field.c_str()) return {};  // not a number: the table is malformed
+    }
     if (static_cast<int>(v.size()) != 1 + n + 16 + 6 * n) return {};
     KinematicsSample s;
     s.q = Eigen::Map<const Eigen::VectorXd>(v.data() + 1, n);

@@ -41,8 +41,7 @@ class EvalContext {
   [[nodiscard]] ChainStatus set_chain(const SerialChain<kMaxSegments>& chain) noexcept {
     static_assert(G::kIsRobot, "concerto: only a JointGroup has a kinematic chain");
     auto& s = state<G>();
-    if (chain.joint_count() != G::size) return chain.joint_count() > G::size ? ChainStatus::kTooManyJoints
-                                                                             : ChainStatus::kEmpty;
+    if (chain.joint_count() != G::size) return ChainStatus::kJointCountMismatch;
     const ChainStatus status = s.kinematics.configure(chain);
     s.configured = status == ChainStatus::kOk;
     if (s.configured) s.kinematics.update(s.values.data());

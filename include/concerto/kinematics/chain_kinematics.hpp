@@ -20,6 +20,7 @@ enum class ChainStatus : std::uint8_t {
   kEmpty,           // no moving joint
   kTooManyJoints,   // more moving joints than the kinematics' capacity
   kBadAxis,         // a moving joint's axis has zero length
+  kJointCountMismatch,  // the chain's joint count differs from the variable group's size
   kNotFinite,       // a NaN or infinity in the geometry
 };
 
@@ -30,6 +31,7 @@ enum class ChainStatus : std::uint8_t {
     case ChainStatus::kTooManyJoints: return "the chain has more moving joints than the kinematics' capacity";
     case ChainStatus::kBadAxis: return "a moving joint has a zero-length axis";
     case ChainStatus::kNotFinite: return "the chain geometry holds a NaN or an infinity";
+    case ChainStatus::kJointCountMismatch: return "the chain's joint count differs from the joint group's size";
   }
   return "unknown";
 }
@@ -109,15 +111,7 @@ class ChainKinematics {
     }
     flange_.origin = p + r * tip_.origin;
     flange_.rotation = r * tip_.rotation;
-    for (int j = 0; j < dof_; ++j) {
-      if (joints_[j].prismatic) {
-        jacobian_.col(j).template head<3>() = axes_[j];
-        jacobian_.col(j).template tail<3>().setZero();
-      } else {
-        jacobian_.col(j).template head<3>() = axes_[j].cross(flange_.origin - origins_[j]);
-        jacobian_.col(j).template tail<3>() = axes_[j];
-      }
-    }
+    for (int j = 0; j < dof_; ++j) write_column(j, flange_.origin, jacobian_);
   }
 
   [[nodiscard]] const Frame& link_frame(int j) const noexcept { return links_[j]; }
@@ -131,14 +125,7 @@ class ChainKinematics {
   // coordinates), rows [v; w]; columns past `link` are zero.
   void point_jacobian(int link, const Eigen::Vector3d& point, Jacobian& out) const noexcept {
     out.setZero();
-    for (int j = 0; j <= link; ++j) {
-      if (joints_[j].prismatic) {
-        out.col(j).template head<3>() = axes_[j];
-      } else {
-        out.col(j).template head<3>() = axes_[j].cross(point - origins_[j]);
-        out.col(j).template tail<3>() = axes_[j];
-      }
-    }
+    for (int j = 0; j <= link; ++j) write_column(j, point, out);
   }
 
  private:
@@ -155,6 +142,29 @@ class ChainKinematics {
     double sign = 1.0;  // +1 or -1 for a principal axis pointing the negative way
   };
 
+  // Column j of the geometric Jacobian of `point`: [z x (point - o); z] for a revolute
+  // joint, [z; 0] for a prismatic one. Written entry by entry: a cross-product temporary
+  // costs a store-forwarding stall per column.
+  void write_column(int j, const Eigen::Vector3d& point, Jacobian& out) const noexcept {
+    const Eigen::Vector3d& z = axes_[j];
+    if (joints_[j].prismatic) {
+      out(0, j) = z.x();
+      out(1, j) = z.y();
+      out(2, j) = z.z();
+      out(3, j) = out(4, j) = out(5, j) = 0.0;
+      return;
+    }
+    const double dx = point.x() - origins_[j].x();
+    const double dy = point.y() - origins_[j].y();
+    const double dz = point.z() - origins_[j].z();
+    out(0, j) = z.y() * dz - z.z() * dy;
+    out(1, j) = z.z() * dx - z.x() * dz;
+    out(2, j) = z.x() * dy - z.y() * dx;
+    out(3, j) = z.x();
+    out(4, j) = z.y();
+    out(5, j) = z.z();
+  }
+
   static Frame segment_origin(const ChainSegment& s) noexcept {
     Frame f;
     f.origin = Eigen::Vector3d(s.xyz[0], s.xyz[1], s.xyz[2]);
@@ -166,32 +176,40 @@ class ChainKinematics {
     return f;
   }
 
+  // Principal only when the other two components are exactly zero: a nearly principal
+  // axis such as (1, 1e-8, 0) normalizes to x = 1.0 but must keep its small components.
   static void classify_axis(const Eigen::Vector3d& axis, Joint& joint) noexcept {
     for (int k = 0; k < 3; ++k) {
-      if (std::abs(axis[k]) == 1.0) {
+      if (axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0) {
         joint.kind = static_cast<AxisKind>(k);
-        joint.sign = axis[k];
+        joint.sign = axis[k] > 0.0 ? 1.0 : -1.0;
         return;
       }
     }
     joint.kind = AxisKind::kGeneral;
   }
 
-  static void rotate_about_joint_axis(const Joint& joint, double q, Eigen::Matrix3d& r) noexcept {
-    if (joint.kind == AxisKind::kGeneral) {
-      r = r * so3::rotation_about(joint.axis, q);
-      return;
+  // r * Rot(e_k, q) with k = (kA + 2) % 3: columns kA and kB (the other two, in cyclic
+  // order) turn in their plane. Compile-time column indices keep r in registers.
+  template <int kA, int kB>
+  static void turn_columns(double c, double s, Eigen::Matrix3d& r) noexcept {
+    for (int i = 0; i < 3; ++i) {
+      const double ra = r(i, kA);
+      const double rb = r(i, kB);
+      r(i, kA) = c * ra + s * rb;
+      r(i, kB) = c * rb - s * ra;
     }
+  }
+
+  static void rotate_about_joint_axis(const Joint& joint, double q, Eigen::Matrix3d& r) noexcept {
     const double c = std::cos(q);
     const double s = joint.sign * std::sin(q);
-    // r * Rot(e_k, q): columns a, b (the two others, in cyclic order) turn in their plane.
-    const int k = static_cast<int>(joint.kind);
-    const int a = (k + 1) % 3;
-    const int b = (k + 2) % 3;
-    const Eigen::Vector3d ca = r.col(a);
-    const Eigen::Vector3d cb = r.col(b);
-    r.col(a) = c * ca + s * cb;
-    r.col(b) = c * cb - s * ca;
+    switch (joint.kind) {
+      case AxisKind::kX: turn_columns<1, 2>(c, s, r); return;
+      case AxisKind::kY: turn_columns<2, 0>(c, s, r); return;
+      case AxisKind::kZ: turn_columns<0, 1>(c, s, r); return;
+      case AxisKind::kGeneral: r = r * so3::rotation_about(joint.axis, q); return;
+    }
   }
 
   std::array<Joint, kMaxDof> joints_{};

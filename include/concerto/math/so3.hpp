@@ -30,21 +30,23 @@ inline Eigen::Matrix3d rotation_about(const Eigen::Vector3d& unit_axis, double a
 }
 
 // Coefficients a = sin(t)/t, b = (1 - cos t)/t^2, c = (t - sin t)/t^3 of the exponential
-// map and its left Jacobian, by Taylor series below a small angle where the closed forms
-// lose digits to cancellation.
+// map and its left Jacobian. Below t = 1e-2 by Taylor series (the first omitted term is
+// below 1e-18 relative there); above, b from the half angle, 2 sin^2(t/2) / t^2, which
+// has no cancellation, and c from its closed form (cancellation costs at most 1e-11
+// relative, and c is multiplied by t^2 wherever it is used).
 struct ExpCoefficients {
   double a, b, c;
 };
 inline ExpCoefficients exp_coefficients(double theta) noexcept {
   const double t2 = theta * theta;
-  if (theta < 1e-3) {
-    // Truncation error below 1e-18 relative for theta < 1e-3.
-    return {1.0 - t2 / 6.0 + t2 * t2 / 120.0, 0.5 - t2 / 24.0 + t2 * t2 / 720.0,
-            1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0};
+  if (theta < 1e-2) {
+    return {1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0)),
+            0.5 - t2 / 24.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)),
+            1.0 / 6.0 - t2 / 120.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))};
   }
   const double s = std::sin(theta);
-  const double c = std::cos(theta);
-  return {s / theta, (1.0 - c) / t2, (theta - s) / (t2 * theta)};
+  const double h = std::sin(0.5 * theta);
+  return {s / theta, 2.0 * h * h / t2, (theta - s) / (t2 * theta)};
 }
 
 // exp([phi]x): the rotation by |phi| about phi / |phi|.
@@ -89,12 +91,15 @@ inline Eigen::Vector3d log(const Eigen::Matrix3d& r) noexcept {
 inline Eigen::Matrix3d left_jacobian_inverse(const Eigen::Vector3d& phi) noexcept {
   const double theta = phi.norm();
   const Eigen::Matrix3d w = skew(phi);
-  double d;  // (1/t^2) (1 - (t/2) cot(t/2))
-  if (theta < 1e-3) {
-    const double t2 = theta * theta;
+  // d = (1 - (t/2) cot(t/2)) / t^2; its series below t = 1e-2 (first omitted term below
+  // 1e-17 relative), the half-angle closed form above.
+  double d;
+  const double t2 = theta * theta;
+  if (theta < 1e-2) {
     d = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0;
   } else {
-    d = (1.0 - 0.5 * theta * std::sin(theta) / (1.0 - std::cos(theta))) / (theta * theta);
+    const double half = 0.5 * theta;
+    d = (1.0 - half * std::cos(half) / std::sin(half)) / t2;
   }
   return Eigen::Matrix3d::Identity() - 0.5 * w + d * w * w;
 }

@@ -1,0 +1,244 @@
+// The chain-table reader: both refdata chain files read as written, and every error path
+// with its status, line number and message.
+#include "concerto/io/chain_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/shared_data.hpp"
+
+namespace concerto::io {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TEST(ChainFile, ReadsIiwa14) {
+  CONCERTO_REQUIRE_SHARED_FILE(file, "refdata/kinematics/iiwa14.chain");
+  const ChainFileResult r = read_chain_file(file);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.status, ChainFileStatus::kOk);
+  EXPECT_TRUE(r.error.empty());
+  ASSERT_TRUE(r.chain.has_value());
+  const SerialChain<kChainFileMaxSegments>& c = *r.chain;
+  ASSERT_EQ(c.segment_count, 8);
+  EXPECT_EQ(c.joint_count(), 7);
+  ASSERT_EQ(r.names.size(), 8u);
+  EXPECT_EQ(r.names[0], "lbr_A1");
+  EXPECT_EQ(r.names[6], "lbr_A7");
+  EXPECT_EQ(r.names[7], "lbr_joint_ee");
+  // Row lbr_A4: xyz 0 0.010500000000000001 0.192, axis 0 -1 0, limits -+2.0943951023931953,
+  // velocity 1.3089969389957472.
+  const ChainSegment& a4 = c.segments[3];
+  EXPECT_EQ(a4.type, JointType::kRevolute);
+  EXPECT_EQ(a4.xyz, (std::array<double, 3>{0.0, 0.010500000000000001, 0.192}));
+  EXPECT_EQ(a4.rpy, (std::array<double, 3>{0.0, 0.0, 0.0}));
+  EXPECT_EQ(a4.axis, (std::array<double, 3>{0.0, -1.0, 0.0}));
+  EXPECT_EQ(a4.lower, -2.0943951023931953);
+  EXPECT_EQ(a4.upper, 2.0943951023931953);
+  EXPECT_EQ(a4.velocity, 1.3089969389957472);
+  EXPECT_EQ(c.segments[6].upper, 3.0543261909900763);
+  EXPECT_EQ(c.segments[6].velocity, 2.3561944901923448);
+  // The fixed flange row, limits `nan nan nan`, stored as unused zeros.
+  const ChainSegment& ee = c.segments[7];
+  EXPECT_EQ(ee.type, JointType::kFixed);
+  EXPECT_EQ(ee.xyz, (std::array<double, 3>{0.0, 0.0, 0.035000000000000003}));
+  EXPECT_EQ(ee.axis, (std::array<double, 3>{1.0, 0.0, 0.0}));
+  EXPECT_EQ(ee.lower, 0.0);
+  EXPECT_EQ(ee.upper, 0.0);
+  EXPECT_EQ(ee.velocity, 0.0);
+}
+
+TEST(ChainFile, ReadsLwr4) {
+  CONCERTO_REQUIRE_SHARED_FILE(file, "refdata/kinematics/lwr4.chain");
+  const ChainFileResult r = read_chain_file(file);
+  ASSERT_TRUE(r.ok()) << r.error;
+  const SerialChain<kChainFileMaxSegments>& c = *r.chain;
+  ASSERT_EQ(c.segment_count, 7);
+  EXPECT_EQ(c.joint_count(), 7);
+  EXPECT_EQ(r.names[0], "lwr_a1_joint");
+  EXPECT_EQ(r.names[6], "lwr_a6_joint");
+  EXPECT_EQ(c.segments[1].xyz[2], 0.20050000000000001);
+  EXPECT_EQ(c.segments[1].axis, (std::array<double, 3>{0.0, -1.0, 0.0}));
+  EXPECT_EQ(c.segments[5].axis, (std::array<double, 3>{0.0, -1.0, 0.0}));
+  EXPECT_EQ(c.segments[3].axis, (std::array<double, 3>{0.0, 1.0, 0.0}));
+  EXPECT_EQ(c.segments[5].velocity, 3.211405823669566);
+  EXPECT_EQ(c.segments[6].xyz[2], 0.078);
+  EXPECT_EQ(c.segments[6].lower, -2.9670597283903604);
+}
+
+constexpr const char* kGoodRow = "j1 revolute 0 0 0.1 0 0 0 0 0 1 -1 1 2\n";
+
+TEST(ChainFile, CommentsBlankLinesTabsAndCarriageReturns) {
+  const ChainFileResult r = parse_chain_text(
+      "# header\n"
+      "\n"
+      "   \t\n"
+      "  # indented comment\n"
+      "j1\trevolute  0 0 0.1   0 0 0 0 0 1 -1 1 2\r\n"
+      "tip fixed 0 0 +0.05 0.1 -0.2 0.3 1 0 0 nan nan nan\n");
+  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_EQ(r.chain->segment_count, 2);
+  EXPECT_EQ(r.names[0], "j1");
+  EXPECT_EQ(r.names[1], "tip");
+  EXPECT_EQ(r.chain->segments[0].velocity, 2.0);
+  EXPECT_EQ(r.chain->segments[1].xyz[2], 0.05);
+  EXPECT_EQ(r.chain->segments[1].rpy, (std::array<double, 3>{0.1, -0.2, 0.3}));
+}
+
+TEST(ChainFile, ContinuousIsRevoluteWithInfiniteLimits) {
+  const ChainFileResult r = parse_chain_text(
+      "wheel continuous 0 0 0 0 0 0 0 1 0 nan nan 4.5\n"
+      "j2 continuous 0 0 0 0 0 0 0 0 1 -1 1 3\n");
+  ASSERT_TRUE(r.ok()) << r.error;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(r.chain->segments[static_cast<std::size_t>(i)].type, JointType::kRevolute);
+    EXPECT_EQ(r.chain->segments[static_cast<std::size_t>(i)].lower, -kInf);
+    EXPECT_EQ(r.chain->segments[static_cast<std::size_t>(i)].upper, kInf);
+  }
+  EXPECT_EQ(r.chain->segments[0].velocity, 4.5);
+}
+
+TEST(ChainFile, PrismaticAndInfiniteLimits) {
+  const ChainFileResult r = parse_chain_text("slide prismatic 0.1 0 0 0 0 0 0.6 0 0.8 -inf 0.3 inf\n");
+  ASSERT_TRUE(r.ok()) << r.error;
+  const ChainSegment& s = r.chain->segments[0];
+  EXPECT_EQ(s.type, JointType::kPrismatic);
+  EXPECT_EQ(s.axis, (std::array<double, 3>{0.6, 0.0, 0.8}));  // as written, not normalised
+  EXPECT_EQ(s.lower, -kInf);
+  EXPECT_EQ(s.upper, 0.3);
+  EXPECT_EQ(s.velocity, kInf);
+}
+
+struct ErrorCase {
+  const char* name;  // the test's name suffix
+  const char* text;
+  ChainFileStatus status;
+  int line;
+  const char* message;  // the whole error string, source "t.chain"
+};
+
+class ChainFileError : public ::testing::TestWithParam<ErrorCase> {};
+
+TEST_P(ChainFileError, StatusLineAndMessage) {
+  const ErrorCase& e = GetParam();
+  const ChainFileResult r = parse_chain_text(e.text, "t.chain");
+  EXPECT_FALSE(r.ok());
+  EXPECT_FALSE(r.chain.has_value());
+  EXPECT_EQ(r.status, e.status) << to_string(r.status);
+  EXPECT_EQ(r.line, e.line);
+  EXPECT_EQ(r.error, e.message);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllPaths, ChainFileError,
+    ::testing::Values(
+        ErrorCase{"FieldCountShort", "# c\nj1 revolute 0 0 0.1 0 0 0 0 0 1 -1 1\n", ChainFileStatus::kFieldCount, 2,
+                  "t.chain:2: expected 14 fields (name type x y z roll pitch yaw axis_x axis_y axis_z lower upper "
+                  "velocity), found 13"},
+        ErrorCase{"FieldCountInlineComment", "j1 revolute 0 0 0.1 0 0 0 0 0 1 -1 1 2 # note\n",
+                  ChainFileStatus::kFieldCount, 1,
+                  "t.chain:1: expected 14 fields (name type x y z roll pitch yaw axis_x axis_y axis_z lower upper "
+                  "velocity), found 16"},
+        ErrorCase{"UnknownType", "j1 spherical 0 0 0.1 0 0 0 0 0 1 -1 1 2\n", ChainFileStatus::kUnknownType, 1,
+                  "t.chain:1: unknown joint type 'spherical' (revolute, prismatic, continuous or fixed)"},
+        ErrorCase{"TypeIsCaseSensitive", "j1 Revolute 0 0 0.1 0 0 0 0 0 1 -1 1 2\n", ChainFileStatus::kUnknownType, 1,
+                  "t.chain:1: unknown joint type 'Revolute' (revolute, prismatic, continuous or fixed)"},
+        ErrorCase{"BadNumberSuffix", "\nj1 revolute 0 0 0.1x 0 0 0 0 0 1 -1 1 2\n", ChainFileStatus::kBadNumber, 2,
+                  "t.chain:2: z is not a number: '0.1x'"},
+        ErrorCase{"BadNumberWord", "j1 revolute 0 0 0.1 0 0 0 0 0 1 -1 one 2\n", ChainFileStatus::kBadNumber, 1,
+                  "t.chain:1: upper is not a number: 'one'"},
+        ErrorCase{"BadNumberDoubleSign", "j1 revolute 0 0 0.1 0 0 0 0 0 1 -1 1 ++2\n", ChainFileStatus::kBadNumber, 1,
+                  "t.chain:1: velocity is not a number: '++2'"},
+        ErrorCase{"BadNumberOutOfRange", "j1 revolute 0 0 0.1 0 0 0 0 0 1 -1 1 1e999\n", ChainFileStatus::kBadNumber, 1,
+                  "t.chain:1: velocity is not a number: '1e999'"},
+        ErrorCase{"NanGeometry", "j1 revolute 0 0 0.1 nan 0 0 0 0 1 -1 1 2\n", ChainFileStatus::kNotFinite, 1,
+                  "t.chain:1: roll must be finite, found 'nan'"},
+        ErrorCase{"InfiniteGeometryOnFixedRow",
+                  "j1 revolute 0 0 0.1 0 0 0 0 0 1 -1 1 2\ntip fixed 0 -inf 0 0 0 0 1 0 0 nan nan nan\n",
+                  ChainFileStatus::kNotFinite, 2, "t.chain:2: y must be finite, found '-inf'"},
+        ErrorCase{"NanLowerLimit", "j1 revolute 0 0 0.1 0 0 0 0 0 1 nan 1 2\n", ChainFileStatus::kNotFinite, 1,
+                  "t.chain:1: lower of moving joint 'j1' is NaN"},
+        ErrorCase{"NanVelocity", "j1 prismatic 0 0 0.1 0 0 0 0 0 1 -1 1 nan\n", ChainFileStatus::kNotFinite, 1,
+                  "t.chain:1: velocity of moving joint 'j1' is NaN"},
+        ErrorCase{"ZeroAxis", "j1 revolute 0 0 0.1 0 0 0 0 0 0 -1 1 2\n", ChainFileStatus::kZeroAxis, 1,
+                  "t.chain:1: the axis of moving joint 'j1' is zero (length below 1e-12)"},
+        ErrorCase{"TinyAxisAfterFixedZeroAxis",
+                  "j0 fixed 0 0 0 0 0 0 0 0 0 nan nan nan\nj1 prismatic 0 0 0.1 0 0 0 1e-13 0 0 -1 1 2\n",
+                  ChainFileStatus::kZeroAxis, 2,
+                  "t.chain:2: the axis of moving joint 'j1' is zero (length below 1e-12)"},
+        ErrorCase{"LimitsReversed", "j1 revolute 0 0 0.1 0 0 0 0 0 1 1 -1 2\n", ChainFileStatus::kLimitsReversed, 1,
+                  "t.chain:1: lower limit '1' is above upper limit '-1'"},
+        ErrorCase{"NegativeVelocity", "j1 revolute 0 0 0.1 0 0 0 0 0 1 -1 1 -2\n", ChainFileStatus::kNegativeVelocity,
+                  1, "t.chain:1: velocity limit '-2' is negative"},
+        ErrorCase{"DuplicateName", "j1 revolute 0 0 0.1 0 0 0 0 0 1 -1 1 2\nj1 revolute 0 0 0.1 0 0 0 0 0 1 -1 1 2\n",
+                  ChainFileStatus::kDuplicateName, 2, "t.chain:2: duplicate segment name 'j1'"},
+        ErrorCase{"OnlyFixedRows", "# only fixed\nbase fixed 0 0 0.1 0 0 0 1 0 0 nan nan nan\n",
+                  ChainFileStatus::kNoMovingJoint, 0,
+                  "t.chain: no moving joint (revolute, prismatic or continuous row) in 1 segments"},
+        ErrorCase{"EmptyText", "", ChainFileStatus::kNoMovingJoint, 0,
+                  "t.chain: no moving joint (revolute, prismatic or continuous row) in 0 segments"}),
+    [](const ::testing::TestParamInfo<ErrorCase>& param_info) { return std::string(param_info.param.name); });
+
+TEST(ChainFile, TooManySegments) {
+  std::string text = "# 33 rows\n";
+  for (int i = 0; i < kChainFileMaxSegments + 1; ++i) {
+    text += 'j';  // appended piecewise: GCC 12 -Wrestrict misfires on "literal" + std::string
+    text += std::to_string(i);
+    text += " revolute 0 0 0.1 0 0 0 0 0 1 -1 1 2\n";
+  }
+  const ChainFileResult r = parse_chain_text(text, "t.chain");
+  EXPECT_EQ(r.status, ChainFileStatus::kTooManySegments);
+  EXPECT_EQ(r.line, kChainFileMaxSegments + 2);
+  EXPECT_EQ(r.error, "t.chain:34: more than 32 segments");
+  // Exactly the capacity is fine, all of them moving joints.
+  text.resize(text.rfind("j32"));
+  const ChainFileResult full = parse_chain_text(text, "t.chain");
+  ASSERT_TRUE(full.ok()) << full.error;
+  EXPECT_EQ(full.chain->joint_count(), kChainFileMaxSegments);
+}
+
+TEST(ChainFile, FileNotFound) {
+  const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / "no_such_dir" / "none.chain";
+  const ChainFileResult r = read_chain_file(p);
+  EXPECT_EQ(r.status, ChainFileStatus::kFileNotFound);
+  EXPECT_EQ(r.line, 0);
+  EXPECT_EQ(r.error, p.string() + ": no such file");
+  EXPECT_FALSE(r.chain.has_value());
+}
+
+TEST(ChainFile, DirectoryIsUnreadable) {
+  const std::filesystem::path p = ::testing::TempDir();
+  const ChainFileResult r = read_chain_file(p);
+  EXPECT_EQ(r.status, ChainFileStatus::kFileUnreadable);
+  EXPECT_EQ(r.error, p.string() + ": is a directory");
+}
+
+TEST(ChainFile, ErrorsNameTheFileRead) {
+  const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / "concerto_chain_file_test.chain";
+  {
+    std::ofstream out(p);
+    out << kGoodRow << "j2 revolute 0 0 0.1 0 0 0 0 0 1 -1 1\n";
+  }
+  const ChainFileResult r = read_chain_file(p);
+  std::filesystem::remove(p);
+  EXPECT_EQ(r.status, ChainFileStatus::kFieldCount);
+  EXPECT_EQ(r.line, 2);
+  EXPECT_THAT(r.error, ::testing::StartsWith(p.string() + ":2: expected 14 fields"));
+}
+
+TEST(ChainFile, StatusStrings) {
+  EXPECT_STREQ(to_string(ChainFileStatus::kOk), "ok");
+  EXPECT_STREQ(to_string(ChainFileStatus::kZeroAxis), "a moving joint has a zero axis");
+  EXPECT_THAT(to_string(ChainFileStatus::kTooManySegments), HasSubstr("too many"));
+}
+
+}  // namespace
+}  // namespace concerto::io
