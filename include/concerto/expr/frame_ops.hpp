@@ -54,14 +54,14 @@ struct FrameCompose {
     Result<Kind, Cols> r;
     const Eigen::Vector3d arm = ra.value.rotation * rb.value.origin;
     r.value = Frame{ra.value.rotation * rb.value.rotation, ra.value.origin + arm};
-    Eigen::Matrix<double, 6, 6> ma = Eigen::Matrix<double, 6, 6>::Identity();
-    ma.template topRightCorner<3, 3>() = -so3::skew(arm);
-    Eigen::Matrix<double, 6, 6> mb = Eigen::Matrix<double, 6, 6>::Zero();
-    mb.template topLeftCorner<3, 3>() = ra.value.rotation;
-    mb.template bottomRightCorner<3, 3>() = ra.value.rotation;
     r.jacobian.setZero();
-    accumulate<Cols, ColsOf<A>>(r.jacobian, ma, ra.jacobian);
-    accumulate<Cols, ColsOf<B>>(r.jacobian, mb, rb.jacobian);
+    auto v = r.jacobian.template topRows<3>();
+    auto w = r.jacobian.template bottomRows<3>();
+    accumulate<Cols, ColsOf<A>>(v, 1.0, ra.jacobian.template topRows<3>());
+    accumulate<Cols, ColsOf<A>>(v, (-so3::skew(arm)).eval(), ra.jacobian.template bottomRows<3>());
+    accumulate<Cols, ColsOf<A>>(w, 1.0, ra.jacobian.template bottomRows<3>());
+    accumulate<Cols, ColsOf<B>>(v, ra.value.rotation, rb.jacobian.template topRows<3>());
+    accumulate<Cols, ColsOf<B>>(w, ra.value.rotation, rb.jacobian.template bottomRows<3>());
     return r;
   }
 };
@@ -80,12 +80,10 @@ struct FrameInverse {
     Result<Kind, Cols> r;
     r.value = ra.value.inverse();
     const Eigen::Matrix3d& rt = r.value.rotation;
-    Eigen::Matrix<double, 6, 6> m;
-    m.template topLeftCorner<3, 3>() = -rt;
-    m.template topRightCorner<3, 3>() = so3::skew(r.value.origin) * rt;  // -[R'p]x R' w with R'p = -origin
-    m.template bottomLeftCorner<3, 3>().setZero();
-    m.template bottomRightCorner<3, 3>() = -rt;
-    r.jacobian.noalias() = m * ra.jacobian;
+    // v = -R' va + [-R'p]x R' wa (the origin of the inverse is -R'p), w = -R' wa.
+    r.jacobian.template topRows<3>().noalias() = -rt * ra.jacobian.template topRows<3>();
+    r.jacobian.template topRows<3>().noalias() += (so3::skew(r.value.origin) * rt) * ra.jacobian.template bottomRows<3>();
+    r.jacobian.template bottomRows<3>().noalias() = -rt * ra.jacobian.template bottomRows<3>();
     return r;
   }
 };
@@ -107,11 +105,9 @@ struct FrameApply {
     Result<Kind, Cols> r;
     const Eigen::Vector3d arm = ra.value.rotation * rv.value;
     r.value = ra.value.origin + arm;
-    Eigen::Matrix<double, 3, 6> m;
-    m.template leftCols<3>().setIdentity();
-    m.template rightCols<3>() = -so3::skew(arm);
     r.jacobian.setZero();
-    accumulate<Cols, ColsOf<A>>(r.jacobian, m, ra.jacobian);
+    accumulate<Cols, ColsOf<A>>(r.jacobian, 1.0, ra.jacobian.template topRows<3>());
+    accumulate<Cols, ColsOf<A>>(r.jacobian, (-so3::skew(arm)).eval(), ra.jacobian.template bottomRows<3>());
     accumulate<Cols, ColsOf<V>>(r.jacobian, ra.value.rotation, rv.jacobian);
     return r;
   }
@@ -205,15 +201,13 @@ struct PoseDifference {
     const Eigen::Vector3d psi = so3::log(rb.value.rotation * ra.value.rotation.transpose());
     r.value << rb.value.origin - ra.value.origin, psi;
     const Eigen::Matrix3d jinv = so3::left_jacobian_inverse(psi);
-    Eigen::Matrix<double, 6, 6> mb = Eigen::Matrix<double, 6, 6>::Zero();
-    mb.template topLeftCorner<3, 3>().setIdentity();
-    mb.template bottomRightCorner<3, 3>() = jinv;
-    Eigen::Matrix<double, 6, 6> ma = Eigen::Matrix<double, 6, 6>::Zero();
-    ma.template topLeftCorner<3, 3>() = -Eigen::Matrix3d::Identity();
-    ma.template bottomRightCorner<3, 3>() = -(jinv + so3::skew(psi));
     r.jacobian.setZero();
-    accumulate<Cols, ColsOf<A>>(r.jacobian, ma, ra.jacobian);
-    accumulate<Cols, ColsOf<B>>(r.jacobian, mb, rb.jacobian);
+    auto v = r.jacobian.template topRows<3>();
+    auto w = r.jacobian.template bottomRows<3>();
+    accumulate<Cols, ColsOf<B>>(v, 1.0, rb.jacobian.template topRows<3>());
+    accumulate<Cols, ColsOf<A>>(v, -1.0, ra.jacobian.template topRows<3>());
+    accumulate<Cols, ColsOf<B>>(w, jinv, rb.jacobian.template bottomRows<3>());
+    accumulate<Cols, ColsOf<A>>(w, (-(jinv + so3::skew(psi))).eval(), ra.jacobian.template bottomRows<3>());
     return r;
   }
 };
