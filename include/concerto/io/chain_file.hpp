@@ -60,9 +60,9 @@ enum class ChainFileStatus : std::uint8_t {
 struct ChainFileResult {
   ChainFileStatus status = ChainFileStatus::kOk;
   std::optional<SerialChain<kChainFileMaxSegments>> chain;
-  std::vector<std::string> names;
+  std::vector<std::string> names;  // not RT
   int line = 0;  // 1-based line of the offending row, 0 when the error has no line
-  std::string error;
+  std::string error;  // not RT
 
   [[nodiscard]] bool ok() const noexcept { return status == ChainFileStatus::kOk; }
 };
@@ -70,7 +70,7 @@ struct ChainFileResult {
 // Reads the file at `path`; `source` in messages is the path as given.
 [[nodiscard]] ChainFileResult read_chain_file(const std::filesystem::path& path);
 // Parses chain text from a stream or a string; `source` names it in error messages.
-[[nodiscard]] ChainFileResult parse_chain(std::istream& in, const std::string& source = "<input>");
-[[nodiscard]] ChainFileResult parse_chain_text(const std::string& text, const std::string& source = "<input>");
+[[nodiscard]] ChainFileResult parse_chain(std::istream& in, const std::string& source = "<input>");  // not RT
+[[nodiscard]] ChainFileResult parse_chain_text(const std::string& text, const std::string& source = "<input>");  // not RT
 
 }  // namespace concerto::io

@@ -38,8 +38,8 @@ struct Wrench {
     return {flange_rotation * force, flange_rotation * torque, stamp_ns, valid};
   }
 
-  // The same wrench with its torque taken about another point; `offset` goes from the
-  // current reference point to the new one, in the wrench's coordinates.
+  // The same wrench with its torque taken about another point; `offset` is the vector
+  // from the present reference point to that point, in the wrench's coordinates (m).
   [[nodiscard]] Wrench about_point(const Eigen::Vector3d& offset) const noexcept {
     return {force, torque - offset.cross(force), stamp_ns, valid};
   }
