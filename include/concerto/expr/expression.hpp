@@ -33,6 +33,18 @@ using ResultOf = Result<KindOf<E>, ColsOf<E>>;
 template <class E, class K>
 concept ExpressionOf = Expression<E> && std::same_as<KindOf<E>, K>;
 
+// Rows [kStart, kStart + kCount) of a Jacobian, as a writable block when the Jacobian
+// has columns; a Jacobian without columns (a constant's) has a null data pointer, and a
+// block at a row offset from it would be undefined behaviour, so it yields an empty matrix.
+template <int kStart, int kCount, class J>
+[[nodiscard]] inline auto row_block(J&& jacobian) noexcept {
+  if constexpr (std::remove_cvref_t<J>::ColsAtCompileTime == 0) {
+    return Eigen::Matrix<double, kCount, 0>();
+  } else {
+    return jacobian.template middleRows<kCount>(kStart);
+  }
+}
+
 // Chain rule: dst (rows x U) += m * src, where src has the columns of A, a subset of U,
 // and m is a scalar or a matrix mapping the child's derivative rows to dst's.
 template <class U, class A, class Dst, class M, class Src>

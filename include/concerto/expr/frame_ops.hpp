@@ -32,8 +32,8 @@ struct MakeFrame {
     const auto rp = origin.eval(ctx);
     Result<Kind, Cols> r;
     r.value = Frame{rr.value, rp.value};
-    spread<Cols, ColsOf<P>>(r.jacobian.template topRows<3>(), rp.jacobian);
-    spread<Cols, ColsOf<R>>(r.jacobian.template bottomRows<3>(), rr.jacobian);
+    spread<Cols, ColsOf<P>>(row_block<0, 3>(r.jacobian), rp.jacobian);
+    spread<Cols, ColsOf<R>>(row_block<3, 3>(r.jacobian), rr.jacobian);
     return r;
   }
 };
@@ -55,13 +55,13 @@ struct FrameCompose {
     const Eigen::Vector3d arm = ra.value.rotation * rb.value.origin;
     r.value = Frame{ra.value.rotation * rb.value.rotation, ra.value.origin + arm};
     r.jacobian.setZero();
-    auto v = r.jacobian.template topRows<3>();
-    auto w = r.jacobian.template bottomRows<3>();
-    accumulate<Cols, ColsOf<A>>(v, 1.0, ra.jacobian.template topRows<3>());
-    accumulate<Cols, ColsOf<A>>(v, (-so3::skew(arm)).eval(), ra.jacobian.template bottomRows<3>());
-    accumulate<Cols, ColsOf<A>>(w, 1.0, ra.jacobian.template bottomRows<3>());
-    accumulate<Cols, ColsOf<B>>(v, ra.value.rotation, rb.jacobian.template topRows<3>());
-    accumulate<Cols, ColsOf<B>>(w, ra.value.rotation, rb.jacobian.template bottomRows<3>());
+    auto v = row_block<0, 3>(r.jacobian);
+    auto w = row_block<3, 3>(r.jacobian);
+    accumulate<Cols, ColsOf<A>>(v, 1.0, row_block<0, 3>(ra.jacobian));
+    accumulate<Cols, ColsOf<A>>(v, (-so3::skew(arm)).eval(), row_block<3, 3>(ra.jacobian));
+    accumulate<Cols, ColsOf<A>>(w, 1.0, row_block<3, 3>(ra.jacobian));
+    accumulate<Cols, ColsOf<B>>(v, ra.value.rotation, row_block<0, 3>(rb.jacobian));
+    accumulate<Cols, ColsOf<B>>(w, ra.value.rotation, row_block<3, 3>(rb.jacobian));
     return r;
   }
 };
@@ -81,9 +81,9 @@ struct FrameInverse {
     r.value = ra.value.inverse();
     const Eigen::Matrix3d& rt = r.value.rotation;
     // v = -R' va + [-R'p]x R' wa (the origin of the inverse is -R'p), w = -R' wa.
-    r.jacobian.template topRows<3>().noalias() = -rt * ra.jacobian.template topRows<3>();
-    r.jacobian.template topRows<3>().noalias() += (so3::skew(r.value.origin) * rt) * ra.jacobian.template bottomRows<3>();
-    r.jacobian.template bottomRows<3>().noalias() = -rt * ra.jacobian.template bottomRows<3>();
+    row_block<0, 3>(r.jacobian).noalias() = -rt * row_block<0, 3>(ra.jacobian);
+    row_block<0, 3>(r.jacobian).noalias() += (so3::skew(r.value.origin) * rt) * row_block<3, 3>(ra.jacobian);
+    row_block<3, 3>(r.jacobian).noalias() = -rt * row_block<3, 3>(ra.jacobian);
     return r;
   }
 };
@@ -106,8 +106,8 @@ struct FrameApply {
     const Eigen::Vector3d arm = ra.value.rotation * rv.value;
     r.value = ra.value.origin + arm;
     r.jacobian.setZero();
-    accumulate<Cols, ColsOf<A>>(r.jacobian, 1.0, ra.jacobian.template topRows<3>());
-    accumulate<Cols, ColsOf<A>>(r.jacobian, (-so3::skew(arm)).eval(), ra.jacobian.template bottomRows<3>());
+    accumulate<Cols, ColsOf<A>>(r.jacobian, 1.0, row_block<0, 3>(ra.jacobian));
+    accumulate<Cols, ColsOf<A>>(r.jacobian, (-so3::skew(arm)).eval(), row_block<3, 3>(ra.jacobian));
     accumulate<Cols, ColsOf<V>>(r.jacobian, ra.value.rotation, rv.jacobian);
     return r;
   }
@@ -125,9 +125,9 @@ struct FramePart {
   [[nodiscard]] Result<Kind, Cols> eval(const Context& ctx) const noexcept {
     const auto ra = a.eval(ctx);
     if constexpr (kRotation) {
-      return {ra.value.rotation, ra.jacobian.template bottomRows<3>()};
+      return {ra.value.rotation, row_block<3, 3>(ra.jacobian)};
     } else {
-      return {ra.value.origin, ra.jacobian.template topRows<3>()};
+      return {ra.value.origin, row_block<0, 3>(ra.jacobian)};
     }
   }
 };
@@ -202,12 +202,12 @@ struct PoseDifference {
     r.value << rb.value.origin - ra.value.origin, psi;
     const Eigen::Matrix3d jinv = so3::left_jacobian_inverse(psi);
     r.jacobian.setZero();
-    auto v = r.jacobian.template topRows<3>();
-    auto w = r.jacobian.template bottomRows<3>();
-    accumulate<Cols, ColsOf<B>>(v, 1.0, rb.jacobian.template topRows<3>());
-    accumulate<Cols, ColsOf<A>>(v, -1.0, ra.jacobian.template topRows<3>());
-    accumulate<Cols, ColsOf<B>>(w, jinv, rb.jacobian.template bottomRows<3>());
-    accumulate<Cols, ColsOf<A>>(w, (-(jinv + so3::skew(psi))).eval(), ra.jacobian.template bottomRows<3>());
+    auto v = row_block<0, 3>(r.jacobian);
+    auto w = row_block<3, 3>(r.jacobian);
+    accumulate<Cols, ColsOf<B>>(v, 1.0, row_block<0, 3>(rb.jacobian));
+    accumulate<Cols, ColsOf<A>>(v, -1.0, row_block<0, 3>(ra.jacobian));
+    accumulate<Cols, ColsOf<B>>(w, jinv, row_block<3, 3>(rb.jacobian));
+    accumulate<Cols, ColsOf<A>>(w, (-(jinv + so3::skew(psi))).eval(), row_block<3, 3>(ra.jacobian));
     return r;
   }
 };

@@ -32,7 +32,7 @@ struct PrincipalRotation {
     Result<Kind, Cols> r;
     r.value = so3::rotation_about(Eigen::Vector3d::Unit(kAxis), ra.value);
     r.jacobian.setZero();
-    r.jacobian.row(kAxis) = ra.jacobian;
+    row_block<kAxis, 1>(r.jacobian) = ra.jacobian;
     return r;
   }
 };

@@ -124,7 +124,11 @@ struct Coordinate {
   template <class Context>
   [[nodiscard]] Result<Kind, Cols> eval(const Context& ctx) const noexcept {
     const auto ra = a.eval(ctx);
-    return {ra.value[index], ra.jacobian.row(index)};
+    if constexpr (Cols::kSize == 0) {
+      return {ra.value[index], {}};
+    } else {
+      return {ra.value[index], ra.jacobian.row(index)};
+    }
   }
 };
 
@@ -149,8 +153,8 @@ struct Stack {
     Result<Kind, Cols> r;
     r.value.template head<kTop>() = Eigen::Matrix<double, kTop, 1>(ra.value);
     r.value.template tail<kBottom>() = Eigen::Matrix<double, kBottom, 1>(rb.value);
-    spread<Cols, ColsOf<A>>(r.jacobian.template topRows<kTop>(), ra.jacobian);
-    spread<Cols, ColsOf<B>>(r.jacobian.template bottomRows<kBottom>(), rb.jacobian);
+    spread<Cols, ColsOf<A>>(row_block<0, kTop>(r.jacobian), ra.jacobian);
+    spread<Cols, ColsOf<B>>(row_block<kTop, kBottom>(r.jacobian), rb.jacobian);
     return r;
   }
 };
