@@ -1,0 +1,569 @@
+// The QP solver of the control cycle: a dual active-set method on the least-distance form
+// (Goldfarb-Idnani; Arnstrom, Bemporad, Axehill 2022) with recursive LDL' updates of the
+// working set, warm started, in storage fixed by its capacity. No heap, no exceptions.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "concerto/qp/qp_problem.hpp"
+#include "concerto/qp/qp_settings.hpp"
+#include "concerto/qp/qp_status.hpp"
+
+namespace concerto::qp {
+
+// Method. With H = R'R (Cholesky) and u = R x + R^-T f the QP becomes the least-distance
+// problem  min 0.5 |u|^2  s.t.  lo_i <= m_i' u <= hi_i, one row per variable bound
+// (m = R^-T e_j, a row of R^-1) and per general row (m = R^-T a_i), each normalized to
+// unit length. The dual active-set iteration keeps a working set W of rows held at one
+// of their bounds and dual-feasible multipliers lambda (>= 0 at an upper bound, <= 0 at a
+// lower one, free for an equality), with u = -M_W' lambda:
+//   1. solve (M_W M_W') lambda* = -b_W with the LDL' factors of M_W M_W';
+//   2. if lambda* has the right signs, take it; stop when no row is violated by more than
+//      the primal tolerance, else add the most violated row to W (one LDL' row, O(|W| n));
+//      a row dependent on W moves lambda along the null direction until a multiplier
+//      reaches zero and leaves (none reaching zero certifies infeasibility);
+//   3. otherwise step from lambda toward lambda* until the first multiplier reaches zero
+//      and remove it (a rank-one LDL' update, O(|W|^2)).
+// Per iteration O((n + m) n) for the violation scan. A solve of new H and A costs the
+// Cholesky and R^-1 (n^3 / 2) and the normals (m n^2 / 2); solve_changed_vectors() (same H
+// and A, new f and bounds) keeps both and the factors of the working set: O((n + m) n).
+// H only positive semidefinite: proximal iterations on H + eps I with f - eps x_k.
+template <int kMaxVariables, int kMaxRows>
+class DualActiveSetSolver {
+ public:
+  using Problem = QpProblem<kMaxVariables, kMaxRows>;
+  using VariableVector = typename Problem::VariableVector;
+  using RowVector = typename Problem::RowVector;
+  static constexpr int kMaxConstraints = kMaxVariables + kMaxRows;
+
+  // H and A (or the sizes) may have changed: factorizes again and warm starts from the
+  // previous working set, matched by variable index and row id.
+  [[nodiscard]] QpStatus solve(const Problem& problem, const QpSettings& settings) noexcept {
+    iterations_ = 0;
+    if (!valid(problem)) {
+      factored_ = false;
+      return fail(QpStatus::kInvalidInput);
+    }
+    save_working_set();
+    factored_ = false;
+    n_ = problem.variables();
+    m_ = problem.rows();
+    proximal_ = false;
+    if (!factorize(problem.H, 0.0)) {
+      proximal_ = true;  // positive semidefinite (or indefinite: then the proximal solve fails)
+      if (!factorize(problem.H, settings.proximal_weight)) return fail(QpStatus::kNumericalFailure);
+    }
+    compute_normals(problem);
+    factored_ = true;
+    restore_working_set(problem);
+    return run(problem, settings);
+  }
+
+  // Only f, lb, ub, lA and uA changed since the last solve (same H, A, sizes and row ids):
+  // keeps the factorizations and the working set's factors.
+  [[nodiscard]] QpStatus solve_changed_vectors(const Problem& problem, const QpSettings& settings) noexcept {
+    if (!factored_ || problem.variables() != n_ || problem.rows() != m_) return solve(problem, settings);
+    iterations_ = 0;
+    if (!valid(problem)) return fail(QpStatus::kInvalidInput);
+    // A working-set row whose active bound became infinite or changed side leaves.
+    for (int k = active_count_ - 1; k >= 0; --k) {
+      const int c = active_[k];
+      const Side wanted = side_for(c, problem, side_[c]);
+      if (wanted != side_[c]) remove_active(k);
+    }
+    return run(problem, settings);
+  }
+
+  // Forget the working set and the factorizations: the next solve starts cold.
+  void reset() noexcept {
+    active_count_ = 0;
+    saved_count_ = 0;
+    factored_ = false;
+    side_.fill(Side::kInactive);
+  }
+
+  [[nodiscard]] QpStatus status() const noexcept { return status_; }
+  [[nodiscard]] const VariableVector& x() const noexcept { return x_; }
+  // 0.5 x'Hx + f'x of the problem as given (without any proximal term).
+  [[nodiscard]] double objective() const noexcept { return objective_; }
+  // Working-set changes of the last solve, summed over proximal iterations.
+  [[nodiscard]] int iterations() const noexcept { return iterations_; }
+  // Multipliers with H x + f + A' y + z = 0: z_j > 0 where x_j is held at its upper bound,
+  // < 0 at its lower bound, 0 where it is free; y likewise for the rows.
+  [[nodiscard]] const VariableVector& bound_multipliers() const noexcept { return bound_multipliers_; }
+  [[nodiscard]] const RowVector& row_multipliers() const noexcept { return row_multipliers_; }
+  [[nodiscard]] int working_set_size() const noexcept { return active_count_; }
+
+ private:
+  enum class Side : std::uint8_t { kInactive, kLower, kUpper, kEquality };
+
+  using NormalMatrix =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxConstraints, kMaxVariables>;
+  using SquareMatrix =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxVariables, kMaxVariables>;
+  using ConstraintVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxConstraints, 1>;
+  using ActiveVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxVariables, 1>;
+
+  struct SavedEntry {  // a working-set entry kept across solves of changed H and A
+    bool is_bound = false;
+    std::uint32_t key = 0;  // variable index for a bound, row id for a row
+    Side side = Side::kInactive;
+  };
+
+  // ---- set-up ------------------------------------------------------------------------------
+
+  QpStatus fail(QpStatus s) noexcept {
+    status_ = s;
+    x_.setZero(std::max(n_, 1));
+    return s;
+  }
+
+  static bool valid(const Problem& p) noexcept {
+    const int n = p.variables();
+    const int m = p.rows();
+    if (n < 1 || n > kMaxVariables || m < 0 || m > kMaxRows || p.H.rows() != n || p.H.cols() != n ||
+        p.lb.size() != n || p.ub.size() != n || p.A.rows() != m || (m > 0 && p.A.cols() != n) || p.uA.size() != m)
+      return false;
+    if (!p.H.allFinite() || !p.f.allFinite() || (m > 0 && !p.A.allFinite())) return false;
+    for (int j = 0; j < n; ++j)
+      if (!ordered(p.lb[j], p.ub[j])) return false;
+    for (int i = 0; i < m; ++i)
+      if (!ordered(p.lA[i], p.uA[i])) return false;
+    return true;
+  }
+  static bool ordered(double lo, double hi) noexcept {
+    return !std::isnan(lo) && !std::isnan(hi) && lo <= hi && lo != kInfinity && hi != -kInfinity;
+  }
+
+  // Cholesky H + eps I = R'R, then R^-1 (both upper triangular). False on a pivot that is
+  // not positive relative to the largest diagonal entry.
+  bool factorize(const typename Problem::HessianMatrix& h, double eps) noexcept {
+    const int n = n_;
+    r_.setZero(n, n);
+    double scale = 1.0;
+    for (int j = 0; j < n; ++j) scale = std::max(scale, std::abs(h(j, j)));
+    const double pivot_floor = 1e-14 * scale;
+    for (int j = 0; j < n; ++j) {
+      double d = h(j, j) + eps;
+      for (int k = 0; k < j; ++k) d -= r_(k, j) * r_(k, j);
+      if (!(d > pivot_floor)) return false;
+      const double rjj = std::sqrt(d);
+      r_(j, j) = rjj;
+      for (int i = j + 1; i < n; ++i) {
+        double s = 0.5 * (h(j, i) + h(i, j));  // symmetric part
+        for (int k = 0; k < j; ++k) s -= r_(k, j) * r_(k, i);
+        r_(j, i) = s / rjj;
+      }
+    }
+    r_inverse_.setZero(n, n);
+    for (int j = n - 1; j >= 0; --j) {
+      r_inverse_(j, j) = 1.0 / r_(j, j);
+      for (int i = j - 1; i >= 0; --i) {
+        double s = 0.0;
+        for (int k = i + 1; k <= j; ++k) s += r_(i, k) * r_inverse_(k, j);
+        r_inverse_(i, j) = -s / r_(i, i);
+      }
+    }
+    return true;
+  }
+
+  // Unit normals in the least-distance space: bounds first (rows of R^-1, upper triangular,
+  // so bound j's normal starts at column j), then the general rows a_i' R^-1.
+  void compute_normals(const Problem& p) noexcept {
+    const int n = n_;
+    const int c = n + m_;
+    normals_.setZero(c, n);
+    norms_.resize(c);
+    for (int j = 0; j < n; ++j) normals_.row(j).tail(n - j) = r_inverse_.row(j).tail(n - j);
+    for (int i = 0; i < m_; ++i)
+      for (int k = 0; k < n; ++k) {
+        double s = 0.0;
+        for (int l = 0; l <= k; ++l) s += p.A(i, l) * r_inverse_(l, k);
+        normals_(n + i, k) = s;
+      }
+    for (int i = 0; i < c; ++i) {
+      const double norm = normals_.row(i).norm();
+      norms_[i] = norm;
+      if (norm > 0.0) normals_.row(i) /= norm;
+    }
+  }
+
+  // ---- bounds of the least-distance rows -----------------------------------------------------
+
+  // lo_, hi_ of every row for f_eff (f, or f - eps x_k in a proximal iteration):
+  // m_i'u in [lo_i + m_i'v, hi_i + m_i'v] / |m_i| with v = R^-T f_eff.
+  void compute_row_bounds(const Problem& p, const VariableVector& f_eff) noexcept {
+    const int n = n_;
+    // v = R^-T f: forward substitution with R'.
+    v_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      double s = f_eff[i];
+      for (int k = 0; k < i; ++k) s -= r_(k, i) * v_[k];
+      v_[i] = s / r_(i, i);
+    }
+    const int c = n + m_;
+    lo_.resize(c);
+    hi_.resize(c);
+    for (int i = 0; i < c; ++i) {
+      const double lo = i < n ? p.lb[i] : p.lA[i - n];
+      const double hi = i < n ? p.ub[i] : p.uA[i - n];
+      const double norm = norms_[i];
+      if (norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
+        lo_[i] = lo > 0.0 ? kInfinity : -kInfinity;
+        hi_[i] = hi < 0.0 ? -kInfinity : kInfinity;
+        continue;
+      }
+      const double offset = normals_.row(i).dot(v_);  // normalized row: m_i'v / |m_i|
+      lo_[i] = lo / norm + offset;
+      hi_[i] = hi / norm + offset;
+    }
+  }
+
+  // The side a row is held at, given its multiplier sign preference `current`.
+  static Side side_for(int c, const Problem& p, Side current) noexcept {
+    const int n = p.variables();
+    const double lo = c < n ? p.lb[c] : p.lA[c - n];
+    const double hi = c < n ? p.ub[c] : p.uA[c - n];
+    if (lo == hi) return Side::kEquality;
+    if (current == Side::kLower && lo != -kInfinity) return Side::kLower;
+    if (current == Side::kUpper && hi != kInfinity) return Side::kUpper;
+    return Side::kInactive;
+  }
+
+  // ---- warm start across changed H and A ------------------------------------------------------
+
+  void save_working_set() noexcept {
+    saved_count_ = 0;
+    if (!factored_) return;
+    for (int k = 0; k < active_count_; ++k) {
+      const int c = active_[k];
+      SavedEntry& e = saved_[saved_count_++];
+      e.is_bound = c < n_;
+      e.key = c < n_ ? static_cast<std::uint32_t>(c) : previous_row_id_[c - n_];
+      e.side = side_[c];
+    }
+  }
+
+  void restore_working_set(const Problem& p) noexcept {
+    side_.fill(Side::kInactive);
+    active_count_ = 0;
+    for (int i = 0; i < m_; ++i) previous_row_id_[i] = p.row_id[i];
+    for (int s = 0; s < saved_count_; ++s) {
+      const SavedEntry& e = saved_[s];
+      int c = -1;
+      if (e.is_bound) {
+        if (static_cast<int>(e.key) < n_) c = static_cast<int>(e.key);
+      } else {
+        for (int i = 0; i < m_; ++i)
+          if (p.row_id[i] == e.key) {
+            c = n_ + i;
+            break;
+          }
+      }
+      if (c < 0 || side_[c] != Side::kInactive || norms_[c] == 0.0) continue;
+      const Side side = side_for(c, p, e.side);
+      if (side == Side::kInactive || active_count_ == n_) continue;
+      if (!append_active(c)) continue;  // dependent on the rows restored before it
+      side_[c] = side;
+      lambda_[active_count_ - 1] = 0.0;
+    }
+  }
+
+  // ---- the iteration ------------------------------------------------------------------------
+
+  QpStatus run(const Problem& p, const QpSettings& settings) noexcept {
+    VariableVector f_eff = p.f;
+    if (!proximal_) {
+      compute_row_bounds(p, f_eff);
+      status_ = iterate(settings, settings.max_iterations);
+      recover_primal();
+    } else {
+      // Proximal point: min 0.5 x'Hx + f'x + eps/2 |x - x_k|^2, from x_0 = 0.
+      x_prox_.setZero(n_);
+      status_ = QpStatus::kIterationLimit;
+      for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
+        f_eff = p.f - settings.proximal_weight * x_prox_;
+        compute_row_bounds(p, f_eff);
+        const QpStatus inner = iterate(settings, settings.max_iterations - iterations_);
+        recover_primal();
+        if (inner != QpStatus::kOptimal) {
+          status_ = inner;
+          break;
+        }
+        const double change = (x_ - x_prox_).cwiseAbs().maxCoeff();
+        x_prox_ = x_;
+        if (change <= settings.proximal_tolerance * std::max(1.0, x_.cwiseAbs().maxCoeff())) {
+          status_ = QpStatus::kOptimal;
+          break;
+        }
+      }
+    }
+    if (status_ == QpStatus::kOptimal && !x_.allFinite()) status_ = QpStatus::kNumericalFailure;
+    objective_ = 0.5 * x_.dot(p.H * x_) + p.f.dot(x_);
+    recover_multipliers();
+    return status_;
+  }
+
+  // The dual iteration on the current row bounds, from the current working set with
+  // multipliers lambda_ (dual feasible).
+  QpStatus iterate(const QpSettings& settings, int budget) noexcept {
+    const int n = n_;
+    const int c = n + m_;
+    int pending = -1;        // a row waiting to enter after a null-space step
+    double pending_lambda = 0.0;
+    for (;;) {
+      if (budget-- <= 0) {
+        compute_u();
+        return QpStatus::kIterationLimit;
+      }
+      ++iterations_;
+      if (pending >= 0) {
+        // Try again to add the row whose entry needed a null-space step.
+        if (!enter(pending, pending_lambda, settings, pending, pending_lambda)) return QpStatus::kInfeasible;
+        continue;
+      }
+      solve_lambda_star();
+      // Dual feasibility of lambda*: the first multiplier to reach zero on the way there.
+      int blocking = -1;
+      double step = 1.0;
+      for (int k = 0; k < active_count_; ++k) {
+        const Side s = side_[active_[k]];
+        const double target = lambda_star_[k];
+        const bool wrong = (s == Side::kUpper && target < -settings.dual_tolerance) ||
+                           (s == Side::kLower && target > settings.dual_tolerance);
+        if (!wrong) continue;
+        const double t = lambda_[k] / (lambda_[k] - target);
+        if (t < step) {
+          step = t;
+          blocking = k;
+        }
+      }
+      if (blocking >= 0) {
+        for (int k = 0; k < active_count_; ++k) lambda_[k] += step * (lambda_star_[k] - lambda_[k]);
+        remove_active(blocking);
+        continue;
+      }
+      for (int k = 0; k < active_count_; ++k) lambda_[k] = lambda_star_[k];
+      compute_u();
+      // The most violated row outside the working set.
+      int worst = -1;
+      double worst_violation = settings.primal_tolerance;
+      Side worst_side = Side::kInactive;
+      for (int i = 0; i < c; ++i) {
+        if (side_[i] != Side::kInactive) continue;
+        if (lo_[i] == -kInfinity && hi_[i] == kInfinity) continue;
+        const double value = row_value(i);
+        if (lo_[i] - value > worst_violation) {
+          worst_violation = lo_[i] - value;
+          worst = i;
+          worst_side = lo_[i] == hi_[i] ? Side::kEquality : Side::kLower;
+        } else if (value - hi_[i] > worst_violation) {
+          worst_violation = value - hi_[i];
+          worst = i;
+          worst_side = lo_[i] == hi_[i] ? Side::kEquality : Side::kUpper;
+        }
+      }
+      if (worst < 0) return QpStatus::kOptimal;
+      if (lo_[worst] == kInfinity || hi_[worst] == -kInfinity) return QpStatus::kInfeasible;  // zero row
+      entering_side_ = worst_side;
+      if (worst_side == Side::kEquality) entering_sign_ = row_value(worst) > hi_[worst] ? 1.0 : -1.0;
+      else entering_sign_ = worst_side == Side::kUpper ? 1.0 : -1.0;
+      if (!enter(worst, 0.0, settings, pending, pending_lambda)) return QpStatus::kInfeasible;
+    }
+  }
+
+  // Adds row i with multiplier `lambda_i` to the working set. When i depends on the working
+  // set, steps lambda along the null direction instead, removes the first multiplier to
+  // reach zero and leaves i pending (returned through pending, pending_lambda); false when
+  // no multiplier blocks: the dual is unbounded, the QP infeasible.
+  bool enter(int i, double lambda_i, const QpSettings& settings, int& pending, double& pending_lambda) noexcept {
+    const int r = active_count_;
+    if (append_active(i)) {
+      side_[i] = entering_side_;
+      lambda_[r] = lambda_i;
+      pending = -1;
+      return true;
+    }
+    // Null direction: p_W = -sign * L^-T l, where l is the new row's would-be L row.
+    for (int k = r - 1; k >= 0; --k) {
+      double s = new_row_[k];
+      for (int j = k + 1; j < r; ++j) s -= l_(j, k) * direction_[j];
+      direction_[k] = s;
+    }
+    int blocking = -1;
+    double step = kInfinity;
+    for (int k = 0; k < r; ++k) {
+      const double p = -entering_sign_ * direction_[k];
+      direction_[k] = p;
+      const Side s = side_[active_[k]];
+      if ((s == Side::kUpper && p < -settings.dual_tolerance) || (s == Side::kLower && p > settings.dual_tolerance)) {
+        const double t = -lambda_[k] / p;
+        if (t < step) {
+          step = t;
+          blocking = k;
+        }
+      }
+    }
+    if (blocking < 0) return false;
+    for (int k = 0; k < r; ++k) lambda_[k] += step * direction_[k];
+    remove_active(blocking);
+    pending = i;
+    pending_lambda = lambda_i + step * entering_sign_;
+    return true;
+  }
+
+  // ---- the working set's LDL' factors of M_W M_W' ---------------------------------------------
+
+  // Appends row i as the last working-set entry; false (and nothing changed) when it is
+  // linearly dependent on the entries (pivot below tolerance) or the working set already
+  // holds n rows. new_row_ keeps its would-be L row l either way.
+  bool append_active(int i) noexcept {
+    const int r = active_count_;
+    for (int k = 0; k < r; ++k) {
+      double s = dot_rows(active_[k], i);
+      for (int j = 0; j < k; ++j) s -= l_(k, j) * new_row_[j] * d_[j];
+      new_row_[k] = s / d_[k];  // l_k = (g_k - sum_j L_kj D_j l_j) / D_k
+    }
+    double d = 1.0;  // |m_i|^2 of a unit row
+    for (int k = 0; k < r; ++k) d -= new_row_[k] * new_row_[k] * d_[k];
+    if (r == n_ || d < kPivotTolerance) return false;
+    for (int k = 0; k < r; ++k) l_(r, k) = new_row_[k];
+    l_(r, r) = 1.0;
+    d_[r] = d;
+    active_[r] = i;
+    active_count_ = r + 1;
+    return true;
+  }
+
+  // Removes working-set entry k: rows below it take the rank-one update by D_k L_:k.
+  void remove_active(int k) noexcept {
+    const int r = active_count_;
+    side_[active_[k]] = Side::kInactive;
+    double alpha = d_[k];
+    for (int i = k + 1; i < r; ++i) work_[i] = l_(i, k);
+    for (int j = k + 1; j < r; ++j) {
+      const double p = work_[j];
+      const double d_new = d_[j] + alpha * p * p;
+      const double beta = alpha * p / d_new;
+      alpha = d_[j] * alpha / d_new;
+      d_[j] = d_new;
+      for (int i = j + 1; i < r; ++i) {
+        work_[i] -= p * l_(i, j);
+        l_(i, j) += beta * work_[i];
+      }
+    }
+    // Close the gap: entry k's row and column leave.
+    for (int i = k; i < r - 1; ++i) {
+      active_[i] = active_[i + 1];
+      lambda_[i] = lambda_[i + 1];
+      d_[i] = d_[i + 1];
+      for (int j = 0; j < k; ++j) l_(i, j) = l_(i + 1, j);
+      for (int j = k; j < i; ++j) l_(i, j) = l_(i + 1, j + 1);
+      l_(i, i) = 1.0;
+    }
+    active_count_ = r - 1;
+  }
+
+  // lambda* = -(M_W M_W')^-1 b_W by the LDL' factors.
+  void solve_lambda_star() noexcept {
+    const int r = active_count_;
+    for (int k = 0; k < r; ++k) {
+      const int c = active_[k];
+      double s = -(side_[c] == Side::kLower ? lo_[c] : hi_[c]);
+      for (int j = 0; j < k; ++j) s -= l_(k, j) * lambda_star_[j];
+      lambda_star_[k] = s;
+    }
+    for (int k = 0; k < r; ++k) lambda_star_[k] /= d_[k];
+    for (int k = r - 1; k >= 0; --k) {
+      double s = lambda_star_[k];
+      for (int j = k + 1; j < r; ++j) s -= l_(j, k) * lambda_star_[j];
+      lambda_star_[k] = s;
+    }
+  }
+
+  // ---- primal quantities ----------------------------------------------------------------------
+
+  void compute_u() noexcept {
+    u_.setZero(n_);
+    for (int k = 0; k < active_count_; ++k) u_ -= lambda_[k] * normals_.row(active_[k]).transpose();
+  }
+  // m_i'u; a bound's normal is zero before its own column.
+  double row_value(int i) const noexcept {
+    if (i < n_) return normals_.row(i).tail(n_ - i).dot(u_.tail(n_ - i));
+    return normals_.row(i).dot(u_);
+  }
+  double dot_rows(int a, int b) const noexcept {
+    const int start = std::max(a < n_ ? a : 0, b < n_ ? b : 0);
+    return normals_.row(a).tail(n_ - start).dot(normals_.row(b).tail(n_ - start));
+  }
+  // x = R^-1 (u - v).
+  void recover_primal() noexcept {
+    const VariableVector w = u_ - v_;
+    x_.resize(n_);
+    for (int i = 0; i < n_; ++i) x_[i] = r_inverse_.row(i).tail(n_ - i).dot(w.tail(n_ - i));
+  }
+  // z_j = lambda / |m_j| for bounds, y_i likewise for rows.
+  void recover_multipliers() noexcept {
+    bound_multipliers_.setZero(n_);
+    row_multipliers_.setZero(m_);
+    for (int k = 0; k < active_count_; ++k) {
+      const int c = active_[k];
+      const double value = lambda_[k] / norms_[c];
+      if (c < n_) bound_multipliers_[c] = value;
+      else row_multipliers_[c - n_] = value;
+    }
+  }
+
+  static constexpr double kPivotTolerance = 1e-12;  // of a unit row's squared norm
+
+  // Problem sizes and mode.
+  int n_ = 0;
+  int m_ = 0;
+  bool proximal_ = false;
+  bool factored_ = false;
+  QpStatus status_ = QpStatus::kInvalidInput;
+  int iterations_ = 0;
+  double objective_ = 0.0;
+
+  // Factorizations of H and the least-distance rows.
+  SquareMatrix r_;
+  SquareMatrix r_inverse_;
+  NormalMatrix normals_;
+  ConstraintVector norms_;
+  ConstraintVector lo_;
+  ConstraintVector hi_;
+  VariableVector v_;
+
+  // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
+  std::array<int, kMaxVariables> active_{};
+  int active_count_ = 0;
+  std::array<Side, kMaxConstraints> side_{};
+  Side entering_side_ = Side::kInactive;
+  double entering_sign_ = 1.0;
+  SquareMatrix l_ = SquareMatrix::Zero(kMaxVariables, kMaxVariables);
+  std::array<double, kMaxVariables> d_{};
+  std::array<double, kMaxVariables> lambda_{};
+  std::array<double, kMaxVariables> lambda_star_{};
+  std::array<double, kMaxVariables> new_row_{};
+  std::array<double, kMaxVariables> direction_{};
+  std::array<double, kMaxVariables> work_{};
+
+  // Warm start across changed H and A.
+  std::array<SavedEntry, kMaxVariables> saved_{};
+  int saved_count_ = 0;
+  std::array<std::uint32_t, (kMaxRows > 0 ? kMaxRows : 1)> previous_row_id_{};
+
+  // Results.
+  VariableVector u_;
+  VariableVector x_;
+  VariableVector x_prox_;
+  VariableVector bound_multipliers_;
+  RowVector row_multipliers_;
+};
+
+}  // namespace concerto::qp
