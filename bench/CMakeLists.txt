@@ -8,3 +8,10 @@ target_include_directories(kinematics_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(kinematics_bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_bench PRIVATE benchmark::benchmark ${orocos_kdl_LIBRARIES} concerto concerto_robots
                       concerto_warnings)
+
+# The QP solver under the protocol of ../shared/bench/README.md: closed loops of 64
+# perturbed variants, regimes fb (f and row bounds change) and all (H and A too), cold
+# and warm; prints median, p99, max, iterations, failures (a latency tool, not Google
+# Benchmark: the protocol asks for the distribution of single solves).
+add_executable(qp_protocol_bench qp_protocol_bench.cpp)
+target_link_libraries(qp_protocol_bench PRIVATE concerto concerto_warnings)
