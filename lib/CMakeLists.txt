@@ -2,6 +2,7 @@
 # real-time (file formats, diagnostics).
 add_library(concerto STATIC
   chain_file.cpp
+  qp_file.cpp
 )
 add_library(concerto::concerto ALIAS concerto)
 set_target_properties(concerto PROPERTIES EXPORT_NAME concerto)

@@ -4,3 +4,12 @@
 add_executable(concerto-kin concerto_kin.cpp)
 target_link_libraries(concerto-kin PRIVATE concerto::concerto concerto_robots concerto_warnings)
 install(TARGETS concerto-kin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# concerto-qp [--solution] [--repeat N] FILE...: solves QP files, prints status, objective,
+# iterations, violation and median solve time.
+add_executable(concerto-qp concerto_qp.cpp)
+target_link_libraries(concerto-qp PRIVATE concerto::concerto concerto_warnings)
+# Eigen refuses fixed storage above 128 KiB, meant for the stack; the tool's solver (0.66 MB of
+# normals) and problem (0.52 MB of A) are on the heap, so the limit is raised to 1 MiB.
+target_compile_definitions(concerto-qp PRIVATE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
+install(TARGETS concerto-qp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
