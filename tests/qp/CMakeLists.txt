@@ -1,1 +1,15 @@
-# QP solver tests
+# QP solver tests: the Maros-Meszaros reference problems, seeded random problems checked by
+# their KKT conditions, warm starts against cold solves, and allocation-freedom of the solves.
+
+concerto_add_test(maros_meszaros_test maros_meszaros_test.cpp)
+concerto_add_test(random_kkt_test random_kkt_test.cpp)
+concerto_add_test(warm_start_test warm_start_test.cpp)
+
+# Links the counter's object file so its replacements of the allocation entry points are in
+# this executable (see tests/alloc/CMakeLists.txt).
+concerto_add_test(qp_allocation_test qp_allocation_test.cpp)
+target_link_libraries(qp_allocation_test PRIVATE concerto_allocation_counter)
+
+# Reduced reproductions of solver failures, with their data files in data/.
+concerto_add_test(solver_regression_test solver_regression_test.cpp)
+target_compile_definitions(solver_regression_test PRIVATE CONCERTO_QP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -209,6 +209,7 @@ class DualActiveSetSolver {
     const int c = n + m_;
     lo_.resize(c);
     hi_.resize(c);
+    tolerance_scale_.resize(c);
     for (int i = 0; i < c; ++i) {
       const double lo = i < n ? p.lb[i] : p.lA[i - n];
       const double hi = i < n ? p.ub[i] : p.uA[i - n];
@@ -216,11 +217,18 @@ class DualActiveSetSolver {
       if (norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
         lo_[i] = lo > 0.0 ? kInfinity : -kInfinity;
         hi_[i] = hi < 0.0 ? -kInfinity : kInfinity;
+        tolerance_scale_[i] = 1.0;
         continue;
       }
       const double offset = normals_.row(i).dot(v_);  // normalized row: m_i'v / |m_i|
       lo_[i] = lo / norm + offset;
       hi_[i] = hi / norm + offset;
+      // The accepted violation is relative to the row's own bounds in the problem's units,
+      // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (1 / |m_i|).
+      double size = 1.0;
+      if (std::isfinite(lo)) size = std::max(size, std::abs(lo));
+      if (std::isfinite(hi)) size = std::max(size, std::abs(hi));
+      tolerance_scale_[i] = size / norm;
     }
   }
 
@@ -350,20 +358,22 @@ class DualActiveSetSolver {
       }
       for (int k = 0; k < active_count_; ++k) lambda_[k] = lambda_star_[k];
       compute_u();
-      // The most violated row outside the working set.
+      // The most violated row outside the working set, violations relative to each row's
+      // tolerance.
       int worst = -1;
-      double worst_violation = settings.primal_tolerance;
+      double worst_violation = 1.0;
       Side worst_side = Side::kInactive;
       for (int i = 0; i < c; ++i) {
         if (side_[i] != Side::kInactive) continue;
         if (lo_[i] == -kInfinity && hi_[i] == kInfinity) continue;
         const double value = row_value(i);
-        if (lo_[i] - value > worst_violation) {
-          worst_violation = lo_[i] - value;
+        const double tolerance = settings.primal_tolerance * tolerance_scale_[i];
+        if (lo_[i] - value > worst_violation * tolerance) {
+          worst_violation = (lo_[i] - value) / tolerance;
           worst = i;
           worst_side = lo_[i] == hi_[i] ? Side::kEquality : Side::kLower;
-        } else if (value - hi_[i] > worst_violation) {
-          worst_violation = value - hi_[i];
+        } else if (value - hi_[i] > worst_violation * tolerance) {
+          worst_violation = (value - hi_[i]) / tolerance;
           worst = i;
           worst_side = lo_[i] == hi_[i] ? Side::kEquality : Side::kUpper;
         }
@@ -537,6 +547,7 @@ class DualActiveSetSolver {
   ConstraintVector norms_;
   ConstraintVector lo_;
   ConstraintVector hi_;
+  ConstraintVector tolerance_scale_;  // max(1, |finite bounds|) / |m_i| of each row
   VariableVector v_;
 
   // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.

@@ -6,7 +6,8 @@ namespace concerto::qp {
 
 struct QpSettings {
   int max_iterations = 1000;          // working-set changes; the cap bounds the solve time
-  double primal_tolerance = 1e-9;     // accepted constraint violation (normalized rows)
+  double primal_tolerance = 1e-9;     // accepted violation of a row or bound, relative to
+                                      // max(1, |its finite bounds|), in the problem's units
   double dual_tolerance = 1e-12;      // multiplier of the wrong sign still accepted as zero
   double pivot_tolerance = 1e-12;     // a working-set pivot below this (relative) is singular
   double proximal_weight = 1e-6;      // eps of the proximal iterations used when H is only
