@@ -1,5 +1,5 @@
-// Test problems for the QP solver: a reader of the refdata text format (qp section of
-// ../shared/refdata/README.md) and a generator of random QPs built around a known solution.
+// Test problems for the QP solver: refdata QP files and OPTIMA.txt read into a problem of
+// a given capacity, and a generator of random QPs built around a known solution.
 #pragma once
 
 #include <algorithm>
@@ -18,14 +18,15 @@
 #include <Eigen/Core>
 #include <Eigen/QR>
 
+#include "concerto/io/qp_file.hpp"
 #include "concerto/qp/qp_problem.hpp"
 
 namespace concerto::test {
 
 // ---- the refdata text format ----------------------------------------------------------------
 
-// One number of the format: "inf", "+inf", "-inf" or a decimal; false on anything else, so
-// a truncated or mangled file fails the test instead of reading as zeros.
+// One number of OPTIMA.txt: "inf", "+inf", "-inf" or a decimal; false on anything else, so
+// a mangled file fails the test instead of reading as zeros.
 inline bool parse_qp_number(const std::string& token, double& value) {
   if (token == "inf" || token == "+inf") {
     value = qp::kInfinity;
@@ -40,57 +41,22 @@ inline bool parse_qp_number(const std::string& token, double& value) {
   return !token.empty() && end == token.c_str() + token.size() && std::isfinite(value);
 }
 
-// Reads `n m` / P (n rows of n) / q / A (m rows of n) / l / u / lb / ub into `problem`
-// (H = P, f = q, lA = l, uA = u). Line breaks carry no meaning: the counts fix the layout.
-// False, with a reason in `error`, on a malformed file or sizes over the capacity.
+// Reads a QP file with the library's reader (lib/qp_file.cpp) into `problem`. False, with
+// the reader's message in `error`, on a malformed file or sizes over the capacity.
 // not RT (file I/O, allocates)
 template <int kN, int kM>
 bool read_qp_text(const std::filesystem::path& path, qp::QpProblem<kN, kM>& problem, std::string& error) {
-  std::ifstream in(path);
-  if (!in) {
-    error = "cannot open " + path.string();
+  const io::QpFileResult file = io::read_qp_file(path);
+  if (!file.ok()) {
+    error = file.error;
     return false;
   }
-  std::string token;
-  auto next = [&](double& value) {
-    if (!(in >> token)) {
-      error = "unexpected end of " + path.string();
-      return false;
-    }
-    if (!parse_qp_number(token, value)) {
-      error = "bad number '" + token + "' in " + path.string();
-      return false;
-    }
-    return true;
-  };
-  double n_value = 0.0;
-  double m_value = 0.0;
-  if (!next(n_value) || !next(m_value)) return false;
-  const int n = static_cast<int>(n_value);
-  const int m = static_cast<int>(m_value);
-  if (n != n_value || m != m_value || !problem.resize(n, m)) {
-    error = "sizes " + std::to_string(n) + " x " + std::to_string(m) + " of " + path.string() +
-            " are not positive or exceed the capacity " + std::to_string(kN) + " x " + std::to_string(kM);
-    return false;
-  }
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      if (!next(problem.H(i, j))) return false;
-  for (int j = 0; j < n; ++j)
-    if (!next(problem.f[j])) return false;
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < n; ++j)
-      if (!next(problem.A(i, j))) return false;
-  for (int i = 0; i < m; ++i)
-    if (!next(problem.lA[i])) return false;
-  for (int i = 0; i < m; ++i)
-    if (!next(problem.uA[i])) return false;
-  for (int j = 0; j < n; ++j)
-    if (!next(problem.lb[j])) return false;
-  for (int j = 0; j < n; ++j)
-    if (!next(problem.ub[j])) return false;
-  if (in >> token) {
-    error = "trailing data '" + token + "' in " + path.string();
+  if (!io::copy_to_problem(*file.data, problem)) {
+    error = path.string();
+    error += " exceeds the capacity ";
+    error += std::to_string(kN);
+    error += " x ";
+    error += std::to_string(kM);
     return false;
   }
   return true;
