@@ -13,3 +13,7 @@ target_link_libraries(qp_allocation_test PRIVATE concerto_allocation_counter)
 # Reduced reproductions of solver failures, with their data files in data/.
 concerto_add_test(solver_regression_test solver_regression_test.cpp)
 target_compile_definitions(solver_regression_test PRIVATE CONCERTO_QP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# Strict priority levels against an independent null-space computation.
+concerto_add_test(hierarchical_solver_test hierarchical_solver_test.cpp)
+target_link_libraries(hierarchical_solver_test PRIVATE concerto_allocation_counter)

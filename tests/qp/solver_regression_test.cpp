@@ -114,5 +114,31 @@ TEST(SolverRegression, FeasibilityDoesNotDependOnTheObjectiveScale) {
   }
 }
 
+// Found by the hierarchical solver's first test: H = diag(0, 0, 2000, 2000) (no curvature
+// in x, much in the slacks s), rows x0 + x1 in [2 - 2e-9, 2 + 2e-9] and x_i - s_i = 5.
+// With the proximal eps absolute (1e-6 against entries of 2000) the three active rows were
+// nearly dependent in the least-distance space and the answer broke row 0 by 3e-6 while
+// reported optimal; eps relative to the scale of H keeps the rows to their tolerance.
+TEST(SolverRegression, ProximalRowsHoldWhenCurvaturesDifferByOrdersOfMagnitude) {
+  auto p = std::make_unique<Problem>();  // a larger capacity: g++ 12 -Warray-bounds misfires on 4 x 3
+  ASSERT_TRUE(p->resize(4, 3));
+  p->H.diagonal() << 0.0, 0.0, 2000.0, 2000.0;
+  p->lb << -10.0, -10.0, -qp::kInfinity, -qp::kInfinity;
+  p->ub << 10.0, 10.0, qp::kInfinity, qp::kInfinity;
+  p->A.row(0) << 1.0, 1.0, 0.0, 0.0;
+  p->lA[0] = 2.0 - 2e-9;
+  p->uA[0] = 2.0 + 2e-9;
+  p->A.row(1) << 1.0, 0.0, -1.0, 0.0;
+  p->A.row(2) << 0.0, 1.0, 0.0, -1.0;
+  p->lA[1] = p->uA[1] = p->lA[2] = p->uA[2] = 5.0;
+  auto solver = std::make_unique<Solver>();
+  ASSERT_EQ(solver->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  const double row0 = solver->x()[0] + solver->x()[1];
+  EXPECT_GE(row0, p->lA[0] - 1e-9 * 2.0);
+  EXPECT_LE(row0, p->uA[0] + 1e-9 * 2.0);
+  EXPECT_NEAR(solver->x()[0], 1.0, 1e-8);
+  EXPECT_NEAR(solver->x()[2], -4.0, 1e-8);
+}
+
 }  // namespace
 }  // namespace concerto::test

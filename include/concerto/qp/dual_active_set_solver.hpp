@@ -56,7 +56,13 @@ class DualActiveSetSolver {
     proximal_ = false;
     if (!factorize(problem.H, 0.0)) {
       proximal_ = true;  // positive semidefinite (or indefinite: then the proximal solve fails)
-      if (!factorize(problem.H, settings.proximal_weight)) return fail(QpStatus::kNumericalFailure);
+      // eps relative to the scale of H: an absolute eps far below H's large entries makes the
+      // least-distance rows nearly dependent (a working set with condition 1/eps), and the
+      // rows the solution holds lose their digits.
+      double scale = 1.0;
+      for (int j = 0; j < n_; ++j) scale = std::max(scale, std::abs(problem.H(j, j)));
+      proximal_eps_ = settings.proximal_weight * scale;
+      if (!factorize(problem.H, proximal_eps_)) return fail(QpStatus::kNumericalFailure);
     }
     compute_normals(problem);
     factored_ = true;
@@ -295,7 +301,7 @@ class DualActiveSetSolver {
       x_prox_.setZero(n_);
       status_ = QpStatus::kIterationLimit;
       for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
-        f_eff = p.f - settings.proximal_weight * x_prox_;
+        f_eff = p.f - proximal_eps_ * x_prox_;
         compute_row_bounds(p, f_eff);
         const QpStatus inner = iterate(settings, settings.max_iterations - iterations_);
         recover_primal();
@@ -535,6 +541,7 @@ class DualActiveSetSolver {
   int n_ = 0;
   int m_ = 0;
   bool proximal_ = false;
+  double proximal_eps_ = 0.0;  // eps of H + eps I in proximal mode
   bool factored_ = false;
   QpStatus status_ = QpStatus::kInvalidInput;
   int iterations_ = 0;

@@ -1,0 +1,141 @@
+// Strict priorities: solves a HierarchicalProblem level by level with the dual active-set
+// solver, each level's achievement frozen into hard rows for the levels below it.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "concerto/qp/dual_active_set_solver.hpp"
+#include "concerto/qp/hierarchical_problem.hpp"
+#include "concerto/qp/qp_settings.hpp"
+#include "concerto/qp/qp_status.hpp"
+
+namespace concerto::qp {
+
+// Method. Level l is one QP in [x; s], s one slack per task row of level l:
+//   minimize sum_i w_i s_i^2 (+ regularization |x|^2 at the last level)
+//   subject to level 0, lo_i <= J_i x - s_i <= hi_i for the rows of level l, and every row
+//   of a level above held to what that level achieved: J_j x in [min(lo_j, v_j),
+//   max(hi_j, v_j)] widened by the primal tolerance, v_j = J_j x at that level's optimum.
+// The interval is exact, not a relaxation: a level's weighted objective is strictly convex
+// in the values J x of its rows, so every optimizer of the level gives the same values,
+// and a row held within them can neither lose its own achievement nor let another row of
+// its level lose one. So a level is never traded for a lower one beyond that tolerance.
+// Cost per level: one QP with n + t_l variables and m + t rows (t_l rows of the level, t
+// in all); the levels above the last have no curvature in x and take the proximal
+// iterations of the solver, the last one is strictly convex.
+template <int kMaxVariables, int kMaxHardRows, int kMaxTaskRows, int kMaxLevels>
+class HierarchicalSolver {
+ public:
+  static_assert(kMaxLevels > 0, "at least one priority level");
+  using Problem = HierarchicalProblem<kMaxVariables, kMaxHardRows, kMaxTaskRows>;
+  using LevelQp = QpProblem<kMaxVariables + kMaxTaskRows, kMaxHardRows + kMaxTaskRows>;
+  using VariableVector = typename Problem::HardRows::VariableVector;
+
+  [[nodiscard]] QpStatus solve(const Problem& problem, const QpSettings& settings) noexcept {
+    const int n = problem.variables();
+    const int t = problem.task_rows();
+    const int levels = problem.level_count();
+    iterations_ = 0;
+    levels_solved_ = 0;
+    if (levels < 1 || levels > kMaxLevels || problem.J.rows() != t || problem.J.cols() != n ||
+        problem.hi.size() != t || problem.weight.size() != t || !(problem.regularization >= 0.0))
+      return status_ = QpStatus::kInvalidInput;
+    for (int i = 0; i < t; ++i) {
+      const int l = problem.level[static_cast<std::size_t>(i)];
+      if (l < 1 || !(problem.weight[i] > 0.0) || !std::isfinite(problem.weight[i]) || std::isnan(problem.lo[i]) ||
+          std::isnan(problem.hi[i]) || problem.lo[i] > problem.hi[i] || !problem.J.row(i).allFinite())
+        return status_ = QpStatus::kInvalidInput;
+      frozen_lo_[static_cast<std::size_t>(i)] = problem.lo[i];
+      frozen_hi_[static_cast<std::size_t>(i)] = problem.hi[i];
+    }
+    x_.setZero(n);
+    achieved_.fill(0.0);
+    for (int l = 1; l <= levels; ++l) {
+      int level_rows = 0;
+      for (int i = 0; i < t; ++i) level_rows += problem.level[static_cast<std::size_t>(i)] == l ? 1 : 0;
+      if (level_rows == 0) continue;
+      build_level(problem, l, level_rows, l == levels);
+      solver_.reset();
+      status_ = solver_.solve(level_qp_, settings);
+      iterations_ += solver_.iterations();
+      if (status_ != QpStatus::kOptimal) return status_;
+      x_ = solver_.x().head(n);
+      // Freeze what this level achieved, for the levels below it.
+      double achieved = 0.0;
+      for (int i = 0; i < t; ++i) {
+        if (problem.level[static_cast<std::size_t>(i)] != l) continue;
+        const double v = problem.J.row(i).dot(x_);
+        const double slack = settings.primal_tolerance * std::max(1.0, std::abs(v));
+        frozen_lo_[static_cast<std::size_t>(i)] = std::min(problem.lo[i], v) - slack;
+        frozen_hi_[static_cast<std::size_t>(i)] = std::max(problem.hi[i], v) + slack;
+        const double violation = std::max({problem.lo[i] - v, v - problem.hi[i], 0.0});
+        achieved += problem.weight[i] * violation * violation;
+      }
+      achieved_[static_cast<std::size_t>(l - 1)] = achieved;
+      levels_solved_ = l;
+    }
+    return status_;
+  }
+
+  [[nodiscard]] QpStatus status() const noexcept { return status_; }
+  [[nodiscard]] const VariableVector& x() const noexcept { return x_; }
+  // sum_i w_i dist(J_i x, [lo_i, hi_i])^2 over the rows of level l (1-based) at the end.
+  [[nodiscard]] double achieved(int level) const noexcept { return achieved_[static_cast<std::size_t>(level - 1)]; }
+  [[nodiscard]] int iterations() const noexcept { return iterations_; }
+  [[nodiscard]] int levels_solved() const noexcept { return levels_solved_; }
+
+ private:
+  // The QP of level l: [x; s] with one slack per row of level l, the hard rows, the rows
+  // of the levels above at their frozen intervals, and J_i x - s_i in [lo_i, hi_i].
+  void build_level(const Problem& p, int l, int level_rows, bool last) noexcept {
+    const int n = p.variables();
+    const int m = p.hard.rows();
+    const int t = p.task_rows();
+    int above = 0;
+    for (int i = 0; i < t; ++i) above += p.level[static_cast<std::size_t>(i)] < l ? 1 : 0;
+    (void)level_qp_.resize(n + level_rows, m + above + level_rows);
+    level_qp_.H.topLeftCorner(n, n).diagonal().setConstant(last ? 2.0 * p.regularization : 0.0);
+    level_qp_.lb.head(n) = p.hard.lb;
+    level_qp_.ub.head(n) = p.hard.ub;
+    if (m > 0) {
+      level_qp_.A.topLeftCorner(m, n) = p.hard.A;
+      level_qp_.lA.head(m) = p.hard.lA;
+      level_qp_.uA.head(m) = p.hard.uA;
+    }
+    int row = m;
+    int slack = n;
+    for (int i = 0; i < t; ++i) {
+      const int level = p.level[static_cast<std::size_t>(i)];
+      if (level < l) {
+        level_qp_.A.row(row).head(n) = p.J.row(i);
+        level_qp_.lA[row] = frozen_lo_[static_cast<std::size_t>(i)];
+        level_qp_.uA[row] = frozen_hi_[static_cast<std::size_t>(i)];
+        ++row;
+      } else if (level == l) {
+        level_qp_.A.row(row).head(n) = p.J.row(i);
+        level_qp_.A(row, slack) = -1.0;
+        level_qp_.lA[row] = p.lo[i];
+        level_qp_.uA[row] = p.hi[i];
+        level_qp_.H(slack, slack) = 2.0 * p.weight[i];
+        ++row;
+        ++slack;
+      }
+    }
+  }
+
+  DualActiveSetSolver<kMaxVariables + kMaxTaskRows, kMaxHardRows + kMaxTaskRows> solver_;
+  LevelQp level_qp_;
+  std::array<double, kMaxTaskRows> frozen_lo_{};
+  std::array<double, kMaxTaskRows> frozen_hi_{};
+  std::array<double, kMaxLevels> achieved_{};
+  VariableVector x_;
+  QpStatus status_ = QpStatus::kInvalidInput;
+  int iterations_ = 0;
+  int levels_solved_ = 0;
+};
+
+}  // namespace concerto::qp

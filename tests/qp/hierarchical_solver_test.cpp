@@ -1,0 +1,206 @@
+// Strict priority levels: a more important level keeps the optimum it has alone, a less
+// important one is optimal within what remains, checked against a null-space computation
+// written independently of the solver; plus input checks and allocation-freedom.
+#include <memory>
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "concerto/qp/hierarchical_solver.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace concerto {
+namespace {
+
+constexpr int kN = 8;
+constexpr int kHard = 4;
+constexpr int kTasks = 16;
+constexpr int kLevels = 4;
+using Problem = qp::HierarchicalProblem<kN, kHard, kTasks>;
+using Solver = qp::HierarchicalSolver<kN, kHard, kTasks, kLevels>;
+
+// Two levels that conflict: x0 + x1 = 2 first, then x0 = 5 and x1 = 5. A weighted sum
+// would split the difference; strict priorities keep x0 + x1 = 2 and take x0 = x1 = 1.
+TEST(HierarchicalSolver, AMoreImportantEqualityIsNeverTraded) {
+  auto p = std::make_unique<Problem>();
+  ASSERT_TRUE(p->resize(2, 0, 3));
+  p->hard.lb.setConstant(-10.0);
+  p->hard.ub.setConstant(10.0);
+  p->J.row(0) << 1.0, 1.0;
+  p->lo[0] = p->hi[0] = 2.0;
+  p->level[0] = 1;
+  p->J.row(1) << 1.0, 0.0;
+  p->J.row(2) << 0.0, 1.0;
+  p->lo[1] = p->hi[1] = p->lo[2] = p->hi[2] = 5.0;
+  p->level[1] = p->level[2] = 2;
+  p->weight[1] = p->weight[2] = 1000.0;  // heavy, and still below level 1
+  p->regularization = 0.0;
+  auto s = std::make_unique<Solver>();
+  ASSERT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  EXPECT_NEAR(s->x()[0], 1.0, 1e-7);
+  EXPECT_NEAR(s->x()[1], 1.0, 1e-7);
+  EXPECT_NEAR(s->achieved(1), 0.0, 1e-12);
+  EXPECT_NEAR(s->achieved(2), 1000.0 * (16.0 + 16.0), 1e-4);
+}
+
+// A soft inequality that the hard bounds make impossible keeps its least violation, and a
+// lower level that would pull further away cannot: x0 >= 3 (level 1) with x0 <= 2 (hard),
+// then x0 = 0 (level 2): x0 stays at 2.
+TEST(HierarchicalSolver, ASoftInequalityKeepsItsLeastViolation) {
+  auto p = std::make_unique<Problem>();
+  ASSERT_TRUE(p->resize(1, 0, 2));
+  p->hard.lb[0] = -5.0;
+  p->hard.ub[0] = 2.0;
+  p->J(0, 0) = 1.0;
+  p->lo[0] = 3.0;
+  p->level[0] = 1;
+  p->J(1, 0) = 1.0;
+  p->lo[1] = p->hi[1] = 0.0;
+  p->level[1] = 2;
+  auto s = std::make_unique<Solver>();
+  ASSERT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  EXPECT_NEAR(s->x()[0], 2.0, 1e-7);
+  EXPECT_NEAR(s->achieved(1), 1.0, 1e-6);
+}
+
+// Random equality levels, bounds far away: the lexicographic solution by null spaces.
+// Level l minimizes |W_l^(1/2) (J_l x - r_l)|^2 over the minimizers of the levels above;
+// the last level adds regularization |x|^2.
+Eigen::VectorXd null_space_reference(const std::vector<Eigen::MatrixXd>& j, const std::vector<Eigen::VectorXd>& r,
+                                     const std::vector<Eigen::VectorXd>& w, double regularization, int n) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd basis = Eigen::MatrixXd::Identity(n, n);  // x = x0 + basis z spans what is left
+  for (std::size_t l = 0; l < j.size(); ++l) {
+    const Eigen::VectorXd sw = w[l].cwiseSqrt();
+    Eigen::MatrixXd a = sw.asDiagonal() * j[l] * basis;
+    Eigen::VectorXd b = sw.asDiagonal() * (r[l] - j[l] * x);
+    const bool last = l + 1 == j.size();
+    if (last) {  // stack sqrt(reg) (x0 + basis z) = 0
+      Eigen::MatrixXd a2(a.rows() + basis.rows(), a.cols());
+      a2 << a, std::sqrt(regularization) * basis;
+      Eigen::VectorXd b2(b.size() + n);
+      b2 << b, -std::sqrt(regularization) * x;
+      a = a2;
+      b = b2;
+    }
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(a);
+    const Eigen::VectorXd z = cod.solve(b);
+    x += basis * z;
+    if (!last) {
+      // The minimizers keep a z: z + null(a); continue in that null space.
+      const Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
+      basis = basis * lu.kernel();
+      if (lu.kernel().cols() == 1 && lu.kernel().norm() == 0.0) basis.resize(n, 0);
+    }
+    if (basis.cols() == 0) break;
+  }
+  return x;
+}
+
+TEST(HierarchicalSolver, MatchesTheNullSpaceSolutionOfRandomEqualityLevels) {
+  std::mt19937_64 rng(424242);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> rows(1, 3);
+  int checked = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 6;
+    const int levels = 3;
+    std::vector<Eigen::MatrixXd> j;
+    std::vector<Eigen::VectorXd> r, w;
+    int t = 0;
+    for (int l = 0; l < levels; ++l) {
+      const int k = l + 1 == levels ? 4 : rows(rng);
+      j.push_back(Eigen::MatrixXd::NullaryExpr(k, n, [&] { return u(rng); }));
+      r.push_back(Eigen::VectorXd::NullaryExpr(k, [&] { return u(rng); }));
+      w.push_back(Eigen::VectorXd::NullaryExpr(k, [&] { return 0.5 + std::abs(u(rng)); }));
+      t += k;
+    }
+    auto p = std::make_unique<Problem>();
+    ASSERT_TRUE(p->resize(n, 0, t));
+    p->hard.lb.setConstant(-1e3);
+    p->hard.ub.setConstant(1e3);
+    p->regularization = 1e-3;
+    int row = 0;
+    for (int l = 0; l < levels; ++l)
+      for (int i = 0; i < j[static_cast<std::size_t>(l)].rows(); ++i, ++row) {
+        p->J.row(row) = j[static_cast<std::size_t>(l)].row(i);
+        p->lo[row] = p->hi[row] = r[static_cast<std::size_t>(l)][i];
+        p->weight[row] = w[static_cast<std::size_t>(l)][i];
+        p->level[static_cast<std::size_t>(row)] = l + 1;
+      }
+    const Eigen::VectorXd reference = null_space_reference(j, r, w, p->regularization, n);
+    auto s = std::make_unique<Solver>();
+    ASSERT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal) << "trial " << trial;
+    EXPECT_LE((s->x() - reference).cwiseAbs().maxCoeff(), 1e-5 * std::max(1.0, reference.cwiseAbs().maxCoeff()))
+        << "trial " << trial << "\nsolver    " << s->x().transpose() << "\nreference " << reference.transpose();
+    ++checked;
+  }
+  EXPECT_EQ(checked, 200);
+}
+
+TEST(HierarchicalSolver, RejectsInvalidTaskRows) {
+  auto p = std::make_unique<Problem>();
+  ASSERT_TRUE(p->resize(2, 0, 1));
+  p->J.row(0) << 1.0, 0.0;
+  p->lo[0] = p->hi[0] = 1.0;
+  auto s = std::make_unique<Solver>();
+  p->weight[0] = 0.0;
+  EXPECT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+  p->weight[0] = 1.0;
+  p->lo[0] = 2.0;  // above hi
+  EXPECT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+  p->lo[0] = 1.0;
+  p->level[0] = kLevels + 1;
+  EXPECT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+  p->level[0] = 1;
+  p->J(0, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+}
+
+TEST(HierarchicalSolver, InfeasibleHardLevelIsReported) {
+  auto p = std::make_unique<Problem>();
+  ASSERT_TRUE(p->resize(1, 2, 1));
+  p->hard.A(0, 0) = 1.0;
+  p->hard.lA[0] = 1.0;  // x >= 1
+  p->hard.A(1, 0) = 1.0;
+  p->hard.uA[1] = 0.0;  // x <= 0
+  p->J(0, 0) = 1.0;
+  p->lo[0] = p->hi[0] = 0.5;
+  auto s = std::make_unique<Solver>();
+  EXPECT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kInfeasible);
+}
+
+TEST(HierarchicalSolver, SolvesWithoutAllocating) {
+  auto p = std::make_unique<Problem>();
+  ASSERT_TRUE(p->resize(2, 0, 3));
+  p->hard.lb.setConstant(-10.0);
+  p->hard.ub.setConstant(10.0);
+  p->J.row(0) << 1.0, 1.0;
+  p->lo[0] = p->hi[0] = 2.0;
+  p->J.row(1) << 1.0, 0.0;
+  p->J.row(2) << 0.0, 1.0;
+  p->lo[1] = p->hi[1] = p->lo[2] = p->hi[2] = 5.0;
+  p->level[1] = p->level[2] = 2;
+  auto s = std::make_unique<Solver>();
+  int optimal = 0;
+  {
+    test::CountingScope scope;
+    for (int k = 0; k < 200; ++k) {
+      p->lo[0] = p->hi[0] = 2.0 + 0.01 * k;
+      optimal += s->solve(*p, qp::QpSettings{}) == qp::QpStatus::kOptimal ? 1 : 0;
+    }
+    EXPECT_EQ(scope.allocations(), 0u);
+  }
+  EXPECT_EQ(optimal, 200);
+  {  // positive control: the counter counts in this binary
+    test::CountingScope scope;
+    auto* q = new double[4];
+    test::escape(q);
+    delete[] q;
+    EXPECT_EQ(scope.allocations(), 1u);
+  }
+}
+
+}  // namespace
+}  // namespace concerto
