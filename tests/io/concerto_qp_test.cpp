@@ -2,7 +2,6 @@
 // Maros-Meszaros optima and the bench optima, --solution, the capacity, error exits, --help.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "concerto/io/qp_file.hpp"
+#include "support/run_tool.hpp"
 #include "support/shared_data.hpp"
 
 namespace concerto {
@@ -28,45 +28,9 @@ using ::testing::HasSubstr;
 // rows in the scaled space); in the problems' units the violations stay below this.
 constexpr double kViolationTolerance = 1e-7;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using RunResult = test::ToolRun;
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Runs concerto-qp with the given arguments through the shell; stderr goes to a file.
-RunResult run_tool(const std::vector<std::string>& args) {
-  // Strings are appended piecewise: GCC 12 -Wrestrict misfires on "literal" + std::string.
-  std::string err_name = "concerto_qp_test_";
-  err_name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  err_name += ".err";
-  const std::filesystem::path err_file = std::filesystem::path(::testing::TempDir()) / err_name;
-  std::string command = quote(CONCERTO_QP_PATH);
-  for (const std::string& a : args) {
-    command += ' ';
-    command += quote(a);
-  }
-  command += " 2>";
-  command += quote(err_file.string());
-  RunResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
-  std::filesystem::remove(err_file);
-  return r;
-}
+RunResult run_tool(const std::vector<std::string>& args) { return test::run_tool(CONCERTO_QP_PATH, args); }
 
 // One result line: FILE STATUS OBJECTIVE ITERATIONS VIOLATION MEDIAN_US.
 struct ResultLine {

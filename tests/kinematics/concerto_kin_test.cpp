@@ -1,6 +1,5 @@
 // The concerto-kin host tool run as a process: its printed pose and Jacobian against the KDL
 // reference tables, its error exits and its --help.
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "support/kinematics_reference.hpp"
+#include "support/run_tool.hpp"
 #include "support/shared_data.hpp"
 
 namespace concerto {
@@ -23,45 +23,9 @@ using ::testing::HasSubstr;
 constexpr double kPoseTolerance = 1e-12;
 constexpr double kJacobianTolerance = 1e-10;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using RunResult = test::ToolRun;
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Runs concerto-kin with the given arguments through the shell; stderr goes to a file.
-RunResult run_tool(const std::vector<std::string>& args) {
-  // Strings are appended piecewise: GCC 12 -Wrestrict misfires on "literal" + std::string.
-  std::string err_name = "concerto_kin_test_";
-  err_name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  err_name += ".err";
-  const std::filesystem::path err_file = std::filesystem::path(::testing::TempDir()) / err_name;
-  std::string command = quote(CONCERTO_KIN_PATH);
-  for (const std::string& a : args) {
-    command += ' ';
-    command += quote(a);
-  }
-  command += " 2>";
-  command += quote(err_file.string());
-  RunResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
-  std::filesystem::remove(err_file);
-  return r;
-}
+RunResult run_tool(const std::vector<std::string>& args) { return test::run_tool(CONCERTO_KIN_PATH, args); }
 
 std::vector<std::string> to_args(const std::filesystem::path& chain, const Eigen::VectorXd& q) {
   std::vector<std::string> args{chain.string()};

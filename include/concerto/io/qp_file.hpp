@@ -105,7 +105,7 @@ struct QpFileResult {
 [[nodiscard]] std::string format_qp(const QpData& data);             // not RT; empty when not consistent()
 // False, with the reason in `error` when given, when the file cannot be written.
 [[nodiscard]] bool write_qp_file(const std::filesystem::path& path, const QpData& data,  // not RT
-                                 std::string* error = nullptr);
+                                 std::string* error = nullptr);                           // not RT
 
 // Copies `data` into `problem` (H = P, f = q, lA = l, uA = u; row ids 0..m-1). False, and
 // `problem` unspecified, when `data` is not consistent() or exceeds the capacity. No

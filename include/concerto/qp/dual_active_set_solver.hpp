@@ -29,9 +29,9 @@ namespace concerto::qp {
 //      reaches zero and leaves (none reaching zero certifies infeasibility);
 //   3. otherwise step from lambda toward lambda* until the first multiplier reaches zero
 //      and remove it (a rank-one LDL' update, O(|W|^2)).
-// Per iteration O((n + m) n) for the violation scan. A solve of new H and A costs the
+// Per iteration O((n + m) n) for the violation scan. A solve with changed H and A costs the
 // Cholesky and R^-1 (n^3 / 2) and the normals (m n^2 / 2); solve_changed_vectors() (same H
-// and A, new f and bounds) keeps both and the factors of the working set: O((n + m) n).
+// and A, changed f and bounds) keeps both and the factors of the working set: O((n + m) n).
 // H only positive semidefinite: proximal iterations on H + eps I with f - eps x_k.
 template <int kMaxVariables, int kMaxRows>
 class DualActiveSetSolver {
@@ -405,7 +405,7 @@ class DualActiveSetSolver {
       pending = -1;
       return true;
     }
-    // Null direction: p_W = -sign * L^-T l, where l is the new row's would-be L row.
+    // Null direction: p_W = -sign * L^-T l, where l is the entering row's would-be L row.
     for (int k = r - 1; k >= 0; --k) {
       double s = new_row_[k];
       for (int j = k + 1; j < r; ++j) s -= l_(j, k) * direction_[j];
