@@ -2,6 +2,8 @@
 // error messages of include/concerto/io/chain_file.hpp. Not RT.
 #include "concerto/io/chain_file.hpp"
 
+#include "text_file.hpp"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -198,14 +200,12 @@ ChainFileResult parse_chain_text(const std::string& text, const std::string& sou
 }
 
 ChainFileResult read_chain_file(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(st)) return failure(ChainFileStatus::kFileNotFound, source, 0, "no such file");
-  if (std::filesystem::is_directory(st)) return failure(ChainFileStatus::kFileUnreadable, source, 0, "is a directory");
-  std::ifstream in(path);
-  if (!in) return failure(ChainFileStatus::kFileUnreadable, source, 0, "cannot open the file for reading");
-  return parse_chain(in, source);
+  std::ifstream in;
+  const OpenFailure f = open_text_file(path, in);
+  if (f != OpenFailure::kNone)
+    return failure(f == OpenFailure::kNotFound ? ChainFileStatus::kFileNotFound : ChainFileStatus::kFileUnreadable,
+                   path.string(), 0, to_string(f));
+  return parse_chain(in, path.string());
 }
 
 }  // namespace concerto::io

@@ -2,6 +2,8 @@
 // and positioned error messages of include/concerto/io/qp_file.hpp. Not RT.
 #include "concerto/io/qp_file.hpp"
 
+#include "text_file.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -307,14 +309,12 @@ QpFileResult parse_qp_text(const std::string& text, const std::string& source) {
 }
 
 QpFileResult read_qp_file(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(st)) return failure(QpFileStatus::kFileNotFound, source, 0, 0, "no such file");
-  if (std::filesystem::is_directory(st)) return failure(QpFileStatus::kFileUnreadable, source, 0, 0, "is a directory");
-  std::ifstream in(path);
-  if (!in) return failure(QpFileStatus::kFileUnreadable, source, 0, 0, "cannot open the file for reading");
-  return parse_qp(in, source);
+  std::ifstream in;
+  const OpenFailure f = open_text_file(path, in);
+  if (f != OpenFailure::kNone)
+    return failure(f == OpenFailure::kNotFound ? QpFileStatus::kFileNotFound : QpFileStatus::kFileUnreadable,
+                   path.string(), 0, 0, to_string(f));
+  return parse_qp(in, path.string());
 }
 
 bool write_qp(std::ostream& out, const QpData& data) {
