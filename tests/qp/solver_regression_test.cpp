@@ -40,8 +40,6 @@ bool same_constraints(const Problem& a, const Problem& b) {
 // problem built around a feasible x*). The solver cycles: kIterationLimit at 1000 and at
 // 100000 iterations.
 TEST(SolverRegression, FeasibleProblemDoesNotCycle) {
-  GTEST_SKIP() << "known bug: the dual active-set iteration cycles on data/cycling_feasible_31x25.txt "
-                  "(kIterationLimit at any cap on a feasible, strictly convex problem)";
   const auto p = load("cycling_feasible_31x25.txt");
   auto solver = std::make_unique<Solver>();
   qp::QpSettings settings;
@@ -67,6 +65,17 @@ TEST(SolverRegression, FeasibleIllConditionedProblemIsNotInfeasible) {
   EXPECT_LE(kkt.worst(), 1e-8) << kkt;
 }
 
+// The warm solution is a KKT point of the suite's accuracy with the cold objective. Its x
+// is not compared entry by entry: with cond(H) 7.9e7 and duplicate rows, KKT points within
+// the primal tolerance differ in x by about 1e-9 (1.03e-9 measured between a warm and a
+// cold path that end in working sets of the same size) while their objectives agree to
+// 4e-11 relative.
+void expect_same_optimum(const Problem& p, const Solver& warm, const Solver& cold) {
+  const KktResiduals kkt = kkt_residuals(p, warm.x(), warm.row_multipliers(), warm.bound_multipliers());
+  EXPECT_LE(kkt.worst(), 1e-8) << kkt;
+  EXPECT_NEAR(warm.objective(), cold.objective(), 1e-9 * std::max(1.0, std::abs(cold.objective())));
+}
+
 // After a solve that ended kInfeasible, a warm solve of a problem that is optimal cold is
 // reported kInfeasible as well: here through solve() after solve_changed_vectors() of the
 // infeasible variant (solve_changed_vectors() right after the first infeasible solve does
@@ -82,15 +91,14 @@ TEST(SolverRegression, WarmStartAfterInfeasibleRecovers) {
   infeasible->ub.setZero();
   ASSERT_GT(infeasible->A.row(0).cwiseAbs().maxCoeff(), 0.0);
   infeasible->lA[0] = infeasible->uA[0] = 1.0;
-  const double scale = std::max(1.0, cold->x().cwiseAbs().maxCoeff());
 
   auto solver = std::make_unique<Solver>();
   ASSERT_EQ(solver->solve(*infeasible, qp::QpSettings{}), qp::QpStatus::kInfeasible);
   EXPECT_EQ(solver->solve_changed_vectors(*good, qp::QpSettings{}), qp::QpStatus::kOptimal) << "solve_changed_vectors";
-  EXPECT_LE((solver->x() - cold->x()).cwiseAbs().maxCoeff(), 1e-9 * scale);
+  expect_same_optimum(*good, *solver, *cold);
   ASSERT_EQ(solver->solve_changed_vectors(*infeasible, qp::QpSettings{}), qp::QpStatus::kInfeasible);
   EXPECT_EQ(solver->solve(*good, qp::QpSettings{}), qp::QpStatus::kOptimal) << "solve";
-  EXPECT_LE((solver->x() - cold->x()).cwiseAbs().maxCoeff(), 1e-9 * scale);
+  expect_same_optimum(*good, *solver, *cold);
 }
 
 // The same minimizer for every s > 0: minimize s/2 |x - (10, 0)|^2 s.t. x0 <= 10 - 5e-7.

@@ -13,6 +13,7 @@
 #include "concerto/qp/qp_problem.hpp"
 #include "concerto/qp/qp_settings.hpp"
 #include "concerto/qp/qp_status.hpp"
+#include "concerto/qp/small_vector_kernels.hpp"
 
 namespace concerto::qp {
 
@@ -66,7 +67,7 @@ class DualActiveSetSolver {
     }
     compute_normals(problem);
     factored_ = true;
-    restore_working_set(problem);
+    restore_working_set(problem, settings);
     return run(problem, settings);
   }
 
@@ -83,6 +84,15 @@ class DualActiveSetSolver {
       if (wanted != side_[c]) remove_active(k);
     }
     return run(problem, settings);
+  }
+
+  // Empty the working set but keep the factorizations of H and A: the next
+  // solve_changed_vectors() starts from no active row (a cold start on unchanged matrices).
+  void clear_working_set() noexcept {
+    active_count_ = 0;
+    saved_count_ = 0;
+    forward_count_ = 0;
+    side_.fill(Side::kInactive);
   }
 
   // Forget the working set and the factorizations: the next solve starts cold.
@@ -113,7 +123,10 @@ class DualActiveSetSolver {
   using SquareMatrix =
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxVariables, kMaxVariables>;
   using ConstraintVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxConstraints, 1>;
-  using ActiveVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxVariables, 1>;
+  // The working set's unit lower triangular L (row-major) and vectors over its entries, at
+  // full capacity; only the leading |W| entries are used.
+  using WorkingMatrix = Eigen::Matrix<double, kMaxVariables, kMaxVariables, Eigen::RowMajor>;
+  using WorkingVector = Eigen::Matrix<double, kMaxVariables, 1>;
 
   struct SavedEntry {  // a working-set entry kept across solves of changed H and A
     bool is_bound = false;
@@ -122,6 +135,13 @@ class DualActiveSetSolver {
   };
 
   // ---- set-up ------------------------------------------------------------------------------
+
+  // The address of entry (i, j) of a row-major matrix, also one past a row's end (an empty
+  // run), where Eigen's checked operator() would assert.
+  template <typename Matrix>
+  static auto address(Matrix& m, int i, int j) noexcept {
+    return m.data() + static_cast<std::ptrdiff_t>(i) * m.outerStride() + j;
+  }
 
   QpStatus fail(QpStatus s) noexcept {
     status_ = s;
@@ -135,107 +155,132 @@ class DualActiveSetSolver {
     if (n < 1 || n > kMaxVariables || m < 0 || m > kMaxRows || p.H.rows() != n || p.H.cols() != n ||
         p.lb.size() != n || p.ub.size() != n || p.A.rows() != m || (m > 0 && p.A.cols() != n) || p.uA.size() != m)
       return false;
-    if (!p.H.allFinite() || !p.f.allFinite() || (m > 0 && !p.A.allFinite())) return false;
+    if (!all_finite(p.H) || !all_finite(p.f) || (m > 0 && !all_finite(p.A))) return false;
     for (int j = 0; j < n; ++j)
       if (!ordered(p.lb[j], p.ub[j])) return false;
     for (int i = 0; i < m; ++i)
       if (!ordered(p.lA[i], p.uA[i])) return false;
     return true;
   }
+  // No NaN and no infinity: x * 0 is NaN exactly for those, and one NaN makes the sum NaN
+  // (a vectorized sum, about four times faster than a test per entry).
+  template <typename Matrix>
+  static bool all_finite(const Matrix& m) noexcept {
+    return (m.array() * 0.0).sum() == 0.0;
+  }
   static bool ordered(double lo, double hi) noexcept {
     return !std::isnan(lo) && !std::isnan(hi) && lo <= hi && lo != kInfinity && hi != -kInfinity;
   }
 
-  // Cholesky H + eps I = R'R, then R^-1 (both upper triangular). False on a pivot that is
-  // not positive relative to the largest diagonal entry.
+  // Cholesky H + eps I = R'R, then R^-1 (both upper triangular, row-major). Both run in the
+  // right-looking form: every inner loop is an independent axpy along a contiguous row, none
+  // a dot product chained on the one before it. False on a pivot that is not positive
+  // relative to the largest diagonal entry.
   bool factorize(const typename Problem::HessianMatrix& h, double eps) noexcept {
     const int n = n_;
     r_.setZero(n, n);
     double scale = 1.0;
     for (int j = 0; j < n; ++j) scale = std::max(scale, std::abs(h(j, j)));
     const double pivot_floor = 1e-14 * scale;
+    for (int i = 0; i < n; ++i) {
+      r_(i, i) = h(i, i) + eps;
+      for (int k = i + 1; k < n; ++k) r_(i, k) = 0.5 * (h(i, k) + h(k, i));  // symmetric part
+    }
     for (int j = 0; j < n; ++j) {
-      double d = h(j, j) + eps;
-      for (int k = 0; k < j; ++k) d -= r_(k, j) * r_(k, j);
+      const double d = r_(j, j);
       if (!(d > pivot_floor)) return false;
       const double rjj = std::sqrt(d);
       r_(j, j) = rjj;
-      for (int i = j + 1; i < n; ++i) {
-        double s = 0.5 * (h(j, i) + h(i, j));  // symmetric part
-        for (int k = 0; k < j; ++k) s -= r_(k, j) * r_(k, i);
-        r_(j, i) = s / rjj;
-      }
+      const double inverse = 1.0 / rjj;
+      for (int k = j + 1; k < n; ++k) r_(j, k) *= inverse;
+      // Trailing rows: W(i, i:) -= R(j, i) R(j, i:).
+      for (int i = j + 1; i < n; ++i) kernels::axpy(-r_(j, i), address(r_, j, i), address(r_, i, i), n - i);
     }
+    // Row i of R^-1 = (e_i - sum_k>i R(i, k) row k of R^-1) / R(i, i), from the last row up.
     r_inverse_.setZero(n, n);
-    for (int j = n - 1; j >= 0; --j) {
-      r_inverse_(j, j) = 1.0 / r_(j, j);
-      for (int i = j - 1; i >= 0; --i) {
-        double s = 0.0;
-        for (int k = i + 1; k <= j; ++k) s += r_(i, k) * r_inverse_(k, j);
-        r_inverse_(i, j) = -s / r_(i, i);
-      }
+    for (int i = n - 1; i >= 0; --i) {
+      r_inverse_(i, i) = 1.0;
+      for (int k = i + 1; k < n; ++k) kernels::axpy(-r_(i, k), address(r_inverse_, k, k), address(r_inverse_, i, k), n - k);
+      const double inverse = 1.0 / r_(i, i);
+      for (int k = i; k < n; ++k) r_inverse_(i, k) *= inverse;
     }
     return true;
   }
 
   // Unit normals in the least-distance space: bounds first (rows of R^-1, upper triangular,
-  // so bound j's normal starts at column j), then the general rows a_i' R^-1.
+  // so bound j's normal starts at column j), then the general rows a_i' R^-1 (a sum of the
+  // rows of R^-1). Each row's nonzero span [begin, end) is kept: a diagonal H makes a bound's
+  // normal e_j, a row of one robot in a block-diagonal H stays within that robot's columns.
   void compute_normals(const Problem& p) noexcept {
     const int n = n_;
     const int c = n + m_;
     normals_.setZero(c, n);
     norms_.resize(c);
-    for (int j = 0; j < n; ++j) normals_.row(j).tail(n - j) = r_inverse_.row(j).tail(n - j);
-    for (int i = 0; i < m_; ++i)
-      for (int k = 0; k < n; ++k) {
-        double s = 0.0;
-        for (int l = 0; l <= k; ++l) s += p.A(i, l) * r_inverse_(l, k);
-        normals_(n + i, k) = s;
-      }
-    for (int i = 0; i < c; ++i) {
+    inverse_norms_.resize(c);
+    for (int j = 0; j < n; ++j)
+      for (int k = j; k < n; ++k) normals_(j, k) = r_inverse_(j, k);
+    // Four rows at a time: each row of R^-1 is loaded once per four rows of A.
+    int i = 0;
+    for (; i + 4 <= m_; i += 4)
+      for (int l = 0; l < n; ++l)
+        kernels::axpy_four(p.A(i, l), p.A(i + 1, l), p.A(i + 2, l), p.A(i + 3, l), address(r_inverse_, l, l),
+                           address(normals_, n + i, l), address(normals_, n + i + 1, l),
+                           address(normals_, n + i + 2, l), address(normals_, n + i + 3, l), n - l);
+    for (; i < m_; ++i)
+      for (int l = 0; l < n; ++l) kernels::axpy(p.A(i, l), address(r_inverse_, l, l), address(normals_, n + i, l), n - l);
+    for (i = 0; i < c; ++i) {
       const double norm = normals_.row(i).norm();
       norms_[i] = norm;
-      if (norm > 0.0) normals_.row(i) /= norm;
+      inverse_norms_[i] = norm > 0.0 ? 1.0 / norm : 0.0;
+      if (norm > 0.0) normals_.row(i) *= inverse_norms_[i];
+      int begin = 0;
+      int end = n;
+      while (begin < n && normals_(i, begin) == 0.0) ++begin;
+      while (end > begin && normals_(i, end - 1) == 0.0) --end;
+      span_begin_[i] = begin;
+      span_end_[i] = end;
     }
   }
 
   // ---- bounds of the least-distance rows -----------------------------------------------------
 
   // lo_, hi_ of every row for f_eff (f, or f - eps x_k in a proximal iteration):
-  // m_i'u in [lo_i + m_i'v, hi_i + m_i'v] / |m_i| with v = R^-T f_eff.
-  void compute_row_bounds(const Problem& p, const VariableVector& f_eff) noexcept {
+  // m_i'u in [lo_i + m_i'v, hi_i + m_i'v] / |m_i| with v = R^-T f_eff; and each row's
+  // accepted violation.
+  void compute_row_bounds(const Problem& p, const VariableVector& f_eff, const QpSettings& settings) noexcept {
     const int n = n_;
-    // v = R^-T f: forward substitution with R'.
-    v_.resize(n);
-    for (int i = 0; i < n; ++i) {
-      double s = f_eff[i];
-      for (int k = 0; k < i; ++k) s -= r_(k, i) * v_[k];
-      v_[i] = s / r_(i, i);
+    // v = R^-T f: forward substitution with R', along the rows of R.
+    v_ = f_eff;
+    for (int k = 0; k < n; ++k) {
+      v_[k] /= r_(k, k);
+      kernels::axpy(-v_[k], address(r_, k, k + 1), v_.data() + k + 1, n - k - 1);
     }
     const int c = n + m_;
     lo_.resize(c);
     hi_.resize(c);
-    tolerance_scale_.resize(c);
+    tolerance_.resize(c);
+    values_.resize(c);
+    compute_row_values(v_);  // m_i'v / |m_i| of each normalized row
     for (int i = 0; i < c; ++i) {
       const double lo = i < n ? p.lb[i] : p.lA[i - n];
       const double hi = i < n ? p.ub[i] : p.uA[i - n];
-      const double norm = norms_[i];
-      if (norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
+      const double inverse_norm = inverse_norms_[i];
+      if (inverse_norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
         lo_[i] = lo > 0.0 ? kInfinity : -kInfinity;
         hi_[i] = hi < 0.0 ? -kInfinity : kInfinity;
-        tolerance_scale_[i] = 1.0;
+        tolerance_[i] = settings.primal_tolerance;
         continue;
       }
-      const double offset = normals_.row(i).dot(v_);  // normalized row: m_i'v / |m_i|
-      lo_[i] = lo / norm + offset;
-      hi_[i] = hi / norm + offset;
+      lo_[i] = lo * inverse_norm + values_[i];
+      hi_[i] = hi * inverse_norm + values_[i];
       // The accepted violation is relative to the row's own bounds in the problem's units,
       // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (1 / |m_i|).
       double size = 1.0;
       if (std::isfinite(lo)) size = std::max(size, std::abs(lo));
       if (std::isfinite(hi)) size = std::max(size, std::abs(hi));
-      tolerance_scale_[i] = size / norm;
+      tolerance_[i] = settings.primal_tolerance * size * inverse_norm;
     }
+    forward_count_ = 0;  // the working set's right-hand side changed
   }
 
   // The side a row is held at, given its multiplier sign preference `current`.
@@ -263,7 +308,7 @@ class DualActiveSetSolver {
     }
   }
 
-  void restore_working_set(const Problem& p) noexcept {
+  void restore_working_set(const Problem& p, const QpSettings& settings) noexcept {
     side_.fill(Side::kInactive);
     active_count_ = 0;
     for (int i = 0; i < m_; ++i) previous_row_id_[i] = p.row_id[i];
@@ -282,7 +327,7 @@ class DualActiveSetSolver {
       if (c < 0 || side_[c] != Side::kInactive || norms_[c] == 0.0) continue;
       const Side side = side_for(c, p, e.side);
       if (side == Side::kInactive || active_count_ == n_) continue;
-      if (!append_active(c)) continue;  // dependent on the rows restored before it
+      if (!append_active(c, settings)) continue;  // dependent on the rows restored before it
       side_[c] = side;
       lambda_[active_count_ - 1] = 0.0;
     }
@@ -293,7 +338,7 @@ class DualActiveSetSolver {
   QpStatus run(const Problem& p, const QpSettings& settings) noexcept {
     VariableVector f_eff = p.f;
     if (!proximal_) {
-      compute_row_bounds(p, f_eff);
+      compute_row_bounds(p, f_eff, settings);
       status_ = iterate(settings, settings.max_iterations);
       recover_primal();
     } else {
@@ -302,7 +347,7 @@ class DualActiveSetSolver {
       status_ = QpStatus::kIterationLimit;
       for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
         f_eff = p.f - proximal_eps_ * x_prox_;
-        compute_row_bounds(p, f_eff);
+        compute_row_bounds(p, f_eff, settings);
         const QpStatus inner = iterate(settings, settings.max_iterations - iterations_);
         recover_primal();
         if (inner != QpStatus::kOptimal) {
@@ -364,30 +409,28 @@ class DualActiveSetSolver {
       }
       for (int k = 0; k < active_count_; ++k) lambda_[k] = lambda_star_[k];
       compute_u();
-      // The most violated row outside the working set, violations relative to each row's
-      // tolerance.
+      // The row outside the working set farthest from its bounds in the least-distance space
+      // (the normalized violation), among those violated beyond their tolerance. Unbounded
+      // sides give -inf and never count.
+      compute_row_values(u_);
       int worst = -1;
-      double worst_violation = 1.0;
+      double worst_violation = 0.0;
       Side worst_side = Side::kInactive;
       for (int i = 0; i < c; ++i) {
         if (side_[i] != Side::kInactive) continue;
-        if (lo_[i] == -kInfinity && hi_[i] == kInfinity) continue;
-        const double value = row_value(i);
-        const double tolerance = settings.primal_tolerance * tolerance_scale_[i];
-        if (lo_[i] - value > worst_violation * tolerance) {
-          worst_violation = (lo_[i] - value) / tolerance;
+        const double below = lo_[i] - values_[i];
+        const double above = values_[i] - hi_[i];
+        const double violation = std::max(below, above);
+        if (violation > worst_violation && violation > tolerance_[i]) {
+          worst_violation = violation;
           worst = i;
-          worst_side = lo_[i] == hi_[i] ? Side::kEquality : Side::kLower;
-        } else if (value - hi_[i] > worst_violation * tolerance) {
-          worst_violation = (value - hi_[i]) / tolerance;
-          worst = i;
-          worst_side = lo_[i] == hi_[i] ? Side::kEquality : Side::kUpper;
+          worst_side = lo_[i] == hi_[i] ? Side::kEquality : (below > above ? Side::kLower : Side::kUpper);
         }
       }
       if (worst < 0) return QpStatus::kOptimal;
       if (lo_[worst] == kInfinity || hi_[worst] == -kInfinity) return QpStatus::kInfeasible;  // zero row
       entering_side_ = worst_side;
-      if (worst_side == Side::kEquality) entering_sign_ = row_value(worst) > hi_[worst] ? 1.0 : -1.0;
+      if (worst_side == Side::kEquality) entering_sign_ = values_[worst] > hi_[worst] ? 1.0 : -1.0;
       else entering_sign_ = worst_side == Side::kUpper ? 1.0 : -1.0;
       if (!enter(worst, 0.0, settings, pending, pending_lambda)) return QpStatus::kInfeasible;
     }
@@ -399,18 +442,15 @@ class DualActiveSetSolver {
   // no multiplier blocks: the dual is unbounded, the QP infeasible.
   bool enter(int i, double lambda_i, const QpSettings& settings, int& pending, double& pending_lambda) noexcept {
     const int r = active_count_;
-    if (append_active(i)) {
+    if (append_active(i, settings)) {
       side_[i] = entering_side_;
       lambda_[r] = lambda_i;
       pending = -1;
       return true;
     }
     // Null direction: p_W = -sign * L^-T l, where l is the entering row's would-be L row.
-    for (int k = r - 1; k >= 0; --k) {
-      double s = new_row_[k];
-      for (int j = k + 1; j < r; ++j) s -= l_(j, k) * direction_[j];
-      direction_[k] = s;
-    }
+    for (int k = 0; k < r; ++k) direction_[k] = new_row_[k];
+    back_substitute(direction_.data(), r);
     int blocking = -1;
     double step = kInfinity;
     for (int k = 0; k < r; ++k) {
@@ -437,17 +477,19 @@ class DualActiveSetSolver {
 
   // Appends row i as the last working-set entry; false (and nothing changed) when it is
   // linearly dependent on the entries (pivot below tolerance) or the working set already
-  // holds n rows. new_row_ keeps its would-be L row l either way.
-  bool append_active(int i) noexcept {
+  // holds n rows. new_row_ keeps its would-be L row l = D^-1 L^-1 g (g_k = m_k'm_i) either
+  // way.
+  bool append_active(int i, const QpSettings& settings) noexcept {
     const int r = active_count_;
+    double d = 1.0;  // |m_i|^2 of a unit row, minus its projection on the working set
     for (int k = 0; k < r; ++k) {
-      double s = dot_rows(active_[k], i);
-      for (int j = 0; j < k; ++j) s -= l_(k, j) * new_row_[j] * d_[j];
-      new_row_[k] = s / d_[k];  // l_k = (g_k - sum_j L_kj D_j l_j) / D_k
+      // (L^-1 g)_k = g_k - sum_j<k L_kj D_j l_j, with work_ = D l.
+      const double y = dot_rows(active_[k], i) - kernels::dot(address(l_, k, 0), work_.data(), k);
+      work_[k] = y;
+      new_row_[k] = y / d_[k];
+      d -= y * new_row_[k];
     }
-    double d = 1.0;  // |m_i|^2 of a unit row
-    for (int k = 0; k < r; ++k) d -= new_row_[k] * new_row_[k] * d_[k];
-    if (r == n_ || d < kPivotTolerance) return false;
+    if (r == n_ || d < settings.pivot_tolerance) return false;
     for (int k = 0; k < r; ++k) l_(r, k) = new_row_[k];
     l_(r, r) = 1.0;
     d_[r] = d;
@@ -483,45 +525,57 @@ class DualActiveSetSolver {
       l_(i, i) = 1.0;
     }
     active_count_ = r - 1;
+    forward_count_ = std::min(forward_count_, k);
   }
 
-  // lambda* = -(M_W M_W')^-1 b_W by the LDL' factors.
+  // lambda* = -(M_W M_W')^-1 b_W by the LDL' factors. The forward part y = L^-1 (-b_W) is
+  // kept across iterations: entries before the first changed working-set row stay valid, so
+  // after an append only its own entry is new (O(|W|)).
   void solve_lambda_star() noexcept {
     const int r = active_count_;
-    for (int k = 0; k < r; ++k) {
+    for (int k = forward_count_; k < r; ++k) {
       const int c = active_[k];
-      double s = -(side_[c] == Side::kLower ? lo_[c] : hi_[c]);
-      for (int j = 0; j < k; ++j) s -= l_(k, j) * lambda_star_[j];
-      lambda_star_[k] = s;
+      const double b = side_[c] == Side::kLower ? lo_[c] : hi_[c];
+      forward_[k] = -b - kernels::dot(address(l_, k, 0), forward_.data(), k);
     }
-    for (int k = 0; k < r; ++k) lambda_star_[k] /= d_[k];
-    for (int k = r - 1; k >= 0; --k) {
-      double s = lambda_star_[k];
-      for (int j = k + 1; j < r; ++j) s -= l_(j, k) * lambda_star_[j];
-      lambda_star_[k] = s;
-    }
+    forward_count_ = r;
+    for (int k = 0; k < r; ++k) lambda_star_[k] = forward_[k] / d_[k];
+    back_substitute(lambda_star_.data(), r);
+  }
+
+  // z := L^-T z over the first r entries, as axpy updates along the rows of L.
+  void back_substitute(double* z, int r) const noexcept {
+    for (int k = r - 1; k > 0; --k) kernels::axpy(-z[k], address(l_, k, 0), z, k);
   }
 
   // ---- primal quantities ----------------------------------------------------------------------
 
+  // u = -M_W' lambda.
   void compute_u() noexcept {
     u_.setZero(n_);
-    for (int k = 0; k < active_count_; ++k) u_ -= lambda_[k] * normals_.row(active_[k]).transpose();
+    for (int k = 0; k < active_count_; ++k) {
+      const int c = active_[k];
+      const int b = span_begin_[c];
+      kernels::axpy(-lambda_[k], address(normals_, c, b), u_.data() + b, span_end_[c] - b);
+    }
   }
-  // m_i'u; a bound's normal is zero before its own column.
-  double row_value(int i) const noexcept {
-    if (i < n_) return normals_.row(i).tail(n_ - i).dot(u_.tail(n_ - i));
-    return normals_.row(i).dot(u_);
+  // values_ = M w: m_i'w for every row, over each row's nonzero span.
+  void compute_row_values(const VariableVector& w) noexcept {
+    for (int i = 0; i < n_ + m_; ++i) {
+      const int b = span_begin_[i];
+      values_[i] = kernels::dot(address(normals_, i, b), w.data() + b, span_end_[i] - b);
+    }
   }
   double dot_rows(int a, int b) const noexcept {
-    const int start = std::max(a < n_ ? a : 0, b < n_ ? b : 0);
-    return normals_.row(a).tail(n_ - start).dot(normals_.row(b).tail(n_ - start));
+    const int begin = std::max(span_begin_[a], span_begin_[b]);
+    const int end = std::min(span_end_[a], span_end_[b]);
+    return end > begin ? kernels::dot(address(normals_, a, begin), address(normals_, b, begin), end - begin) : 0.0;
   }
   // x = R^-1 (u - v).
   void recover_primal() noexcept {
     const VariableVector w = u_ - v_;
     x_.resize(n_);
-    for (int i = 0; i < n_; ++i) x_[i] = r_inverse_.row(i).tail(n_ - i).dot(w.tail(n_ - i));
+    for (int i = 0; i < n_; ++i) x_[i] = kernels::dot(address(r_inverse_, i, i), w.data() + i, n_ - i);
   }
   // z_j = lambda / |m_j| for bounds, y_i likewise for rows.
   void recover_multipliers() noexcept {
@@ -529,13 +583,11 @@ class DualActiveSetSolver {
     row_multipliers_.setZero(m_);
     for (int k = 0; k < active_count_; ++k) {
       const int c = active_[k];
-      const double value = lambda_[k] / norms_[c];
+      const double value = lambda_[k] * inverse_norms_[c];
       if (c < n_) bound_multipliers_[c] = value;
       else row_multipliers_[c - n_] = value;
     }
   }
-
-  static constexpr double kPivotTolerance = 1e-12;  // of a unit row's squared norm
 
   // Problem sizes and mode.
   int n_ = 0;
@@ -548,13 +600,17 @@ class DualActiveSetSolver {
   double objective_ = 0.0;
 
   // Factorizations of H and the least-distance rows.
-  SquareMatrix r_;
+  SquareMatrix r_;          // H (+ eps I) = R'R
   SquareMatrix r_inverse_;
   NormalMatrix normals_;
-  ConstraintVector norms_;
+  ConstraintVector norms_;          // |m_i| before normalization
+  ConstraintVector inverse_norms_;  // 1 / |m_i|, 0 for a zero row
+  std::array<int, kMaxConstraints> span_begin_{};  // nonzero columns [begin, end) of each normal
+  std::array<int, kMaxConstraints> span_end_{};
   ConstraintVector lo_;
   ConstraintVector hi_;
-  ConstraintVector tolerance_scale_;  // max(1, |finite bounds|) / |m_i| of each row
+  ConstraintVector tolerance_;  // primal tolerance * max(1, |finite bounds|) / |m_i|
+  ConstraintVector values_;             // m_i'v while setting bounds, then m_i'u
   VariableVector v_;
 
   // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
@@ -563,13 +619,15 @@ class DualActiveSetSolver {
   std::array<Side, kMaxConstraints> side_{};
   Side entering_side_ = Side::kInactive;
   double entering_sign_ = 1.0;
-  SquareMatrix l_ = SquareMatrix::Zero(kMaxVariables, kMaxVariables);
+  WorkingMatrix l_ = WorkingMatrix::Zero();
   std::array<double, kMaxVariables> d_{};
   std::array<double, kMaxVariables> lambda_{};
-  std::array<double, kMaxVariables> lambda_star_{};
-  std::array<double, kMaxVariables> new_row_{};
-  std::array<double, kMaxVariables> direction_{};
-  std::array<double, kMaxVariables> work_{};
+  WorkingVector forward_ = WorkingVector::Zero();  // L^-1 (-b_W), valid for the first forward_count_
+  int forward_count_ = 0;
+  WorkingVector lambda_star_ = WorkingVector::Zero();
+  WorkingVector new_row_ = WorkingVector::Zero();
+  WorkingVector direction_ = WorkingVector::Zero();
+  WorkingVector work_ = WorkingVector::Zero();
 
   // Warm start across changed H and A.
   std::array<SavedEntry, kMaxVariables> saved_{};

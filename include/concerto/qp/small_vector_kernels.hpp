@@ -1,0 +1,45 @@
+// Dot products and axpy updates on short contiguous runs of doubles (a few to a few dozen
+// entries), the inner loops of the QP solver. Eigen's general kernels spend more on their
+// set-up (alignment peeling, packet dispatch) than on the arithmetic at these lengths, and a
+// dot product summed into one accumulator is bound by the add latency; these use four
+// independent accumulators and loops the compiler vectorizes.
+#pragma once
+
+namespace concerto::qp::kernels {
+
+// sum_i a[i] b[i] over n entries (n >= 0).
+[[nodiscard]] inline double dot(const double* a, const double* b, int n) noexcept {
+  double s0 = 0.0;
+  double s1 = 0.0;
+  double s2 = 0.0;
+  double s3 = 0.0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+// y[i] += alpha x[i] over n entries; x and y do not overlap.
+inline void axpy(double alpha, const double* __restrict x, double* __restrict y, int n) noexcept {
+  for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
+}
+
+// y0[i] += a0 x[i], ..., y3[i] += a3 x[i] over n entries: four rows updated from one load of
+// x; no two of x, y0, ..., y3 overlap.
+inline void axpy_four(double a0, double a1, double a2, double a3, const double* __restrict x, double* __restrict y0,
+                      double* __restrict y1, double* __restrict y2, double* __restrict y3, int n) noexcept {
+  for (int i = 0; i < n; ++i) {
+    const double xi = x[i];
+    y0[i] += a0 * xi;
+    y1[i] += a1 * xi;
+    y2[i] += a2 * xi;
+    y3[i] += a3 * xi;
+  }
+}
+
+}  // namespace concerto::qp::kernels
