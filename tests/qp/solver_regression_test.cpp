@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <iomanip>
 
 #include <gtest/gtest.h>
 
@@ -17,7 +18,7 @@ namespace concerto::test {
 namespace {
 
 constexpr int kMaxVariables = 31;
-constexpr int kMaxRows = 46;
+constexpr int kMaxRows = 71;
 using Problem = qp::QpProblem<kMaxVariables, kMaxRows>;
 using Solver = qp::DualActiveSetSolver<kMaxVariables, kMaxRows>;
 
@@ -37,14 +38,31 @@ bool same_constraints(const Problem& a, const Problem& b) {
 // Found by RandomKkt.BadlyScaledRows, seed 6501182, then reduced by dropping rows and
 // bounds while the failure stayed: 31 variables, 25 rows, 7 finite bounds, H positive
 // definite (cond about 60), feasible by construction (a subset of the constraints of a
-// problem built around a feasible x*). The solver cycles: kIterationLimit at 1000 and at
-// 100000 iterations.
+// problem built around a feasible x*). The solver cycled (kIterationLimit at 1000 and at
+// 100000 iterations) while it ranked violations relative to each row's tolerance; the
+// largest normalized violation (DAQP's rule) solves it.
 TEST(SolverRegression, FeasibleProblemDoesNotCycle) {
   const auto p = load("cycling_feasible_31x25.txt");
   auto solver = std::make_unique<Solver>();
   qp::QpSettings settings;
   settings.max_iterations = 100000;
   EXPECT_EQ(solver->solve(*p, settings), qp::QpStatus::kOptimal) << solver->iterations() << " iterations";
+  const KktResiduals kkt = kkt_residuals(*p, solver->x(), solver->row_multipliers(), solver->bound_multipliers());
+  EXPECT_LE(kkt.worst(), 1e-8) << kkt;
+}
+
+// The whole problem of seed 6501182 (31 variables, 71 rows, written by the generator of
+// RandomKkt): the working set fills up (31 rows) with a pivot D of 4.4e-11, just above
+// the pivot tolerance; lambda* is then wrong by rounding, the dual objective 0.5 |u|^2 falls
+// and the iteration circles through the same working sets (period about 30, kIterationLimit
+// at any cap). The cycling guard sees the dual objective stall, raises the pivot tolerance
+// and refactorizes; the row then enters as a dependent one and the solve ends optimal.
+TEST(SolverRegression, NearlyDependentFullWorkingSetDoesNotCycle) {
+  const auto p = load("cycling_full_working_set_31x71.txt");
+  auto solver = std::make_unique<Solver>();
+  qp::QpSettings settings;
+  EXPECT_EQ(solver->solve(*p, settings), qp::QpStatus::kOptimal) << solver->iterations() << " iterations";
+  EXPECT_LT(solver->iterations(), 200);
   const KktResiduals kkt = kkt_residuals(*p, solver->x(), solver->row_multipliers(), solver->bound_multipliers());
   EXPECT_LE(kkt.worst(), 1e-8) << kkt;
 }
@@ -126,7 +144,10 @@ TEST(SolverRegression, FeasibilityDoesNotDependOnTheObjectiveScale) {
 // in x, much in the slacks s), rows x0 + x1 in [2 - 2e-9, 2 + 2e-9] and x_i - s_i = 5.
 // With the proximal eps absolute (1e-6 against entries of 2000) the three active rows were
 // nearly dependent in the least-distance space and the answer broke row 0 by 3e-6 while
-// reported optimal; eps relative to the scale of H keeps the rows to their tolerance.
+// reported optimal; eps relative to the scale of H keeps the rows to their tolerance. The
+// three rows still meet with a pivot D of 1e-6, enough for rounding to move row 0 by
+// 2.4e-9 (over its tolerance of 2e-9) after one change of rounding in the bounds; the final
+// iterative refinement of lambda holds it.
 TEST(SolverRegression, ProximalRowsHoldWhenCurvaturesDifferByOrdersOfMagnitude) {
   auto p = std::make_unique<Problem>();  // a larger capacity: g++ 12 -Warray-bounds misfires on 4 x 3
   ASSERT_TRUE(p->resize(4, 3));
@@ -143,7 +164,7 @@ TEST(SolverRegression, ProximalRowsHoldWhenCurvaturesDifferByOrdersOfMagnitude) 
   ASSERT_EQ(solver->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
   const double row0 = solver->x()[0] + solver->x()[1];
   EXPECT_GE(row0, p->lA[0] - 1e-9 * 2.0);
-  EXPECT_LE(row0, p->uA[0] + 1e-9 * 2.0);
+  EXPECT_LE(row0, p->uA[0] + 1e-9 * 2.0) << std::setprecision(17) << row0 - p->uA[0] << " it " << solver->iterations();
   EXPECT_NEAR(solver->x()[0], 1.0, 1e-8);
   EXPECT_NEAR(solver->x()[2], -4.0, 1e-8);
 }

@@ -46,6 +46,7 @@ class DualActiveSetSolver {
   // previous working set, matched by variable index and row id.
   [[nodiscard]] QpStatus solve(const Problem& problem, const QpSettings& settings) noexcept {
     iterations_ = 0;
+    pivot_tolerance_ = settings.pivot_tolerance;
     if (!valid(problem)) {
       factored_ = false;
       return fail(QpStatus::kInvalidInput);
@@ -67,7 +68,7 @@ class DualActiveSetSolver {
     }
     compute_normals(problem);
     factored_ = true;
-    restore_working_set(problem, settings);
+    restore_working_set(problem);
     return run(problem, settings);
   }
 
@@ -76,6 +77,7 @@ class DualActiveSetSolver {
   [[nodiscard]] QpStatus solve_changed_vectors(const Problem& problem, const QpSettings& settings) noexcept {
     if (!factored_ || problem.variables() != n_ || problem.rows() != m_) return solve(problem, settings);
     iterations_ = 0;
+    pivot_tolerance_ = settings.pivot_tolerance;
     if (!valid(problem)) return fail(QpStatus::kInvalidInput);
     // A working-set row whose active bound became infinite or changed side leaves.
     for (int k = active_count_ - 1; k >= 0; --k) {
@@ -156,11 +158,7 @@ class DualActiveSetSolver {
         p.lb.size() != n || p.ub.size() != n || p.A.rows() != m || (m > 0 && p.A.cols() != n) || p.uA.size() != m)
       return false;
     if (!all_finite(p.H) || !all_finite(p.f) || (m > 0 && !all_finite(p.A))) return false;
-    for (int j = 0; j < n; ++j)
-      if (!ordered(p.lb[j], p.ub[j])) return false;
-    for (int i = 0; i < m; ++i)
-      if (!ordered(p.lA[i], p.uA[i])) return false;
-    return true;
+    return ordered(p.lb, p.ub) && (m == 0 || ordered(p.lA, p.uA));
   }
   // No NaN and no infinity: x * 0 is NaN exactly for those, and one NaN makes the sum NaN
   // (a vectorized sum, about four times faster than a test per entry).
@@ -168,8 +166,10 @@ class DualActiveSetSolver {
   static bool all_finite(const Matrix& m) noexcept {
     return (m.array() * 0.0).sum() == 0.0;
   }
-  static bool ordered(double lo, double hi) noexcept {
-    return !std::isnan(lo) && !std::isnan(hi) && lo <= hi && lo != kInfinity && hi != -kInfinity;
+  // lo <= hi (false for a NaN on either side), lo below +inf, hi above -inf.
+  template <typename Vector>
+  static bool ordered(const Vector& lo, const Vector& hi) noexcept {
+    return (lo.array() <= hi.array() && lo.array() < kInfinity && hi.array() > -kInfinity).all();
   }
 
   // Cholesky H + eps I = R'R, then R^-1 (both upper triangular, row-major). Both run in the
@@ -189,18 +189,25 @@ class DualActiveSetSolver {
     for (int j = 0; j < n; ++j) {
       const double d = r_(j, j);
       if (!(d > pivot_floor)) return false;
+      // Row j of R is final once its pivot is taken: keep where its nonzeros end (a diagonal
+      // or block-diagonal H leaves R and R^-1 as sparse).
+      int end = n;
+      while (end > j + 1 && r_(j, end - 1) == 0.0) --end;
+      r_row_end_[j] = end;
       const double rjj = std::sqrt(d);
       r_(j, j) = rjj;
       const double inverse = 1.0 / rjj;
-      for (int k = j + 1; k < n; ++k) r_(j, k) *= inverse;
+      for (int k = j + 1; k < end; ++k) r_(j, k) *= inverse;
       // Trailing rows: W(i, i:) -= R(j, i) R(j, i:).
-      for (int i = j + 1; i < n; ++i) kernels::axpy(-r_(j, i), address(r_, j, i), address(r_, i, i), n - i);
+      for (int i = j + 1; i < end; ++i)
+        if (r_(j, i) != 0.0) kernels::axpy(-r_(j, i), address(r_, j, i), address(r_, i, i), end - i);
     }
     // Row i of R^-1 = (e_i - sum_k>i R(i, k) row k of R^-1) / R(i, i), from the last row up.
     r_inverse_.setZero(n, n);
     for (int i = n - 1; i >= 0; --i) {
       r_inverse_(i, i) = 1.0;
-      for (int k = i + 1; k < n; ++k) kernels::axpy(-r_(i, k), address(r_inverse_, k, k), address(r_inverse_, i, k), n - k);
+      for (int k = i + 1; k < r_row_end_[i]; ++k)
+        if (r_(i, k) != 0.0) kernels::axpy(-r_(i, k), address(r_inverse_, k, k), address(r_inverse_, i, k), n - k);
       const double inverse = 1.0 / r_(i, i);
       for (int k = i; k < n; ++k) r_inverse_(i, k) *= inverse;
     }
@@ -252,35 +259,34 @@ class DualActiveSetSolver {
     // v = R^-T f: forward substitution with R', along the rows of R.
     v_ = f_eff;
     for (int k = 0; k < n; ++k) {
-      v_[k] /= r_(k, k);
-      kernels::axpy(-v_[k], address(r_, k, k + 1), v_.data() + k + 1, n - k - 1);
+      v_[k] *= r_inverse_(k, k);  // 1 / R(k, k): no division on the substitution's chain
+      kernels::axpy(-v_[k], address(r_, k, k + 1), v_.data() + k + 1, r_row_end_[k] - k - 1);
     }
     const int c = n + m_;
     lo_.resize(c);
     hi_.resize(c);
     tolerance_.resize(c);
     values_.resize(c);
-    compute_row_values(v_);  // m_i'v / |m_i| of each normalized row
-    for (int i = 0; i < c; ++i) {
-      const double lo = i < n ? p.lb[i] : p.lA[i - n];
-      const double hi = i < n ? p.ub[i] : p.uA[i - n];
-      const double inverse_norm = inverse_norms_[i];
-      if (inverse_norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
-        lo_[i] = lo > 0.0 ? kInfinity : -kInfinity;
-        hi_[i] = hi < 0.0 ? -kInfinity : kInfinity;
-        tolerance_[i] = settings.primal_tolerance;
-        continue;
-      }
-      lo_[i] = lo * inverse_norm + values_[i];
-      hi_[i] = hi * inverse_norm + values_[i];
-      // The accepted violation is relative to the row's own bounds in the problem's units,
-      // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (1 / |m_i|).
-      double size = 1.0;
-      if (std::isfinite(lo)) size = std::max(size, std::abs(lo));
-      if (std::isfinite(hi)) size = std::max(size, std::abs(hi));
-      tolerance_[i] = settings.primal_tolerance * size * inverse_norm;
-    }
+    for (int i = 0; i < c; ++i) values_[i] = row_value(i, v_);  // m_i'v / |m_i| of each normalized row
+    for (int j = 0; j < n; ++j) set_row_bounds(j, p.lb[j], p.ub[j], settings.primal_tolerance);
+    for (int i = 0; i < m_; ++i) set_row_bounds(n + i, p.lA[i], p.uA[i], settings.primal_tolerance);
     forward_count_ = 0;  // the working set's right-hand side changed
+  }
+  void set_row_bounds(int i, double lo, double hi, double primal_tolerance) noexcept {
+    const double inverse_norm = inverse_norms_[i];
+    if (inverse_norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
+      lo_[i] = lo > 0.0 ? kInfinity : -kInfinity;
+      hi_[i] = hi < 0.0 ? -kInfinity : kInfinity;
+      tolerance_[i] = primal_tolerance;
+      return;
+    }
+    lo_[i] = lo * inverse_norm + values_[i];
+    hi_[i] = hi * inverse_norm + values_[i];
+    // The accepted violation is relative to the row's own bounds in the problem's units,
+    // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (1 / |m_i|).
+    const double size = std::max({1.0, std::abs(lo) < kInfinity ? std::abs(lo) : 0.0,
+                                  std::abs(hi) < kInfinity ? std::abs(hi) : 0.0});
+    tolerance_[i] = primal_tolerance * size * inverse_norm;
   }
 
   // The side a row is held at, given its multiplier sign preference `current`.
@@ -308,7 +314,7 @@ class DualActiveSetSolver {
     }
   }
 
-  void restore_working_set(const Problem& p, const QpSettings& settings) noexcept {
+  void restore_working_set(const Problem& p) noexcept {
     side_.fill(Side::kInactive);
     active_count_ = 0;
     for (int i = 0; i < m_; ++i) previous_row_id_[i] = p.row_id[i];
@@ -327,7 +333,7 @@ class DualActiveSetSolver {
       if (c < 0 || side_[c] != Side::kInactive || norms_[c] == 0.0) continue;
       const Side side = side_for(c, p, e.side);
       if (side == Side::kInactive || active_count_ == n_) continue;
-      if (!append_active(c, settings)) continue;  // dependent on the rows restored before it
+      if (!append_active(c)) continue;  // dependent on the rows restored before it
       side_[c] = side;
       lambda_[active_count_ - 1] = 0.0;
     }
@@ -363,7 +369,9 @@ class DualActiveSetSolver {
       }
     }
     if (status_ == QpStatus::kOptimal && !x_.allFinite()) status_ = QpStatus::kNumericalFailure;
-    objective_ = 0.5 * x_.dot(p.H * x_) + p.f.dot(x_);
+    // x'Hx = |R x|^2 = |u - v|^2 from the factors (O(n)); with the proximal term R'R is
+    // H + eps I, and that needs H itself.
+    objective_ = (proximal_ ? 0.5 * x_.dot(p.H * x_) : 0.5 * (u_ - v_).squaredNorm()) + p.f.dot(x_);
     recover_multipliers();
     return status_;
   }
@@ -371,10 +379,11 @@ class DualActiveSetSolver {
   // The dual iteration on the current row bounds, from the current working set with
   // multipliers lambda_ (dual feasible).
   QpStatus iterate(const QpSettings& settings, int budget) noexcept {
-    const int n = n_;
-    const int c = n + m_;
-    int pending = -1;        // a row waiting to enter after a null-space step
+    int pending = -1;  // a row waiting to enter after a null-space step
     double pending_lambda = 0.0;
+    bool refined = false;
+    double best_distance = -1.0;  // the largest 0.5 |u|^2 (the dual objective) at a full step
+    int stalled = 0;              // full steps since it last rose
     for (;;) {
       if (budget-- <= 0) {
         compute_u();
@@ -409,31 +418,116 @@ class DualActiveSetSolver {
       }
       for (int k = 0; k < active_count_; ++k) lambda_[k] = lambda_star_[k];
       compute_u();
-      // The row outside the working set farthest from its bounds in the least-distance space
-      // (the normalized violation), among those violated beyond their tolerance. Unbounded
-      // sides give -inf and never count.
-      compute_row_values(u_);
-      int worst = -1;
-      double worst_violation = 0.0;
-      Side worst_side = Side::kInactive;
-      for (int i = 0; i < c; ++i) {
-        if (side_[i] != Side::kInactive) continue;
-        const double below = lo_[i] - values_[i];
-        const double above = values_[i] - hi_[i];
-        const double violation = std::max(below, above);
-        if (violation > worst_violation && violation > tolerance_[i]) {
-          worst_violation = violation;
-          worst = i;
-          worst_side = lo_[i] == hi_[i] ? Side::kEquality : (below > above ? Side::kLower : Side::kUpper);
-        }
+      // Cycling guard. Each full step raises the dual objective 0.5 |u|^2, unless nearly
+      // dependent working-set rows (pivots just above the tolerance) make lambda* wrong by
+      // rounding and the iteration circles. After kStallLimit full steps without raising the
+      // best value, rows count as dependent from a pivot 1000 times larger (up to
+      // kMaxPivotTolerance) and the working set is factorized again from its rows, dropping
+      // those that now depend on the rows before them: they enter again only through the
+      // null-space step meant for dependent rows.
+      const double now = 0.5 * u_.squaredNorm();
+      stalled = now > best_distance + kProgressTolerance * std::max(1.0, now) ? 0 : stalled + 1;
+      best_distance = std::max(best_distance, now);
+      if (stalled >= kStallLimit && pivot_tolerance_ < kMaxPivotTolerance) {
+        pivot_tolerance_ = std::min(kMaxPivotTolerance, 1e3 * pivot_tolerance_);
+        refactorize_working_set();
+        stalled = 0;
+        continue;
       }
-      if (worst < 0) return QpStatus::kOptimal;
-      if (lo_[worst] == kInfinity || hi_[worst] == -kInfinity) return QpStatus::kInfeasible;  // zero row
-      entering_side_ = worst_side;
-      if (worst_side == Side::kEquality) entering_sign_ = values_[worst] > hi_[worst] ? 1.0 : -1.0;
-      else entering_sign_ = worst_side == Side::kUpper ? 1.0 : -1.0;
-      if (!enter(worst, 0.0, settings, pending, pending_lambda)) return QpStatus::kInfeasible;
+      Violation worst = most_violated();
+      if (worst.row < 0 && !refined && active_count_ > 0 && smallest_pivot() < kRefinementPivot) {
+        // Nearly dependent working-set rows hold their bounds only to rounding amplified by
+        // 1 / D: one step of iterative refinement of lambda, then the rows are checked again.
+        refine_lambda(settings);
+        refined = true;
+        worst = most_violated();
+      }
+      if (worst.row < 0) return QpStatus::kOptimal;
+      const int i = worst.row;
+      if (lo_[i] == kInfinity || hi_[i] == -kInfinity) return QpStatus::kInfeasible;  // zero row
+      entering_side_ = worst.side;
+      if (worst.side == Side::kEquality) entering_sign_ = worst.value > hi_[i] ? 1.0 : -1.0;
+      else entering_sign_ = worst.side == Side::kUpper ? 1.0 : -1.0;
+      if (!enter(i, 0.0, settings, pending, pending_lambda)) return QpStatus::kInfeasible;
     }
+  }
+
+  struct Violation {
+    int row = -1;  // -1: none beyond its tolerance
+    Side side = Side::kInactive;
+    double value = 0.0;  // m_i'u
+  };
+
+  // The row outside the working set farthest from its bounds in the least-distance space
+  // (the normalized violation), among those violated beyond their tolerance. Rows in the
+  // working set and free rows are not evaluated; an unbounded side gives -inf.
+  Violation most_violated() const noexcept {
+    Violation worst;
+    double worst_violation = 0.0;
+    for (int i = 0; i < n_ + m_; ++i) {
+      if (side_[i] != Side::kInactive || (lo_[i] == -kInfinity && hi_[i] == kInfinity)) continue;
+      const double value = row_value(i, u_);
+      const double below = lo_[i] - value;
+      const double above = value - hi_[i];
+      const double violation = std::max(below, above);
+      if (violation > worst_violation && violation > tolerance_[i]) {
+        worst_violation = violation;
+        worst.row = i;
+        worst.value = value;
+        worst.side = lo_[i] == hi_[i] ? Side::kEquality : (below > above ? Side::kLower : Side::kUpper);
+      }
+    }
+    return worst;
+  }
+
+  double smallest_pivot() const noexcept {
+    double d = 1.0;
+    for (int k = 0; k < active_count_; ++k) d = std::min(d, d_[k]);
+    return d;
+  }
+
+  // lambda += (M_W M_W')^-1 (M_W u - b_W), then u = -M_W' lambda again; kept only when every
+  // multiplier keeps its sign (the iteration stays dual feasible).
+  void refine_lambda(const QpSettings& settings) noexcept {
+    const int r = active_count_;
+    for (int k = 0; k < r; ++k) {
+      const int c = active_[k];
+      work_[k] = row_value(c, u_) - (side_[c] == Side::kLower ? lo_[c] : hi_[c]);
+    }
+    for (int k = 0; k < r; ++k) work_[k] -= kernels::dot(address(l_, k, 0), work_.data(), k);
+    for (int k = 0; k < r; ++k) work_[k] /= d_[k];
+    back_substitute(work_.data(), r);
+    for (int k = 0; k < r; ++k) {
+      const Side s = side_[active_[k]];
+      const double refined = lambda_[k] + work_[k];
+      if ((s == Side::kUpper && refined < -settings.dual_tolerance) ||
+          (s == Side::kLower && refined > settings.dual_tolerance))
+        return;
+    }
+    for (int k = 0; k < r; ++k) lambda_[k] += work_[k];
+    compute_u();
+  }
+
+  // Rebuilds the LDL' factors of the working set from its rows in order; a row that has
+  // become dependent on the rows before it leaves (its multiplier with it).
+  void refactorize_working_set() noexcept {
+    const int r = active_count_;
+    std::array<int, kMaxVariables> rows{};
+    std::array<double, kMaxVariables> multipliers{};
+    for (int k = 0; k < r; ++k) {
+      rows[k] = active_[k];
+      multipliers[k] = lambda_[k];
+    }
+    active_count_ = 0;
+    forward_count_ = 0;
+    for (int k = 0; k < r; ++k) {
+      if (append_active(rows[k])) {
+        lambda_[active_count_ - 1] = multipliers[k];
+      } else {
+        side_[rows[k]] = Side::kInactive;
+      }
+    }
+    compute_u();
   }
 
   // Adds row i with multiplier `lambda_i` to the working set. When i depends on the working
@@ -442,7 +536,7 @@ class DualActiveSetSolver {
   // no multiplier blocks: the dual is unbounded, the QP infeasible.
   bool enter(int i, double lambda_i, const QpSettings& settings, int& pending, double& pending_lambda) noexcept {
     const int r = active_count_;
-    if (append_active(i, settings)) {
+    if (append_active(i)) {
       side_[i] = entering_side_;
       lambda_[r] = lambda_i;
       pending = -1;
@@ -479,7 +573,7 @@ class DualActiveSetSolver {
   // linearly dependent on the entries (pivot below tolerance) or the working set already
   // holds n rows. new_row_ keeps its would-be L row l = D^-1 L^-1 g (g_k = m_k'm_i) either
   // way.
-  bool append_active(int i, const QpSettings& settings) noexcept {
+  bool append_active(int i) noexcept {
     const int r = active_count_;
     double d = 1.0;  // |m_i|^2 of a unit row, minus its projection on the working set
     for (int k = 0; k < r; ++k) {
@@ -489,7 +583,7 @@ class DualActiveSetSolver {
       new_row_[k] = y / d_[k];
       d -= y * new_row_[k];
     }
-    if (r == n_ || d < settings.pivot_tolerance) return false;
+    if (r == n_ || d < pivot_tolerance_) return false;
     for (int k = 0; k < r; ++k) l_(r, k) = new_row_[k];
     l_(r, r) = 1.0;
     d_[r] = d;
@@ -559,12 +653,10 @@ class DualActiveSetSolver {
       kernels::axpy(-lambda_[k], address(normals_, c, b), u_.data() + b, span_end_[c] - b);
     }
   }
-  // values_ = M w: m_i'w for every row, over each row's nonzero span.
-  void compute_row_values(const VariableVector& w) noexcept {
-    for (int i = 0; i < n_ + m_; ++i) {
-      const int b = span_begin_[i];
-      values_[i] = kernels::dot(address(normals_, i, b), w.data() + b, span_end_[i] - b);
-    }
+  // m_i'w over the row's nonzero span.
+  double row_value(int i, const VariableVector& w) const noexcept {
+    const int b = span_begin_[i];
+    return kernels::dot(address(normals_, i, b), w.data() + b, span_end_[i] - b);
   }
   double dot_rows(int a, int b) const noexcept {
     const int begin = std::max(span_begin_[a], span_begin_[b]);
@@ -575,7 +667,8 @@ class DualActiveSetSolver {
   void recover_primal() noexcept {
     const VariableVector w = u_ - v_;
     x_.resize(n_);
-    for (int i = 0; i < n_; ++i) x_[i] = kernels::dot(address(r_inverse_, i, i), w.data() + i, n_ - i);
+    // Row i of R^-1 has bound i's normal's nonzeros.
+    for (int i = 0; i < n_; ++i) x_[i] = kernels::dot(address(r_inverse_, i, i), w.data() + i, span_end_[i] - i);
   }
   // z_j = lambda / |m_j| for bounds, y_i likewise for rows.
   void recover_multipliers() noexcept {
@@ -589,12 +682,18 @@ class DualActiveSetSolver {
     }
   }
 
+  static constexpr int kStallLimit = 10;              // full steps without progress before refactorizing
+  static constexpr double kProgressTolerance = 1e-14;  // of 0.5 |u|^2, relative
+  static constexpr double kRefinementPivot = 1e-6;     // refine lambda below this D of a unit row
+  static constexpr double kMaxPivotTolerance = 1e-6;   // the cycling guard raises the pivot tolerance up to this
+
   // Problem sizes and mode.
   int n_ = 0;
   int m_ = 0;
   bool proximal_ = false;
   double proximal_eps_ = 0.0;  // eps of H + eps I in proximal mode
   bool factored_ = false;
+  double pivot_tolerance_ = 1e-12;  // settings.pivot_tolerance, raised by the cycling guard within a solve
   QpStatus status_ = QpStatus::kInvalidInput;
   int iterations_ = 0;
   double objective_ = 0.0;
@@ -602,6 +701,7 @@ class DualActiveSetSolver {
   // Factorizations of H and the least-distance rows.
   SquareMatrix r_;          // H (+ eps I) = R'R
   SquareMatrix r_inverse_;
+  std::array<int, kMaxVariables> r_row_end_{};  // one past the last nonzero of each row of R
   NormalMatrix normals_;
   ConstraintVector norms_;          // |m_i| before normalization
   ConstraintVector inverse_norms_;  // 1 / |m_i|, 0 for a zero row
@@ -610,7 +710,7 @@ class DualActiveSetSolver {
   ConstraintVector lo_;
   ConstraintVector hi_;
   ConstraintVector tolerance_;  // primal tolerance * max(1, |finite bounds|) / |m_i|
-  ConstraintVector values_;             // m_i'v while setting bounds, then m_i'u
+  ConstraintVector values_;    // m_i'v of each row while its bounds are set
   VariableVector v_;
 
   // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
