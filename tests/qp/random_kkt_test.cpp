@@ -385,15 +385,17 @@ TEST(RandomKkt, InvalidInputIsRejected) {
     struct Case {
       const char* what;
       void (*mutate)(Problem&, int, int, double);
+      bool matrix_entry = false;  // an entry of H or A: solve_changed_vectors does not read them
     };
     const Case cases[] = {
-        {"NaN in H", [](Problem& p, int jj, int, double v) { p.H(jj, jj) = v; }},
-        {"NaN in H off the diagonal", [](Problem& p, int jj, int, double v) { p.H(jj, (jj + 1) % p.variables()) = v; }},
-        {"infinity in H", [](Problem& p, int jj, int, double) { p.H(jj, jj) = qp::kInfinity; }},
+        {"NaN in H", [](Problem& p, int jj, int, double v) { p.H(jj, jj) = v; }, true},
+        {"NaN in H off the diagonal", [](Problem& p, int jj, int, double v) { p.H(jj, (jj + 1) % p.variables()) = v; },
+         true},
+        {"infinity in H", [](Problem& p, int jj, int, double) { p.H(jj, jj) = qp::kInfinity; }, true},
         {"NaN in f", [](Problem& p, int jj, int, double v) { p.f[jj] = v; }},
         {"infinity in f", [](Problem& p, int jj, int, double) { p.f[jj] = -qp::kInfinity; }},
-        {"NaN in A", [](Problem& p, int jj, int ii, double v) { p.A(ii, jj) = v; }},
-        {"infinity in A", [](Problem& p, int jj, int ii, double) { p.A(ii, jj) = qp::kInfinity; }},
+        {"NaN in A", [](Problem& p, int jj, int ii, double v) { p.A(ii, jj) = v; }, true},
+        {"infinity in A", [](Problem& p, int jj, int ii, double) { p.A(ii, jj) = qp::kInfinity; }, true},
         {"NaN in lb", [](Problem& p, int jj, int, double v) { p.lb[jj] = v; }},
         {"NaN in uA", [](Problem& p, int, int ii, double v) { p.uA[ii] = v; }},
         {"NaN in lA", [](Problem& p, int, int ii, double v) { p.lA[ii] = v; }},
@@ -413,10 +415,22 @@ TEST(RandomKkt, InvalidInputIsRejected) {
       EXPECT_EQ(solver->solve(*problem, qp::QpSettings{}), qp::QpStatus::kInvalidInput) << "seed " << seed << ": " << c.what;
       EXPECT_EQ(solver->status(), qp::QpStatus::kInvalidInput);
       EXPECT_TRUE(solver->x().allFinite()) << c.what;
-      // The changed-vectors path validates as well (its H and A are as before for most cases).
+      // The changed-vectors path validates the sizes and the vectors it reads. It does not
+      // read H and A (the factors of the last solve stand for them): a bad entry there leaves
+      // the solution of the base problem, finite and unchanged.
       ASSERT_EQ(solver->solve(*base, qp::QpSettings{}), qp::QpStatus::kOptimal);
-      EXPECT_EQ(solver->solve_changed_vectors(*problem, qp::QpSettings{}), qp::QpStatus::kInvalidInput)
-          << "seed " << seed << ": " << c.what << " (solve_changed_vectors)";
+      const Eigen::VectorXd base_x = solver->x();
+      const double base_objective = solver->objective();
+      const qp::QpStatus changed = solver->solve_changed_vectors(*problem, qp::QpSettings{});
+      if (c.matrix_entry) {
+        EXPECT_EQ(changed, qp::QpStatus::kOptimal) << "seed " << seed << ": " << c.what << " (solve_changed_vectors)";
+        EXPECT_LE((solver->x() - base_x).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, base_x.cwiseAbs().maxCoeff()))
+            << c.what;
+        EXPECT_TRUE(std::isfinite(solver->objective())) << c.what;
+        EXPECT_NEAR(solver->objective(), base_objective, 1e-12 * std::max(1.0, std::abs(base_objective))) << c.what;
+      } else {
+        EXPECT_EQ(changed, qp::QpStatus::kInvalidInput) << "seed " << seed << ": " << c.what << " (solve_changed_vectors)";
+      }
     }
     // Sizes over the capacity cannot be set: resize refuses them and leaves the problem usable.
     EXPECT_FALSE(problem->resize(kMaxVariables + 1, 0));

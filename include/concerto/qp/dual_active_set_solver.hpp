@@ -73,12 +73,13 @@ class DualActiveSetSolver {
   }
 
   // Only f, lb, ub, lA and uA changed since the last solve (same H, A, sizes and row ids):
-  // keeps the factorizations and the working set's factors.
+  // keeps the factorizations and the working set's factors. H and A are neither read nor
+  // checked (the factors of the last solve() stand for them); f and the bounds are checked.
   [[nodiscard]] QpStatus solve_changed_vectors(const Problem& problem, const QpSettings& settings) noexcept {
     if (!factored_ || problem.variables() != n_ || problem.rows() != m_) return solve(problem, settings);
     iterations_ = 0;
     pivot_tolerance_ = settings.pivot_tolerance;
-    if (!valid(problem)) return fail(QpStatus::kInvalidInput);
+    if (!valid_sizes_and_vectors(problem)) return fail(QpStatus::kInvalidInput);
     // A working-set row whose active bound became infinite or changed side leaves.
     for (int k = active_count_ - 1; k >= 0; --k) {
       const int c = active_[k];
@@ -152,13 +153,15 @@ class DualActiveSetSolver {
   }
 
   static bool valid(const Problem& p) noexcept {
+    return valid_sizes_and_vectors(p) && all_finite(p.H) && (p.rows() == 0 || all_finite(p.A));
+  }
+  static bool valid_sizes_and_vectors(const Problem& p) noexcept {
     const int n = p.variables();
     const int m = p.rows();
     if (n < 1 || n > kMaxVariables || m < 0 || m > kMaxRows || p.H.rows() != n || p.H.cols() != n ||
         p.lb.size() != n || p.ub.size() != n || p.A.rows() != m || (m > 0 && p.A.cols() != n) || p.uA.size() != m)
       return false;
-    if (!all_finite(p.H) || !all_finite(p.f) || (m > 0 && !all_finite(p.A))) return false;
-    return ordered(p.lb, p.ub) && (m == 0 || ordered(p.lA, p.uA));
+    return all_finite(p.f) && ordered(p.lb, p.ub) && (m == 0 || ordered(p.lA, p.uA));
   }
   // No NaN and no infinity: x * 0 is NaN exactly for those, and one NaN makes the sum NaN
   // (a vectorized sum, about four times faster than a test per entry).
@@ -369,9 +372,10 @@ class DualActiveSetSolver {
       }
     }
     if (status_ == QpStatus::kOptimal && !x_.allFinite()) status_ = QpStatus::kNumericalFailure;
-    // x'Hx = |R x|^2 = |u - v|^2 from the factors (O(n)); with the proximal term R'R is
-    // H + eps I, and that needs H itself.
-    objective_ = (proximal_ ? 0.5 * x_.dot(p.H * x_) : 0.5 * (u_ - v_).squaredNorm()) + p.f.dot(x_);
+    // x'Hx = |R x|^2 - eps |x|^2 = |u - v|^2 - eps |x|^2 from the factors (R'R = H + eps I,
+    // eps = 0 without the proximal term): O(n), and H is not read again.
+    const double eps = proximal_ ? proximal_eps_ : 0.0;
+    objective_ = 0.5 * ((u_ - v_).squaredNorm() - eps * x_.squaredNorm()) + p.f.dot(x_);
     recover_multipliers();
     return status_;
   }
@@ -653,10 +657,12 @@ class DualActiveSetSolver {
       kernels::axpy(-lambda_[k], address(normals_, c, b), u_.data() + b, span_end_[c] - b);
     }
   }
-  // m_i'w over the row's nonzero span.
+  // m_i'w over the row's nonzero span (one entry for a bound of a diagonal H).
   double row_value(int i, const VariableVector& w) const noexcept {
     const int b = span_begin_[i];
-    return kernels::dot(address(normals_, i, b), w.data() + b, span_end_[i] - b);
+    const int length = span_end_[i] - b;
+    const double* normal = address(normals_, i, b);
+    return length == 1 ? normal[0] * w[b] : kernels::dot(normal, w.data() + b, length);
   }
   double dot_rows(int a, int b) const noexcept {
     const int begin = std::max(span_begin_[a], span_begin_[b]);

@@ -20,13 +20,30 @@ namespace concerto::qp::kernels {
     s2 += a[i + 2] * b[i + 2];
     s3 += a[i + 3] * b[i + 3];
   }
-  for (; i < n; ++i) s0 += a[i] * b[i];
+  if (i + 2 <= n) {  // the tail in at most two steps, not a loop of up to three
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    i += 2;
+  }
+  if (i < n) s2 += a[i] * b[i];
   return (s0 + s1) + (s2 + s3);
 }
 
 // y[i] += alpha x[i] over n entries; x and y do not overlap.
 inline void axpy(double alpha, const double* __restrict x, double* __restrict y, int n) noexcept {
-  for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    y[i] += alpha * x[i];
+    y[i + 1] += alpha * x[i + 1];
+    y[i + 2] += alpha * x[i + 2];
+    y[i + 3] += alpha * x[i + 3];
+  }
+  if (i + 2 <= n) {
+    y[i] += alpha * x[i];
+    y[i + 1] += alpha * x[i + 1];
+    i += 2;
+  }
+  if (i < n) y[i] += alpha * x[i];
 }
 
 // y0[i] += a0 x[i], ..., y3[i] += a3 x[i] over n entries: four rows updated from one load of
