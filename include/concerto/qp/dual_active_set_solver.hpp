@@ -265,6 +265,7 @@ class DualActiveSetSolver {
       v_[k] *= r_inverse_(k, k);  // 1 / R(k, k): no division on the substitution's chain
       kernels::axpy(-v_[k], address(r_, k, k + 1), v_.data() + k + 1, r_row_end_[k] - k - 1);
     }
+    v_norm_ = v_.norm();
     const int c = n + m_;
     lo_.resize(c);
     hi_.resize(c);
@@ -467,7 +468,11 @@ class DualActiveSetSolver {
   // working set and free rows are not evaluated; an unbounded side gives -inf.
   Violation most_violated() const noexcept {
     Violation worst;
-    double worst_violation = 0.0;
+    // No row is held to less than the rounding of its value: m_i'u and the bound offset
+    // m_i'v carry errors of about eps (|u| + |v|), and when f is large u and v are large and
+    // nearly cancel (x = R^-1 (u - v)); below that floor the iteration chases rounding.
+    const double floor = kRoundingFloor * (u_.norm() + v_norm_);
+    double worst_violation = floor;
     for (int i = 0; i < n_ + m_; ++i) {
       if (side_[i] != Side::kInactive || (lo_[i] == -kInfinity && hi_[i] == kInfinity)) continue;
       const double value = row_value(i, u_);
@@ -692,6 +697,7 @@ class DualActiveSetSolver {
   static constexpr double kProgressTolerance = 1e-14;  // of 0.5 |u|^2, relative
   static constexpr double kRefinementPivot = 1e-6;     // refine lambda below this D of a unit row
   static constexpr double kMaxPivotTolerance = 1e-6;   // the cycling guard raises the pivot tolerance up to this
+  static constexpr double kRoundingFloor = 1e-14;      // accepted violation per unit of |u| + |v|, about 45 eps
 
   // Problem sizes and mode.
   int n_ = 0;
@@ -718,6 +724,7 @@ class DualActiveSetSolver {
   ConstraintVector tolerance_;  // primal tolerance * max(1, |finite bounds|) / |m_i|
   ConstraintVector values_;    // m_i'v of each row while its bounds are set
   VariableVector v_;
+  double v_norm_ = 0.0;
 
   // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
   std::array<int, kMaxVariables> active_{};
