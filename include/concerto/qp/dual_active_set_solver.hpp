@@ -259,23 +259,20 @@ class DualActiveSetSolver {
   // accepted violation.
   void compute_row_bounds(const Problem& p, const VariableVector& f_eff, const QpSettings& settings) noexcept {
     const int n = n_;
-    // v = R^-T f: forward substitution with R', along the rows of R.
-    v_ = f_eff;
-    for (int k = 0; k < n; ++k) {
-      v_[k] *= r_inverse_(k, k);  // 1 / R(k, k): no division on the substitution's chain
-      kernels::axpy(-v_[k], address(r_, k, k + 1), v_.data() + k + 1, r_row_end_[k] - k - 1);
-    }
+    // v = R^-T f = sum_k f_k (row k of R^-1)': independent updates, where a substitution
+    // with R' would chain every entry on the one before.
+    v_.setZero(n);
+    for (int k = 0; k < n; ++k) kernels::axpy(f_eff[k], address(r_inverse_, k, k), v_.data() + k, span_end_[k] - k);
     v_norm_ = v_.norm();
     const int c = n + m_;
     lo_.resize(c);
     hi_.resize(c);
     tolerance_.resize(c);
-    values_.resize(c);
-    for (int i = 0; i < c; ++i) values_[i] = row_value(i, v_);  // m_i'v / |m_i| of each normalized row
     for (int j = 0; j < n; ++j) set_row_bounds(j, p.lb[j], p.ub[j], settings.primal_tolerance);
     for (int i = 0; i < m_; ++i) set_row_bounds(n + i, p.lA[i], p.uA[i], settings.primal_tolerance);
     forward_count_ = 0;  // the working set's right-hand side changed
   }
+  // Row i's bounds in the least-distance space, shifted by its offset m_i'v.
   void set_row_bounds(int i, double lo, double hi, double primal_tolerance) noexcept {
     const double inverse_norm = inverse_norms_[i];
     if (inverse_norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
@@ -284,8 +281,9 @@ class DualActiveSetSolver {
       tolerance_[i] = primal_tolerance;
       return;
     }
-    lo_[i] = lo * inverse_norm + values_[i];
-    hi_[i] = hi * inverse_norm + values_[i];
+    const double offset = row_value(i, v_);
+    lo_[i] = lo * inverse_norm + offset;
+    hi_[i] = hi * inverse_norm + offset;
     // The accepted violation is relative to the row's own bounds in the problem's units,
     // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (1 / |m_i|).
     const double size = std::max({1.0, std::abs(lo) < kInfinity ? std::abs(lo) : 0.0,
@@ -346,9 +344,8 @@ class DualActiveSetSolver {
   // ---- the iteration ------------------------------------------------------------------------
 
   QpStatus run(const Problem& p, const QpSettings& settings) noexcept {
-    VariableVector f_eff = p.f;
     if (!proximal_) {
-      compute_row_bounds(p, f_eff, settings);
+      compute_row_bounds(p, p.f, settings);
       status_ = iterate(settings, settings.max_iterations);
       recover_primal();
     } else {
@@ -356,7 +353,7 @@ class DualActiveSetSolver {
       x_prox_.setZero(n_);
       status_ = QpStatus::kIterationLimit;
       for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
-        f_eff = p.f - proximal_eps_ * x_prox_;
+        const VariableVector f_eff = p.f - proximal_eps_ * x_prox_;
         compute_row_bounds(p, f_eff, settings);
         const QpStatus inner = iterate(settings, settings.max_iterations - iterations_);
         recover_primal();
@@ -722,7 +719,6 @@ class DualActiveSetSolver {
   ConstraintVector lo_;
   ConstraintVector hi_;
   ConstraintVector tolerance_;  // primal tolerance * max(1, |finite bounds|) / |m_i|
-  ConstraintVector values_;    // m_i'v of each row while its bounds are set
   VariableVector v_;
   double v_norm_ = 0.0;
 
