@@ -4,6 +4,7 @@
 concerto_add_test(maros_meszaros_test maros_meszaros_test.cpp)
 concerto_add_test(random_kkt_test random_kkt_test.cpp)
 concerto_add_test(warm_start_test warm_start_test.cpp)
+concerto_add_test(soft_rows_test soft_rows_test.cpp)
 
 # Links the counter's object file so its replacements of the allocation entry points are in
 # this executable (see tests/alloc/CMakeLists.txt).

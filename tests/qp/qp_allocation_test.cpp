@@ -1,5 +1,6 @@
 // Allocation-freedom of the QP solver (DESIGN.md section 6): no heap in solve,
-// solve_changed_vectors or the proximal path for a positive semidefinite H, over many solves.
+// solve_changed_vectors, with soft rows or the proximal path for a positive semidefinite H,
+// over many solves.
 
 // Before every include: Eigen checks its own heap use only with EIGEN_RUNTIME_NO_MALLOC,
 // and reports through eigen_assert, which NDEBUG (RelWithDebInfo) would compile out. This
@@ -121,6 +122,34 @@ TEST(QpAllocation, SolveChangedVectorsDoesNotAllocate) {
 
 // A positive semidefinite H (rank n - 2, every variable bounded) takes the proximal path:
 // the Cholesky of H itself fails, so the solver must factorize H + eps I.
+// Soft rows (a slack coordinate of their own in the working set) through both solve paths.
+TEST(QpAllocation, SoftRowsDoNotAllocate) {
+  auto problems = make_problems(21000, 10);
+  for (auto& p : problems)
+    for (int i = 0; i < p->rows(); i += 2) p->soft_weight[i] = 1.0 + i;  // every other row soft
+  auto solver = std::make_unique<qp::DualActiveSetSolver<kMaxVariables, kMaxRows, kMaxRows>>();
+  auto varied = std::make_unique<Problem>();
+  int optimal = 0;
+  int solves = 0;
+  {
+    CountingScope scope;
+    NoMallocGuard guard;
+    for (const auto& p : problems) {
+      *varied = *p;
+      optimal += solver->solve(*varied, qp::QpSettings{}) == qp::QpStatus::kOptimal;
+      ++solves;
+      for (int k = 1; k <= 20; ++k) {
+        varied->f = p->f + 0.01 * static_cast<double>(k % 10 - 5) * p->f.cwiseAbs();
+        optimal += solver->solve_changed_vectors(*varied, qp::QpSettings{}) == qp::QpStatus::kOptimal;
+        ++solves;
+      }
+    }
+    EXPECT_EQ(scope.allocations(), 0u);
+    EXPECT_EQ(scope.deallocations(), 0u);
+  }
+  EXPECT_EQ(optimal, solves);
+}
+
 TEST(QpAllocation, ProximalPathDoesNotAllocate) {
   std::vector<std::unique_ptr<Problem>> problems;
   std::mt19937_64 rng(30000);

@@ -23,24 +23,35 @@ namespace concerto::qp {
 // unit length. The dual active-set iteration keeps a working set W of rows held at one
 // of their bounds and dual-feasible multipliers lambda (>= 0 at an upper bound, <= 0 at a
 // lower one, free for an equality), with u = -M_W' lambda:
-//   1. solve (M_W M_W') lambda* = -b_W with the LDL' factors of M_W M_W';
+//   1. solve (M_W M_W') lambda* = -b_W with the LDL' factors of M_W M_W' (the forward
+//      substitution kept across iterations: O(|W|) after an append);
 //   2. if lambda* has the right signs, take it; stop when no row is violated by more than
-//      the primal tolerance, else add the most violated row to W (one LDL' row, O(|W| n));
-//      a row dependent on W moves lambda along the null direction until a multiplier
-//      reaches zero and leaves (none reaching zero certifies infeasibility);
+//      its tolerance, else add the row with the largest normalized violation to W (one
+//      LDL' row, O(|W| n)); a row dependent on W moves lambda along the null direction
+//      until a multiplier reaches zero and leaves (none reaching zero certifies
+//      infeasibility);
 //   3. otherwise step from lambda toward lambda* until the first multiplier reaches zero
 //      and remove it (a rank-one LDL' update, O(|W|^2)).
-// Per iteration O((n + m) n) for the violation scan. A solve with changed H and A costs the
-// Cholesky and R^-1 (n^3 / 2) and the normals (m n^2 / 2); solve_changed_vectors() (same H
-// and A, changed f and bounds) keeps both and the factors of the working set: O((n + m) n).
+// At the end, nearly dependent working sets (a pivot below 1e-6) get one step of iterative
+// refinement of lambda; a dual objective that stops rising for 10 full steps (cycling by
+// rounding) raises the pivot tolerance and refactorizes the working set. Soft rows carry
+// their slack as a coordinate of their own normal, so they cost no variable.
+// Per iteration O((n + m) n) for the violation scan (each row over its nonzero span). A
+// solve with changed H and A costs the Cholesky and R^-1 (n^3 / 3) and the normals
+// (m n^2 / 2); solve_changed_vectors() (same H and A, changed f and bounds) keeps both and
+// the factors of the working set: O((n + m) n).
 // H only positive semidefinite: proximal iterations on H + eps I with f - eps x_k.
-template <int kMaxVariables, int kMaxRows>
+// kMaxSoftRows bounds how many rows of a problem may be soft (each soft row in the working
+// set adds one to its capacity, its slack coordinate a dimension of its own).
+template <int kMaxVariables, int kMaxRows, int kMaxSoftRows = 0>
 class DualActiveSetSolver {
  public:
+  static_assert(kMaxSoftRows >= 0 && kMaxSoftRows <= kMaxRows, "soft rows are some of the general rows");
   using Problem = QpProblem<kMaxVariables, kMaxRows>;
   using VariableVector = typename Problem::VariableVector;
   using RowVector = typename Problem::RowVector;
   static constexpr int kMaxConstraints = kMaxVariables + kMaxRows;
+  static constexpr int kMaxWorkingSet = kMaxVariables + kMaxSoftRows;
 
   // H and A (or the sizes) may have changed: factorizes again and warm starts from the
   // previous working set, matched by variable index and row id.
@@ -128,8 +139,8 @@ class DualActiveSetSolver {
   using ConstraintVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxConstraints, 1>;
   // The working set's unit lower triangular L (row-major) and vectors over its entries, at
   // full capacity; only the leading |W| entries are used.
-  using WorkingMatrix = Eigen::Matrix<double, kMaxVariables, kMaxVariables, Eigen::RowMajor>;
-  using WorkingVector = Eigen::Matrix<double, kMaxVariables, 1>;
+  using WorkingMatrix = Eigen::Matrix<double, kMaxWorkingSet, kMaxWorkingSet, Eigen::RowMajor>;
+  using WorkingVector = Eigen::Matrix<double, kMaxWorkingSet, 1>;
 
   struct SavedEntry {  // a working-set entry kept across solves of changed H and A
     bool is_bound = false;
@@ -153,13 +164,16 @@ class DualActiveSetSolver {
   }
 
   static bool valid(const Problem& p) noexcept {
-    return valid_sizes_and_vectors(p) && all_finite(p.H) && (p.rows() == 0 || all_finite(p.A));
+    return valid_sizes_and_vectors(p) && all_finite(p.H) &&
+           (p.rows() == 0 || (all_finite(p.A) && (p.soft_weight.array() >= 0.0 && p.soft_weight.array() < kInfinity).all() &&
+                              (p.soft_weight.array() > 0.0).count() <= kMaxSoftRows));
   }
   static bool valid_sizes_and_vectors(const Problem& p) noexcept {
     const int n = p.variables();
     const int m = p.rows();
     if (n < 1 || n > kMaxVariables || m < 0 || m > kMaxRows || p.H.rows() != n || p.H.cols() != n ||
-        p.lb.size() != n || p.ub.size() != n || p.A.rows() != m || (m > 0 && p.A.cols() != n) || p.uA.size() != m)
+        p.lb.size() != n || p.ub.size() != n || p.A.rows() != m || (m > 0 && p.A.cols() != n) || p.uA.size() != m ||
+        p.soft_weight.size() != m)
       return false;
     return all_finite(p.f) && ordered(p.lb, p.ub) && (m == 0 || ordered(p.lA, p.uA));
   }
@@ -238,10 +252,19 @@ class DualActiveSetSolver {
                            address(normals_, n + i + 2, l), address(normals_, n + i + 3, l), n - l);
     for (; i < m_; ++i)
       for (int l = 0; l < n; ++l) kernels::axpy(p.A(i, l), address(r_inverse_, l, l), address(normals_, n + i, l), n - l);
+    // A soft row (weight rho) is the hard row a_i'x - s_i of a slack s_i with curvature rho;
+    // its least-distance normal has one more coordinate, -1 / sqrt(rho), of its own. That
+    // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
+    // another row, so the slack never appears as a variable (DAQP's soft constraints).
+    dimension_ = n;
     for (i = 0; i < c; ++i) {
-      const double norm = normals_.row(i).norm();
+      const double rho = i < n ? 0.0 : p.soft_weight[i - n];
+      dimension_ += rho > 0.0 ? 1 : 0;
+      const double own = rho > 0.0 ? 1.0 / rho : 0.0;  // the slack coordinate's square
+      const double norm = std::sqrt(normals_.row(i).squaredNorm() + own);
       norms_[i] = norm;
       inverse_norms_[i] = norm > 0.0 ? 1.0 / norm : 0.0;
+      soft_share_[i] = norm > 0.0 ? own / (norm * norm) : 0.0;
       if (norm > 0.0) normals_.row(i) *= inverse_norms_[i];
       int begin = 0;
       int end = n;
@@ -334,7 +357,7 @@ class DualActiveSetSolver {
       }
       if (c < 0 || side_[c] != Side::kInactive || norms_[c] == 0.0) continue;
       const Side side = side_for(c, p, e.side);
-      if (side == Side::kInactive || active_count_ == n_) continue;
+      if (side == Side::kInactive || active_count_ == dimension_) continue;
       if (!append_active(c)) continue;  // dependent on the rows restored before it
       side_[c] = side;
       lambda_[active_count_ - 1] = 0.0;
@@ -371,9 +394,10 @@ class DualActiveSetSolver {
     }
     if (status_ == QpStatus::kOptimal && !x_.allFinite()) status_ = QpStatus::kNumericalFailure;
     // x'Hx = |R x|^2 - eps |x|^2 = |u - v|^2 - eps |x|^2 from the factors (R'R = H + eps I,
-    // eps = 0 without the proximal term): O(n), and H is not read again.
+    // eps = 0 without the proximal term): O(n), and H is not read again. The soft rows'
+    // penalties sum_i 0.5 rho_i s_i^2 are their slack coordinates' share of |u|^2.
     const double eps = proximal_ ? proximal_eps_ : 0.0;
-    objective_ = 0.5 * ((u_ - v_).squaredNorm() - eps * x_.squaredNorm()) + p.f.dot(x_);
+    objective_ = 0.5 * ((u_ - v_).squaredNorm() - eps * x_.squaredNorm() + slack_coordinates_squared()) + p.f.dot(x_);
     recover_multipliers();
     return status_;
   }
@@ -427,7 +451,7 @@ class DualActiveSetSolver {
       // kMaxPivotTolerance) and the working set is factorized again from its rows, dropping
       // those that now depend on the rows before them: they enter again only through the
       // null-space step meant for dependent rows.
-      const double now = 0.5 * u_.squaredNorm();
+      const double now = 0.5 * (u_.squaredNorm() + slack_coordinates_squared());
       stalled = now > best_distance + kProgressTolerance * std::max(1.0, now) ? 0 : stalled + 1;
       best_distance = std::max(best_distance, now);
       if (stalled >= kStallLimit && pivot_tolerance_ < kMaxPivotTolerance) {
@@ -486,6 +510,13 @@ class DualActiveSetSolver {
     return worst;
   }
 
+  // |u|^2 over the soft rows' own coordinates: lambda_k^2 times each row's share.
+  double slack_coordinates_squared() const noexcept {
+    double sum = 0.0;
+    for (int k = 0; k < active_count_; ++k) sum += lambda_[k] * lambda_[k] * soft_share_[active_[k]];
+    return sum;
+  }
+
   double smallest_pivot() const noexcept {
     double d = 1.0;
     for (int k = 0; k < active_count_; ++k) d = std::min(d, d_[k]);
@@ -498,7 +529,7 @@ class DualActiveSetSolver {
     const int r = active_count_;
     for (int k = 0; k < r; ++k) {
       const int c = active_[k];
-      work_[k] = row_value(c, u_) - (side_[c] == Side::kLower ? lo_[c] : hi_[c]);
+      work_[k] = row_value(c, u_) - lambda_[k] * soft_share_[c] - (side_[c] == Side::kLower ? lo_[c] : hi_[c]);
     }
     for (int k = 0; k < r; ++k) work_[k] -= kernels::dot(address(l_, k, 0), work_.data(), k);
     for (int k = 0; k < r; ++k) work_[k] /= d_[k];
@@ -518,8 +549,8 @@ class DualActiveSetSolver {
   // become dependent on the rows before it leaves (its multiplier with it).
   void refactorize_working_set() noexcept {
     const int r = active_count_;
-    std::array<int, kMaxVariables> rows{};
-    std::array<double, kMaxVariables> multipliers{};
+    std::array<int, kMaxWorkingSet> rows{};
+    std::array<double, kMaxWorkingSet> multipliers{};
     for (int k = 0; k < r; ++k) {
       rows[k] = active_[k];
       multipliers[k] = lambda_[k];
@@ -589,7 +620,7 @@ class DualActiveSetSolver {
       new_row_[k] = y / d_[k];
       d -= y * new_row_[k];
     }
-    if (r == n_ || d < pivot_tolerance_) return false;
+    if (r == dimension_ || d < pivot_tolerance_) return false;
     for (int k = 0; k < r; ++k) l_(r, k) = new_row_[k];
     l_(r, r) = 1.0;
     d_[r] = d;
@@ -699,6 +730,7 @@ class DualActiveSetSolver {
   // Problem sizes and mode.
   int n_ = 0;
   int m_ = 0;
+  int dimension_ = 0;  // of the least-distance space: n plus one slack coordinate per soft row
   bool proximal_ = false;
   double proximal_eps_ = 0.0;  // eps of H + eps I in proximal mode
   bool factored_ = false;
@@ -714,6 +746,7 @@ class DualActiveSetSolver {
   NormalMatrix normals_;
   ConstraintVector norms_;          // |m_i| before normalization
   ConstraintVector inverse_norms_;  // 1 / |m_i|, 0 for a zero row
+  std::array<double, kMaxConstraints> soft_share_{};  // a soft row's own coordinate squared over |m_i|^2; 0 when hard
   std::array<int, kMaxConstraints> span_begin_{};  // nonzero columns [begin, end) of each normal
   std::array<int, kMaxConstraints> span_end_{};
   ConstraintVector lo_;
@@ -723,14 +756,14 @@ class DualActiveSetSolver {
   double v_norm_ = 0.0;
 
   // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
-  std::array<int, kMaxVariables> active_{};
+  std::array<int, kMaxWorkingSet> active_{};
   int active_count_ = 0;
   std::array<Side, kMaxConstraints> side_{};
   Side entering_side_ = Side::kInactive;
   double entering_sign_ = 1.0;
   WorkingMatrix l_ = WorkingMatrix::Zero();
-  std::array<double, kMaxVariables> d_{};
-  std::array<double, kMaxVariables> lambda_{};
+  std::array<double, kMaxWorkingSet> d_{};
+  std::array<double, kMaxWorkingSet> lambda_{};
   WorkingVector forward_ = WorkingVector::Zero();  // L^-1 (-b_W), valid for the first forward_count_
   int forward_count_ = 0;
   WorkingVector lambda_star_ = WorkingVector::Zero();
@@ -739,7 +772,7 @@ class DualActiveSetSolver {
   WorkingVector work_ = WorkingVector::Zero();
 
   // Warm start across changed H and A.
-  std::array<SavedEntry, kMaxVariables> saved_{};
+  std::array<SavedEntry, kMaxWorkingSet> saved_{};
   int saved_count_ = 0;
   std::array<std::uint32_t, (kMaxRows > 0 ? kMaxRows : 1)> previous_row_id_{};
 

@@ -16,6 +16,8 @@ inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // resize) may change between solves without reallocation. A row with lA == uA is an
 // equality; infinite bounds are allowed (-inf lower, +inf upper). H is symmetric positive
 // definite (positive semidefinite is handled by the solver's proximal iterations).
+// A row with soft_weight rho > 0 is soft: it may be violated, at the cost
+// 0.5 rho dist(A_i x, [lA_i, uA_i])^2 added to the objective; rho = 0 (the default) is hard.
 template <int kMaxVariables, int kMaxRows>
 struct QpProblem {
   static_assert(kMaxVariables > 0, "a QP has at least one variable");
@@ -37,12 +39,14 @@ struct QpProblem {
   RowMatrix A;
   RowVector lA;
   RowVector uA;
+  RowVector soft_weight;  // rho_i >= 0 of each row, 0 for a hard row
   // The caller's identity of each general row, so a warm start finds the rows of the
   // previous working set again after rows were added or dropped. Defaults to the index.
   std::array<std::uint32_t, (kMaxRows > 0 ? kMaxRows : 1)> row_id{};
 
   // Sets the sizes (n <= kMaxVariables, m <= kMaxRows; returns false otherwise) and the
-  // data to H = 0, f = 0, free variables, rows unbounded, row_id[i] = i. No allocation.
+  // data to H = 0, f = 0, free variables, rows unbounded and hard, row_id[i] = i. No
+// allocation.
   [[nodiscard]] bool resize(int n, int m) noexcept {
     if (n < 1 || n > kMaxVariables || m < 0 || m > kMaxRows) return false;
     H.setZero(n, n);
@@ -52,6 +56,7 @@ struct QpProblem {
     A.setZero(m, n);
     lA.setConstant(m, -kInfinity);
     uA.setConstant(m, kInfinity);
+    soft_weight.setZero(m);
     for (int i = 0; i < m; ++i) row_id[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(i);
     return true;
   }
