@@ -15,3 +15,7 @@ target_link_libraries(kinematics_bench PRIVATE benchmark::benchmark ${orocos_kdl
 # Benchmark: the protocol asks for the distribution of single solves).
 add_executable(qp_protocol_bench qp_protocol_bench.cpp)
 target_link_libraries(qp_protocol_bench PRIVATE concerto concerto_warnings)
+
+# Strict priority levels on a controller-shaped problem whose data moves every cycle.
+add_executable(hierarchy_bench hierarchy_bench.cpp)
+target_link_libraries(hierarchy_bench PRIVATE concerto_core concerto_warnings)

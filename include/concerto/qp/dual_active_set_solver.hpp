@@ -72,8 +72,11 @@ class DualActiveSetSolver {
       // eps relative to the scale of H: an absolute eps far below H's large entries makes the
       // least-distance rows nearly dependent (a working set with condition 1/eps), and the
       // rows the solution holds lose their digits.
+      // A soft row adds the curvature rho_i a_i a_i' through its slack: it counts too.
       double scale = 1.0;
       for (int j = 0; j < n_; ++j) scale = std::max(scale, std::abs(problem.H(j, j)));
+      for (int i = 0; i < m_; ++i)
+        if (problem.soft_weight[i] > 0.0) scale = std::max(scale, problem.soft_weight[i] * problem.A.row(i).squaredNorm());
       proximal_eps_ = settings.proximal_weight * scale;
       if (!factorize(problem.H, proximal_eps_)) return fail(QpStatus::kNumericalFailure);
     }

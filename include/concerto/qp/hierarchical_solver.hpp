@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Core>
 
@@ -15,24 +16,29 @@
 
 namespace concerto::qp {
 
-// Method. Level l is one QP in [x; s], s one slack per task row of level l:
-//   minimize sum_i w_i s_i^2 (+ regularization |x|^2 at the last level)
-//   subject to level 0, lo_i <= J_i x - s_i <= hi_i for the rows of level l, and every row
-//   of a level above held to what that level achieved: J_j x in [min(lo_j, v_j),
-//   max(hi_j, v_j)] widened by the primal tolerance, v_j = J_j x at that level's optimum.
+// Method. Level l is one QP in x, its rows soft (DualActiveSetSolver's soft rows, weight
+// rho_i = 2 w_i: the slack of each row is a coordinate of its own in the least-distance
+// space, never a variable):
+//   minimize sum_i w_i dist(J_i x, [lo_i, hi_i])^2 (+ regularization |x|^2 at the last level)
+//   subject to level 0 and every row of a level above held to what that level achieved:
+//   J_j x in [min(lo_j, v_j), max(hi_j, v_j)] widened by the primal tolerance, v_j = J_j x
+//   at that level's optimum.
 // The interval is exact, not a relaxation: a level's weighted objective is strictly convex
 // in the values J x of its rows, so every optimizer of the level gives the same values,
 // and a row held within them can neither lose its own achievement nor let another row of
 // its level lose one. So a level is never traded for a lower one beyond that tolerance.
-// Cost per level: one QP with n + t_l variables and m + t rows (t_l rows of the level, t
-// in all); the levels above the last have no curvature in x and take the proximal
-// iterations of the solver, the last one is strictly convex.
+// Cost per level: one QP with n variables and m + t rows (t task rows in all, t_l of them
+// soft), warm started from the same level's working set of the previous solve (rows keyed
+// by identity, so a cycle whose data moved starts where the last one ended); the levels
+// above the last have no curvature in x and take the proximal iterations of the solver,
+// the last one is strictly convex. Storage: one solver per level. Measured against the
+// former formulation with one slack variable per row and cold levels: bench/hierarchy_bench.
 template <int kMaxVariables, int kMaxHardRows, int kMaxTaskRows, int kMaxLevels>
 class HierarchicalSolver {
  public:
   static_assert(kMaxLevels > 0, "at least one priority level");
   using Problem = HierarchicalProblem<kMaxVariables, kMaxHardRows, kMaxTaskRows>;
-  using LevelQp = QpProblem<kMaxVariables + kMaxTaskRows, kMaxHardRows + kMaxTaskRows>;
+  using LevelQp = QpProblem<kMaxVariables, kMaxHardRows + kMaxTaskRows>;
   using VariableVector = typename Problem::HardRows::VariableVector;
 
   [[nodiscard]] QpStatus solve(const Problem& problem, const QpSettings& settings) noexcept {
@@ -58,12 +64,15 @@ class HierarchicalSolver {
       int level_rows = 0;
       for (int i = 0; i < t; ++i) level_rows += problem.level[static_cast<std::size_t>(i)] == l ? 1 : 0;
       if (level_rows == 0) continue;
-      build_level(problem, l, level_rows, l == levels);
-      solver_.reset();
-      status_ = solver_.solve(level_qp_, settings);
-      iterations_ += solver_.iterations();
-      if (status_ != QpStatus::kOptimal) return status_;
-      x_ = solver_.x().head(n);
+      build_level(problem, l, l == levels);
+      LevelSolver& solver = solvers_[static_cast<std::size_t>(l - 1)];
+      status_ = solver.solve(level_qp_, settings);
+      iterations_ += solver.iterations();
+      if (status_ != QpStatus::kOptimal) {
+        solver.reset();  // the next solve of this level starts cold
+        return status_;
+      }
+      x_ = solver.x();
       // Freeze what this level achieved, for the levels below it.
       double achieved = 0.0;
       for (int i = 0; i < t; ++i) {
@@ -89,45 +98,46 @@ class HierarchicalSolver {
   [[nodiscard]] int levels_solved() const noexcept { return levels_solved_; }
 
  private:
-  // The QP of level l: [x; s] with one slack per row of level l, the hard rows, the rows
-  // of the levels above at their frozen intervals, and J_i x - s_i in [lo_i, hi_i].
-  void build_level(const Problem& p, int l, int level_rows, bool last) noexcept {
+  // The QP of level l: the hard rows, the rows of the levels above at their frozen
+  // intervals, and the rows of level l, soft with rho_i = 2 w_i. Row ids: a hard row its
+  // index, a task row kTaskRowId + its index, the same in every cycle.
+  void build_level(const Problem& p, int l, bool last) noexcept {
     const int n = p.variables();
     const int m = p.hard.rows();
     const int t = p.task_rows();
-    int above = 0;
-    for (int i = 0; i < t; ++i) above += p.level[static_cast<std::size_t>(i)] < l ? 1 : 0;
-    (void)level_qp_.resize(n + level_rows, m + above + level_rows);
-    level_qp_.H.topLeftCorner(n, n).diagonal().setConstant(last ? 2.0 * p.regularization : 0.0);
-    level_qp_.lb.head(n) = p.hard.lb;
-    level_qp_.ub.head(n) = p.hard.ub;
+    int rows = m;
+    for (int i = 0; i < t; ++i) rows += p.level[static_cast<std::size_t>(i)] <= l ? 1 : 0;
+    (void)level_qp_.resize(n, rows);
+    level_qp_.H.diagonal().setConstant(last ? 2.0 * p.regularization : 0.0);
+    level_qp_.lb = p.hard.lb;
+    level_qp_.ub = p.hard.ub;
     if (m > 0) {
-      level_qp_.A.topLeftCorner(m, n) = p.hard.A;
+      level_qp_.A.topRows(m) = p.hard.A;
       level_qp_.lA.head(m) = p.hard.lA;
       level_qp_.uA.head(m) = p.hard.uA;
     }
     int row = m;
-    int slack = n;
     for (int i = 0; i < t; ++i) {
       const int level = p.level[static_cast<std::size_t>(i)];
+      if (level > l) continue;
+      level_qp_.A.row(row) = p.J.row(i);
+      level_qp_.row_id[static_cast<std::size_t>(row)] = kTaskRowId + static_cast<std::uint32_t>(i);
       if (level < l) {
-        level_qp_.A.row(row).head(n) = p.J.row(i);
         level_qp_.lA[row] = frozen_lo_[static_cast<std::size_t>(i)];
         level_qp_.uA[row] = frozen_hi_[static_cast<std::size_t>(i)];
-        ++row;
-      } else if (level == l) {
-        level_qp_.A.row(row).head(n) = p.J.row(i);
-        level_qp_.A(row, slack) = -1.0;
+      } else {
         level_qp_.lA[row] = p.lo[i];
         level_qp_.uA[row] = p.hi[i];
-        level_qp_.H(slack, slack) = 2.0 * p.weight[i];
-        ++row;
-        ++slack;
+        level_qp_.soft_weight[row] = 2.0 * p.weight[i];
       }
+      ++row;
     }
   }
 
-  DualActiveSetSolver<kMaxVariables + kMaxTaskRows, kMaxHardRows + kMaxTaskRows> solver_;
+  static constexpr std::uint32_t kTaskRowId = 1u << 24;  // above any hard row's index
+  using LevelSolver = DualActiveSetSolver<kMaxVariables, kMaxHardRows + kMaxTaskRows, kMaxTaskRows>;
+
+  std::array<LevelSolver, kMaxLevels> solvers_{};
   LevelQp level_qp_;
   std::array<double, kMaxTaskRows> frozen_lo_{};
   std::array<double, kMaxTaskRows> frozen_hi_{};
