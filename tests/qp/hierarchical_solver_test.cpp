@@ -139,6 +139,52 @@ TEST(HierarchicalSolver, MatchesTheNullSpaceSolutionOfRandomEqualityLevels) {
   EXPECT_EQ(checked, 200);
 }
 
+// A solver kept across a sequence of slowly moving problems (as in a control loop) starts
+// each level from its working set of the last solve: the same answers as a fresh solver,
+// in fewer iterations in all.
+TEST(HierarchicalSolver, WarmStartAcrossSolvesGivesTheColdAnswerInFewerIterations) {
+  std::mt19937_64 rng(777);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 8;
+  const int t = 12;
+  const Eigen::MatrixXd j0 = Eigen::MatrixXd::NullaryExpr(t, n, [&] { return u(rng); });
+  const Eigen::MatrixXd dj = Eigen::MatrixXd::NullaryExpr(t, n, [&] { return u(rng); });
+  const Eigen::VectorXd r0 = Eigen::VectorXd::NullaryExpr(t, [&] { return u(rng); });
+  const Eigen::VectorXd dr = Eigen::VectorXd::NullaryExpr(t, [&] { return u(rng); });
+  auto warm = std::make_unique<Solver>();
+  int warm_iterations = 0;
+  int cold_iterations = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double s = 0.02 * k;
+    auto p = std::make_unique<Problem>();
+    ASSERT_TRUE(p->resize(n, kHard, t));
+    p->hard.lb.setConstant(-0.8);  // some bounds bind
+    p->hard.ub.setConstant(0.8);
+    p->hard.A.setZero(kHard, n);
+    for (int i = 0; i < kHard; ++i) p->hard.A(i, i) = p->hard.A(i, i + 1) = 1.0;
+    p->hard.uA.setConstant(1.0);
+    p->J = j0 + s * dj;
+    for (int i = 0; i < t; ++i) {
+      p->level[static_cast<std::size_t>(i)] = i < 3 ? 1 : (i < 9 ? 2 : 3);
+      if (i < 3) {
+        p->lo[i] = 0.5 + r0[i] + s * dr[i];  // inequalities on level 1
+      } else {
+        p->lo[i] = p->hi[i] = 2.0 * (r0[i] + s * dr[i]);
+      }
+    }
+    p->regularization = 1e-3;
+    ASSERT_EQ(warm->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal) << "step " << k;
+    auto cold = std::make_unique<Solver>();
+    ASSERT_EQ(cold->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal) << "step " << k;
+    EXPECT_LE((warm->x() - cold->x()).cwiseAbs().maxCoeff(), 1e-6) << "step " << k;
+    for (int l = 1; l <= 3; ++l)
+      EXPECT_NEAR(warm->achieved(l), cold->achieved(l), 1e-8 * std::max(1.0, cold->achieved(l))) << "step " << k;
+    warm_iterations += warm->iterations();
+    cold_iterations += cold->iterations();
+  }
+  EXPECT_LT(warm_iterations, cold_iterations / 2) << warm_iterations << " warm, " << cold_iterations << " cold";
+}
+
 TEST(HierarchicalSolver, RejectsInvalidTaskRows) {
   auto p = std::make_unique<Problem>();
   ASSERT_TRUE(p->resize(2, 0, 1));
