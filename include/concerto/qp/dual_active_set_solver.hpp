@@ -280,9 +280,9 @@ class DualActiveSetSolver {
 
   // ---- bounds of the least-distance rows -----------------------------------------------------
 
-  // lo_, hi_ of every row for f_eff (f, or f - eps x_k in a proximal iteration):
-  // m_i'u in [lo_i + m_i'v, hi_i + m_i'v] / |m_i| with v = R^-T f_eff; and each row's
-  // accepted violation.
+  // For f_eff (f, or f - eps x_k in a proximal iteration): v = R^-T f_eff, every row's
+  // bounds lo_i / |m_i|, hi_i / |m_i| and its accepted violation. The row holds
+  // m_i'(u - v) in [lo_i, hi_i] / |m_i|.
   void compute_row_bounds(const Problem& p, const VariableVector& f_eff, const QpSettings& settings) noexcept {
     const int n = n_;
     // v = R^-T f = sum_k f_k (row k of R^-1)': independent updates, where a substitution
@@ -298,7 +298,10 @@ class DualActiveSetSolver {
     for (int i = 0; i < m_; ++i) set_row_bounds(n + i, p.lA[i], p.uA[i], settings.primal_tolerance);
     forward_count_ = 0;  // the working set's right-hand side changed
   }
-  // Row i's bounds in the least-distance space, shifted by its offset m_i'v.
+  // Row i's bounds scaled to its unit normal. In the least-distance space the row holds
+  // m_i'u in [lo_i, hi_i] + m_i'v; the offset m_i'v is added only where a row is held (its
+  // bound in b_W), and the scan compares m_i'(u - v) with [lo_i, hi_i] directly, which
+  // also keeps the rounding of a large, nearly cancelling u and v out of it.
   void set_row_bounds(int i, double lo, double hi, double primal_tolerance) noexcept {
     const double inverse_norm = inverse_norms_[i];
     if (inverse_norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
@@ -307,9 +310,8 @@ class DualActiveSetSolver {
       tolerance_[i] = primal_tolerance;
       return;
     }
-    const double offset = row_value(i, v_);
-    lo_[i] = lo * inverse_norm + offset;
-    hi_[i] = hi * inverse_norm + offset;
+    lo_[i] = lo * inverse_norm;
+    hi_[i] = hi * inverse_norm;
     // The accepted violation is relative to the row's own bounds in the problem's units,
     // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (1 / |m_i|).
     const double size = std::max({1.0, std::abs(lo) < kInfinity ? std::abs(lo) : 0.0,
@@ -400,7 +402,7 @@ class DualActiveSetSolver {
     // eps = 0 without the proximal term): O(n), and H is not read again. The soft rows'
     // penalties sum_i 0.5 rho_i s_i^2 are their slack coordinates' share of |u|^2.
     const double eps = proximal_ ? proximal_eps_ : 0.0;
-    objective_ = 0.5 * ((u_ - v_).squaredNorm() - eps * x_.squaredNorm() + slack_coordinates_squared()) + p.f.dot(x_);
+    objective_ = 0.5 * (w_.squaredNorm() - eps * x_.squaredNorm() + slack_coordinates_squared()) + p.f.dot(x_);
     recover_multipliers();
     return status_;
   }
@@ -454,7 +456,7 @@ class DualActiveSetSolver {
       // kMaxPivotTolerance) and the working set is factorized again from its rows, dropping
       // those that now depend on the rows before them: they enter again only through the
       // null-space step meant for dependent rows.
-      const double now = 0.5 * (u_.squaredNorm() + slack_coordinates_squared());
+      const double now = 0.5 * ((w_ + v_).squaredNorm() + slack_coordinates_squared());  // |u|^2 and the slacks'
       stalled = now > best_distance + kProgressTolerance * std::max(1.0, now) ? 0 : stalled + 1;
       best_distance = std::max(best_distance, now);
       if (stalled >= kStallLimit && pivot_tolerance_ < kMaxPivotTolerance) {
@@ -484,7 +486,7 @@ class DualActiveSetSolver {
   struct Violation {
     int row = -1;  // -1: none beyond its tolerance
     Side side = Side::kInactive;
-    double value = 0.0;  // m_i'u
+    double value = 0.0;  // m_i'(u - v)
   };
 
   // The row outside the working set farthest from its bounds in the least-distance space
@@ -495,11 +497,12 @@ class DualActiveSetSolver {
     // No row is held to less than the rounding of its value: m_i'u and the bound offset
     // m_i'v carry errors of about eps (|u| + |v|), and when f is large u and v are large and
     // nearly cancel (x = R^-1 (u - v)); below that floor the iteration chases rounding.
-    const double floor = kRoundingFloor * (u_.norm() + v_norm_);
+    const double floor = kRoundingFloor * (w_.norm() + 2.0 * v_norm_);  // |u| <= |w| + |v|
+    const VariableVector& w = w_;
     double worst_violation = floor;
     for (int i = 0; i < n_ + m_; ++i) {
       if (side_[i] != Side::kInactive || (lo_[i] == -kInfinity && hi_[i] == kInfinity)) continue;
-      const double value = row_value(i, u_);
+      const double value = row_value(i, w);
       const double below = lo_[i] - value;
       const double above = value - hi_[i];
       const double violation = std::max(below, above);
@@ -530,9 +533,10 @@ class DualActiveSetSolver {
   // multiplier keeps its sign (the iteration stays dual feasible).
   void refine_lambda(const QpSettings& settings) noexcept {
     const int r = active_count_;
+    const VariableVector& w = w_;
     for (int k = 0; k < r; ++k) {
       const int c = active_[k];
-      work_[k] = row_value(c, u_) - lambda_[k] * soft_share_[c] - (side_[c] == Side::kLower ? lo_[c] : hi_[c]);
+      work_[k] = row_value(c, w) - lambda_[k] * soft_share_[c] - (side_[c] == Side::kLower ? lo_[c] : hi_[c]);
     }
     for (int k = 0; k < r; ++k) work_[k] -= kernels::dot(address(l_, k, 0), work_.data(), k);
     for (int k = 0; k < r; ++k) work_[k] /= d_[k];
@@ -669,7 +673,7 @@ class DualActiveSetSolver {
     const int r = active_count_;
     for (int k = forward_count_; k < r; ++k) {
       const int c = active_[k];
-      const double b = side_[c] == Side::kLower ? lo_[c] : hi_[c];
+      const double b = (side_[c] == Side::kLower ? lo_[c] : hi_[c]) + row_value(c, v_);  // the held bound, offset
       forward_[k] = -b - kernels::dot(address(l_, k, 0), forward_.data(), k);
     }
     forward_count_ = r;
@@ -685,12 +689,14 @@ class DualActiveSetSolver {
   // ---- primal quantities ----------------------------------------------------------------------
 
   // u = -M_W' lambda.
+  // w = u - v with u = -M_W' lambda (the point of the least-distance problem, shifted so
+  // that x = R^-1 w).
   void compute_u() noexcept {
-    u_.setZero(n_);
+    w_ = -v_;
     for (int k = 0; k < active_count_; ++k) {
       const int c = active_[k];
       const int b = span_begin_[c];
-      kernels::axpy(-lambda_[k], address(normals_, c, b), u_.data() + b, span_end_[c] - b);
+      kernels::axpy(-lambda_[k], address(normals_, c, b), w_.data() + b, span_end_[c] - b);
     }
   }
   // m_i'w over the row's nonzero span (one entry for a bound of a diagonal H).
@@ -707,7 +713,7 @@ class DualActiveSetSolver {
   }
   // x = R^-1 (u - v).
   void recover_primal() noexcept {
-    const VariableVector w = u_ - v_;
+    const VariableVector& w = w_;
     x_.resize(n_);
     // Row i of R^-1 has bound i's normal's nonzeros.
     for (int i = 0; i < n_; ++i) x_[i] = kernels::dot(address(r_inverse_, i, i), w.data() + i, span_end_[i] - i);
@@ -752,7 +758,7 @@ class DualActiveSetSolver {
   std::array<double, kMaxConstraints> soft_share_{};  // a soft row's own coordinate squared over |m_i|^2; 0 when hard
   std::array<int, kMaxConstraints> span_begin_{};  // nonzero columns [begin, end) of each normal
   std::array<int, kMaxConstraints> span_end_{};
-  ConstraintVector lo_;
+  ConstraintVector lo_;  // lA_i / |m_i| (lb_j for a bound), +-inf for a zero row
   ConstraintVector hi_;
   ConstraintVector tolerance_;  // primal tolerance * max(1, |finite bounds|) / |m_i|
   VariableVector v_;
@@ -780,7 +786,7 @@ class DualActiveSetSolver {
   std::array<std::uint32_t, (kMaxRows > 0 ? kMaxRows : 1)> previous_row_id_{};
 
   // Results.
-  VariableVector u_;
+  VariableVector w_;  // u - v
   VariableVector x_;
   VariableVector x_prox_;
   VariableVector bound_multipliers_;
