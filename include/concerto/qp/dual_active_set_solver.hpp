@@ -500,9 +500,7 @@ class DualActiveSetSolver {
     const double floor = kRoundingFloor * (w_.norm() + 2.0 * v_norm_);  // |u| <= |w| + |v|
     const VariableVector& w = w_;
     double worst_violation = floor;
-    for (int i = 0; i < n_ + m_; ++i) {
-      if (side_[i] != Side::kInactive || (lo_[i] == -kInfinity && hi_[i] == kInfinity)) continue;
-      const double value = row_value(i, w);
+    const auto consider = [&](int i, double value) {
       const double below = lo_[i] - value;
       const double above = value - hi_[i];
       const double violation = std::max(below, above);
@@ -512,7 +510,30 @@ class DualActiveSetSolver {
         worst.value = value;
         worst.side = lo_[i] == hi_[i] ? Side::kEquality : (below > above ? Side::kLower : Side::kUpper);
       }
+    };
+    const auto wanted = [&](int i) {
+      return side_[i] == Side::kInactive && !(lo_[i] == -kInfinity && hi_[i] == kInfinity);
+    };
+    const int c = n_ + m_;
+    for (int j = 0; j < n_; ++j)
+      if (wanted(j)) consider(j, row_value(j, w));
+    // General rows four at a time over their common span when all four are wanted.
+    int i = n_;
+    for (; i + 4 <= c; i += 4) {
+      if (wanted(i) && wanted(i + 1) && wanted(i + 2) && wanted(i + 3)) {
+        const int b = std::min({span_begin_[i], span_begin_[i + 1], span_begin_[i + 2], span_begin_[i + 3]});
+        const int e = std::max({span_end_[i], span_end_[i + 1], span_end_[i + 2], span_end_[i + 3]});
+        double values[4];
+        kernels::dot_four(address(normals_, i, b), address(normals_, i + 1, b), address(normals_, i + 2, b),
+                          address(normals_, i + 3, b), w.data() + b, std::max(e - b, 0), values);
+        for (int k = 0; k < 4; ++k) consider(i + k, values[k]);
+      } else {
+        for (int k = i; k < i + 4; ++k)
+          if (wanted(k)) consider(k, row_value(k, w));
+      }
     }
+    for (; i < c; ++i)
+      if (wanted(i)) consider(i, row_value(i, w));
     return worst;
   }
 

@@ -29,6 +29,26 @@ namespace concerto::qp::kernels {
   return (s0 + s1) + (s2 + s3);
 }
 
+// The dot products of four rows with one x over n entries: x is loaded once for all four.
+inline void dot_four(const double* a0, const double* a1, const double* a2, const double* a3, const double* x, int n,
+                     double* out) noexcept {
+  double s0 = 0.0;
+  double s1 = 0.0;
+  double s2 = 0.0;
+  double s3 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double xi = x[i];
+    s0 += a0[i] * xi;
+    s1 += a1[i] * xi;
+    s2 += a2[i] * xi;
+    s3 += a3[i] * xi;
+  }
+  out[0] = s0;
+  out[1] = s1;
+  out[2] = s2;
+  out[3] = s3;
+}
+
 // y[i] += alpha x[i] over n entries; x and y do not overlap.
 inline void axpy(double alpha, const double* __restrict x, double* __restrict y, int n) noexcept {
   int i = 0;
