@@ -93,9 +93,12 @@ TEST(QpAllocation, SolveOfNewMatricesDoesNotAllocate) {
   EXPECT_GT(iterations, 4 * 50);
 }
 
-TEST(QpAllocation, SolveChangedVectorsDoesNotAllocate) {
-  const auto problems = make_problems(20000, 10);
-  auto solver = std::make_unique<Solver>();
+// Each problem solved once by solve() and then `variants` times by solve_changed_vectors()
+// with f moved along one direction and back (every variant a valid problem), all inside a
+// counting scope: no heap event, and every solve optimal.
+template <typename SolverType>
+void expect_solves_without_allocating(const std::vector<std::unique_ptr<Problem>>& problems, int variants) {
+  auto solver = std::make_unique<SolverType>();
   auto varied = std::make_unique<Problem>();
   int optimal = 0;
   int solves = 0;
@@ -106,8 +109,7 @@ TEST(QpAllocation, SolveChangedVectorsDoesNotAllocate) {
       *varied = *p;  // fixed-capacity storage: a copy, not an allocation
       optimal += solver->solve(*varied, qp::QpSettings{}) == qp::QpStatus::kOptimal;
       ++solves;
-      for (int k = 1; k <= 100; ++k) {
-        // f moves along one direction and back: every variant is a valid problem.
+      for (int k = 1; k <= variants; ++k) {
         const double s = 0.01 * static_cast<double>(k % 20 - 10);
         varied->f = p->f + s * p->f.cwiseAbs();
         optimal += solver->solve_changed_vectors(*varied, qp::QpSettings{}) == qp::QpStatus::kOptimal;
@@ -120,36 +122,20 @@ TEST(QpAllocation, SolveChangedVectorsDoesNotAllocate) {
   EXPECT_EQ(optimal, solves);
 }
 
-// A positive semidefinite H (rank n - 2, every variable bounded) takes the proximal path:
-// the Cholesky of H itself fails, so the solver must factorize H + eps I.
+TEST(QpAllocation, SolveChangedVectorsDoesNotAllocate) {
+  expect_solves_without_allocating<Solver>(make_problems(20000, 10), 100);
+}
+
 // Soft rows (a slack coordinate of their own in the working set) through both solve paths.
 TEST(QpAllocation, SoftRowsDoNotAllocate) {
   auto problems = make_problems(21000, 10);
   for (auto& p : problems)
     for (int i = 0; i < p->rows(); i += 2) p->soft_weight[i] = 1.0 + i;  // every other row soft
-  auto solver = std::make_unique<qp::DualActiveSetSolver<kMaxVariables, kMaxRows, kMaxRows>>();
-  auto varied = std::make_unique<Problem>();
-  int optimal = 0;
-  int solves = 0;
-  {
-    CountingScope scope;
-    NoMallocGuard guard;
-    for (const auto& p : problems) {
-      *varied = *p;
-      optimal += solver->solve(*varied, qp::QpSettings{}) == qp::QpStatus::kOptimal;
-      ++solves;
-      for (int k = 1; k <= 20; ++k) {
-        varied->f = p->f + 0.01 * static_cast<double>(k % 10 - 5) * p->f.cwiseAbs();
-        optimal += solver->solve_changed_vectors(*varied, qp::QpSettings{}) == qp::QpStatus::kOptimal;
-        ++solves;
-      }
-    }
-    EXPECT_EQ(scope.allocations(), 0u);
-    EXPECT_EQ(scope.deallocations(), 0u);
-  }
-  EXPECT_EQ(optimal, solves);
+  expect_solves_without_allocating<qp::DualActiveSetSolver<kMaxVariables, kMaxRows, kMaxRows>>(problems, 20);
 }
 
+// A positive semidefinite H (rank n - 2, every variable bounded) takes the proximal path:
+// the Cholesky of H itself fails, so the solver must factorize H + eps I.
 TEST(QpAllocation, ProximalPathDoesNotAllocate) {
   std::vector<std::unique_ptr<Problem>> problems;
   std::mt19937_64 rng(30000);

@@ -689,7 +689,7 @@ class DualActiveSetSolver {
 
   // lambda* = -(M_W M_W')^-1 b_W by the LDL' factors. The forward part y = L^-1 (-b_W) is
   // kept across iterations: entries before the first changed working-set row stay valid, so
-  // after an append only its own entry is new (O(|W|)).
+  // after an append only its own entry is computed (O(|W|)).
   void solve_lambda_star() noexcept {
     const int r = active_count_;
     for (int k = forward_count_; k < r; ++k) {
