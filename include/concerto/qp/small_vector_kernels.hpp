@@ -9,6 +9,7 @@ namespace concerto::qp::kernels {
 
 // sum_i a[i] b[i] over n entries (n >= 0).
 [[nodiscard]] inline double dot(const double* a, const double* b, int n) noexcept {
+  if (n < 2) return n == 1 ? a[0] * b[0] : 0.0;  // a bound of a diagonal H: no reduction
   double s0 = 0.0;
   double s1 = 0.0;
   double s2 = 0.0;
