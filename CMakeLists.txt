@@ -40,6 +40,7 @@ target_link_libraries(concerto_core INTERFACE Eigen3::Eigen)
 target_compile_features(concerto_core INTERFACE cxx_std_20)
 
 add_subdirectory(lib)      # concerto::concerto: core + file formats and diagnostics (not RT)
+add_subdirectory(port)     # concerto::fri: hardware I/O backends
 if(CONCERTO_BUILD_BOARD)
   add_subdirectory(board)
 endif()
