@@ -19,3 +19,7 @@ target_link_libraries(qp_protocol_bench PRIVATE concerto concerto_warnings)
 # Strict priority levels on a controller-shaped problem whose data moves every cycle.
 add_executable(hierarchy_bench hierarchy_bench.cpp)
 target_link_libraries(hierarchy_bench PRIVATE concerto_core concerto_warnings)
+
+# FRI codecs: encode and decode time per datagram.
+add_executable(fri_codec_bench fri_codec_bench.cpp)
+target_link_libraries(fri_codec_bench PRIVATE benchmark::benchmark concerto_fri concerto_warnings)
