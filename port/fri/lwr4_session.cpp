@@ -1,0 +1,76 @@
+#include "fri/lwr4_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace concerto::fri::lwr4 {
+
+void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept {
+  for (int j = 0; j < kJoints; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    joint_state_.position[k] = m.measured_joint_position[k];
+    joint_state_.torque[k] = m.measured_joint_torque[k];
+    joint_state_.external_torque[k] = m.estimated_external_joint_torque[k];
+    mirror_[k] = static_cast<double>(m.commanded_joint_position[k]) + m.commanded_joint_position_offset[k];
+  }
+  joint_state_.fields = kJointPosition | kJointTorque | kJointExternalTorque;
+  joint_state_.stamp_ns = now_ns;
+  joint_state_.valid = true;
+  state_ = m.state;
+  quality_ = m.quality;
+  power_ = m.power;
+  reflected_sequence_ = m.header.send_sequence;
+  received_ = true;
+}
+
+ReplyNote Session::make_reply(const JointCommand<kJoints>& desired, Command& out) noexcept {
+  out = Command{};
+  own_sequence_ = static_cast<std::uint16_t>(own_sequence_ + 1);  // wraps at 2^16
+  out.header.send_sequence = own_sequence_;
+  out.header.reflected_sequence = reflected_sequence_;
+  out.header.packet_size = static_cast<std::uint16_t>(kCommandSize);
+  out.header.datagram_id = kCommandId;
+  out.flags = command_flags::kJointPosition;
+
+  ReplyNote note = ReplyNote::kAsCommanded;
+  const bool may_command = state_ == State::kCommand && power_ == kAllDrivesPowered &&
+                           desired.mode == CommandMode::kPosition;
+  const auto all_finite = [](const std::array<double, kJoints>& q) {
+    bool finite = true;
+    for (double x : q) finite = finite && std::isfinite(x);
+    return finite;
+  };
+  if (!all_finite(mirror_)) {
+    note = ReplyNote::kNotFinite;  // a corrupt measurement: hold the last position sent
+    commanding_ = false;
+  } else if (!may_command) {
+    commanded_ = mirror_;
+    commanding_ = false;
+    note = ReplyNote::kMirrored;
+  } else {
+    if (!commanding_) commanded_ = mirror_;  // command mode begins where the KRC holds the arm
+    commanding_ = true;
+    if (!all_finite(desired.position)) {
+      note = ReplyNote::kNotFinite;  // hold: commanded_ unchanged
+    } else {
+      for (std::size_t k = 0; k < commanded_.size(); ++k) {
+        double q = desired.position[k];
+        const double step = q - commanded_[k];
+        if (std::abs(step) > config_.max_step) {
+          q = commanded_[k] + std::copysign(config_.max_step, step);
+          note = std::max(note, ReplyNote::kStepClamped);
+        }
+        if (q < config_.lower_limit[k] || q > config_.upper_limit[k]) {
+          q = std::clamp(q, config_.lower_limit[k], config_.upper_limit[k]);
+          note = ReplyNote::kLimitClamped;
+        }
+        commanded_[k] = q;
+      }
+    }
+  }
+  if (note >= ReplyNote::kStepClamped) ++faults_;
+  for (std::size_t k = 0; k < commanded_.size(); ++k) out.joint_position[k] = static_cast<float>(commanded_[k]);
+  return note;
+}
+
+}  // namespace concerto::fri::lwr4

@@ -1,0 +1,67 @@
+// The remote side of one FRI 1.0 connection (KRC, LWR4): turns each measurement into the
+// controller's joint state and answers it with the command the client contract of
+// ../shared/fri/WIRE.md section 2 asks for. No I/O here (the transport sends the bytes),
+// no allocation, noexcept.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "concerto/port/joint_command.hpp"
+#include "concerto/port/joint_state.hpp"
+#include "fri/lwr4_messages.hpp"
+
+namespace concerto::fri::lwr4 {
+
+struct SessionConfig {
+  std::array<double, kJoints> lower_limit{};  // rad, the joint-limit guard
+  std::array<double, kJoints> upper_limit{};  // rad
+  double max_step = 0.002;                    // rad per reply; a larger step is clamped and counted
+};
+
+// What the last reply had to change in the controller's command.
+enum class ReplyNote : std::uint8_t {
+  kAsCommanded,
+  kMirrored,      // not commanding (monitor mode, drives off or no position command): the KRC's own position
+  kStepClamped,   // a joint moved more than max_step: clamped, a fault for the controller
+  kLimitClamped,  // a joint beyond its limit: clamped to it, a fault
+  kNotFinite,     // a NaN or infinity in the command or in the measured mirror: the last position sent held, a fault
+};
+
+class Session {
+ public:
+  explicit Session(const SessionConfig& config) noexcept : config_(config) {}
+
+  // A decoded measurement received at now_ns (monotonic clock).
+  void on_measurement(const Measurement& m, std::int64_t now_ns) noexcept;
+
+  // The reply to the last measurement. In command mode with every drive powered, the
+  // controller's position command, limited in step and range, starting from the position
+  // the KRC holds when command mode begins; otherwise the mirror cmdJntPos + offset.
+  [[nodiscard]] ReplyNote make_reply(const JointCommand<kJoints>& desired, Command& out) noexcept;
+
+  [[nodiscard]] const JointState<kJoints>& joint_state() const noexcept { return joint_state_; }
+  [[nodiscard]] State state() const noexcept { return state_; }
+  [[nodiscard]] Quality quality() const noexcept { return quality_; }
+  [[nodiscard]] bool received() const noexcept { return received_; }
+  // Replies that clamped or held the controller's command (ReplyNote kStepClamped and up).
+  [[nodiscard]] std::uint32_t faults() const noexcept { return faults_; }
+
+ private:
+  static constexpr std::uint16_t kAllDrivesPowered = (1u << kJoints) - 1u;
+
+  SessionConfig config_;
+  JointState<kJoints> joint_state_;
+  std::array<double, kJoints> mirror_{};     // cmdJntPos + cmdJntPosFriOffset of the last measurement
+  std::array<double, kJoints> commanded_{};  // the last position sent
+  bool commanding_ = false;                  // the last reply carried the controller's command
+  bool received_ = false;
+  State state_ = State::kOff;
+  Quality quality_ = Quality::kUnacceptable;
+  std::uint16_t power_ = 0;
+  std::uint16_t own_sequence_ = 0;
+  std::uint16_t reflected_sequence_ = 0;
+  std::uint32_t faults_ = 0;
+};
+
+}  // namespace concerto::fri::lwr4

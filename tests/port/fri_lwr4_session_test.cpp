@@ -1,0 +1,142 @@
+// The FRI 1.0 client contract (../shared/fri/WIRE.md section 2) of lwr4::Session: counters,
+// the mirror outside command mode, command mode starting where the KRC holds the arm,
+// the step and limit guards, and nothing non-finite ever reaching a command.
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "fri/lwr4_session.hpp"
+
+namespace concerto::fri::lwr4 {
+namespace {
+
+SessionConfig config() {
+  SessionConfig c;
+  c.lower_limit.fill(-2.0);
+  c.upper_limit.fill(2.0);
+  c.max_step = 0.01;
+  return c;
+}
+
+Measurement measurement(std::uint16_t sequence, State state, std::uint16_t power = 0x7f) {
+  Measurement m;
+  m.header.send_sequence = sequence;
+  m.state = state;
+  m.quality = Quality::kPerfect;
+  m.power = power;
+  for (std::size_t k = 0; k < 7; ++k) {
+    m.measured_joint_position[k] = 0.1F * static_cast<float>(k);
+    m.commanded_joint_position[k] = 0.1F * static_cast<float>(k);
+    m.commanded_joint_position_offset[k] = 0.01F;
+    m.measured_joint_torque[k] = static_cast<float>(k);
+    m.estimated_external_joint_torque[k] = -static_cast<float>(k);
+  }
+  return m;
+}
+
+JointCommand<7> position_command(double q) {
+  JointCommand<7> c;
+  c.mode = CommandMode::kPosition;
+  c.position.fill(q);
+  return c;
+}
+
+TEST(FriLwr4Session, CountersAdvanceByOneAndReflectTheMeasurement) {
+  Session s(config());
+  Command reply;
+  for (int i = 0; i < 70000; ++i) {  // past the 16-bit wrap
+    const auto sequence = static_cast<std::uint16_t>(40000 + i);
+    s.on_measurement(measurement(sequence, State::kMonitor), i);
+    (void)s.make_reply(JointCommand<7>{}, reply);
+    ASSERT_EQ(reply.header.reflected_sequence, sequence);
+    ASSERT_EQ(reply.header.send_sequence, static_cast<std::uint16_t>(i + 1));
+    ASSERT_EQ(reply.header.datagram_id, kCommandId);
+    ASSERT_EQ(reply.header.packet_size, kCommandSize);
+  }
+}
+
+TEST(FriLwr4Session, MonitorModeMirrorsTheCommandedPositionPlusOffset) {
+  Session s(config());
+  s.on_measurement(measurement(1, State::kMonitor), 0);
+  EXPECT_TRUE(s.joint_state().valid);
+  EXPECT_NEAR(s.joint_state().position[3], 0.3, 1e-7);
+  EXPECT_NEAR(s.joint_state().external_torque[2], -2.0, 0.0);
+  Command reply;
+  EXPECT_EQ(s.make_reply(position_command(1.0), reply), ReplyNote::kMirrored);  // not in CMD: ignored
+  for (std::size_t k = 0; k < 7; ++k) EXPECT_NEAR(reply.joint_position[k], 0.1 * static_cast<double>(k) + 0.01, 1e-6);
+  EXPECT_EQ(reply.flags, command_flags::kJointPosition);
+  // In command mode with a drive off: still the mirror.
+  s.on_measurement(measurement(2, State::kCommand, 0x3f), 1);
+  EXPECT_EQ(s.make_reply(position_command(0.0), reply), ReplyNote::kMirrored);
+}
+
+TEST(FriLwr4Session, CommandModeStartsAtTheMirrorAndNeverJumps) {
+  Session s(config());
+  Command reply;
+  s.on_measurement(measurement(1, State::kMonitor), 0);
+  (void)s.make_reply(JointCommand<7>{}, reply);
+  const float start = reply.joint_position[0];  // 0.01
+  // The controller asks for 0.5 at once: the reply walks there by max_step per cycle.
+  for (int i = 1; i <= 100; ++i) {
+    s.on_measurement(measurement(static_cast<std::uint16_t>(1 + i), State::kCommand), i);
+    const float before = reply.joint_position[0];
+    const ReplyNote note = s.make_reply(position_command(0.5), reply);
+    EXPECT_LE(std::abs(reply.joint_position[0] - before), 0.01 + 1e-6) << i;
+    if (i < 49) {
+      EXPECT_EQ(note, ReplyNote::kStepClamped) << i;
+    }
+  }
+  EXPECT_NEAR(reply.joint_position[0], 0.5, 1e-6);
+  EXPECT_GT(s.faults(), 40u);
+  EXPECT_NEAR(start, 0.01, 1e-7);
+  // Within the step limit the command passes as it is.
+  s.on_measurement(measurement(500, State::kCommand), 500);
+  EXPECT_EQ(s.make_reply(position_command(0.505), reply), ReplyNote::kAsCommanded);
+  EXPECT_NEAR(reply.joint_position[6], 0.505, 1e-6);
+}
+
+TEST(FriLwr4Session, LimitsAndNonFiniteCommandsNeverReachTheRobot) {
+  SessionConfig c = config();
+  c.max_step = 10.0;  // only the limit guard here
+  Session s(c);
+  Command reply;
+  s.on_measurement(measurement(1, State::kCommand), 0);
+  EXPECT_EQ(s.make_reply(position_command(3.0), reply), ReplyNote::kLimitClamped);
+  for (float q : reply.joint_position) EXPECT_EQ(q, 2.0F);
+  JointCommand<7> bad = position_command(1.0);
+  bad.position[4] = std::numeric_limits<double>::quiet_NaN();
+  s.on_measurement(measurement(2, State::kCommand), 1);
+  EXPECT_EQ(s.make_reply(bad, reply), ReplyNote::kNotFinite);
+  for (float q : reply.joint_position) {
+    EXPECT_TRUE(std::isfinite(q));
+    EXPECT_EQ(q, 2.0F);  // held
+  }
+  // A corrupt measurement (NaN in cmdJntPos) is never mirrored either.
+  Measurement corrupt = measurement(3, State::kMonitor);
+  corrupt.commanded_joint_position[1] = std::numeric_limits<float>::infinity();
+  s.on_measurement(corrupt, 2);
+  EXPECT_EQ(s.make_reply(JointCommand<7>{}, reply), ReplyNote::kNotFinite);
+  for (float q : reply.joint_position) EXPECT_EQ(q, 2.0F);
+  EXPECT_EQ(s.faults(), 3u);
+}
+
+TEST(FriLwr4Session, LeavingCommandModeRestartsFromTheMirror) {
+  Session s(config());
+  Command reply;
+  s.on_measurement(measurement(1, State::kCommand), 0);
+  (void)s.make_reply(position_command(0.015), reply);
+  s.on_measurement(measurement(2, State::kMonitor), 1);
+  EXPECT_EQ(s.make_reply(position_command(0.015), reply), ReplyNote::kMirrored);
+  Measurement moved = measurement(3, State::kCommand);
+  moved.commanded_joint_position.fill(1.0F);
+  moved.commanded_joint_position_offset.fill(0.0F);
+  s.on_measurement(moved, 2);
+  // Back in command mode far from the controller's 0.015: start at 1.0, step toward it.
+  EXPECT_EQ(s.make_reply(position_command(0.015), reply), ReplyNote::kStepClamped);
+  EXPECT_NEAR(reply.joint_position[0], 0.99, 1e-6);
+}
+
+}  // namespace
+}  // namespace concerto::fri::lwr4
