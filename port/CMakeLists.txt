@@ -3,7 +3,10 @@
 
 # KUKA FRI: the LWR4 (FRI 1.0, fixed little-endian datagrams) and the LBR iiwa (Sunrise
 # FRI, protobuf) codecs and sessions. Allocation-free; no exceptions on the cycle path.
-add_library(concerto_fri STATIC fri/lwr4_codec.cpp fri/lwr4_session.cpp)
+add_library(concerto_fri STATIC fri/lwr4_codec.cpp fri/lwr4_session.cpp fri/udp_endpoint.cpp)
 add_library(concerto::fri ALIAS concerto_fri)
 target_include_directories(concerto_fri PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/port>)
 target_link_libraries(concerto_fri PUBLIC concerto_core PRIVATE concerto_warnings)
+
+# Sunrise FRI (LBR iiwa): the hand-written protobuf codec.
+target_sources(concerto_fri PRIVATE fri/iiwa_codec.cpp)

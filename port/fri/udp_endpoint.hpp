@@ -1,0 +1,69 @@
+// The UDP side of an FRI connection: a non-blocking socket bound to a configured address
+// and port that accepts datagrams only from the configured controller (others are counted
+// and dropped) and replies to the sender of the last accepted datagram. The loop is clocked
+// by the robot's packets: receive() waits for the next one with a timeout, so a silent
+// controller gives kTimeout, from which the session reports a lost connection.
+#pragma once
+
+#include <netinet/in.h>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace concerto::fri {
+
+struct UdpConfig {
+  const char* bind_address = "0.0.0.0";     // dotted IPv4
+  std::uint16_t bind_port = 0;              // FRI: 30200 (iiwa), 49938 (LWR4)
+  const char* controller_address = "";      // dotted IPv4 of the robot controller
+  std::uint16_t controller_port = 0;        // 0: any source port of that address
+};
+
+enum class UdpStatus : std::uint8_t {
+  kOk,
+  kTimeout,        // no datagram from the controller within the timeout
+  kTruncated,      // a datagram larger than the buffer: dropped and counted
+  kNotOpen,        // open() failed or was not called
+  kBadAddress,     // an address in the configuration is not a dotted IPv4 address
+  kSocketError,    // socket, bind, poll, recvfrom or sendto failed (errno kept)
+  kNoPeer,         // a reply before any accepted datagram
+};
+
+[[nodiscard]] const char* to_string(UdpStatus status) noexcept;
+
+class UdpEndpoint {
+ public:
+  UdpEndpoint() = default;
+  UdpEndpoint(const UdpEndpoint&) = delete;
+  UdpEndpoint& operator=(const UdpEndpoint&) = delete;
+  ~UdpEndpoint();
+
+  // Creates and binds the socket (not in the control cycle: system calls that may block).
+  [[nodiscard]] UdpStatus open(const UdpConfig& config) noexcept;
+  void close() noexcept;
+
+  // Waits up to timeout_ms for a datagram from the controller and copies it into buffer.
+  // Datagrams from anyone else are dropped and counted; the wait goes on until the timeout.
+  [[nodiscard]] UdpStatus receive(std::uint8_t* buffer, std::size_t capacity, std::size_t& size,
+                                  int timeout_ms) noexcept;
+  // Sends to the sender of the last accepted datagram.
+  [[nodiscard]] UdpStatus reply(const std::uint8_t* data, std::size_t size) noexcept;
+
+  [[nodiscard]] std::uint32_t foreign_datagrams() const noexcept { return foreign_; }
+  [[nodiscard]] std::uint32_t truncated_datagrams() const noexcept { return truncated_; }
+  [[nodiscard]] int last_errno() const noexcept { return errno_; }
+  [[nodiscard]] std::uint16_t bound_port() const noexcept { return bound_port_; }
+
+ private:
+  int fd_ = -1;
+  in_addr controller_{};
+  std::uint16_t controller_port_ = 0;  // host order, 0 = any
+  sockaddr_in peer_{};
+  bool has_peer_ = false;
+  std::uint16_t bound_port_ = 0;
+  std::uint32_t foreign_ = 0;
+  std::uint32_t truncated_ = 0;
+  int errno_ = 0;
+};
+
+}  // namespace concerto::fri
