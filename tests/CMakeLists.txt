@@ -26,5 +26,8 @@ add_subdirectory(compile_fail)
 add_subdirectory(firmware)
 add_subdirectory(install)
 add_subdirectory(port)
+if(CONCERTO_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_subdirectory(fuzz)  # libFuzzer needs clang; runs under the sanitizers
+endif()
 add_subdirectory(qp)
 add_subdirectory(io)
