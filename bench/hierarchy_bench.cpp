@@ -4,9 +4,7 @@
 // level 3: two progress rows, regularization at the last level. The data moves along the
 // closed curve of the QP protocol (../shared/bench/README.md: 64 variants, delta 0.05,
 // seed 7), J and the targets every cycle, as in a controller. Prints median and p99 per
-// solve, mean iterations and failures. Not RT: it keeps timings in a vector.
-#include <algorithm>
-#include <chrono>
+// solve, mean iterations and failures (support/solve_timing.hpp).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -14,6 +12,7 @@
 #include <vector>
 
 #include "concerto/qp/hierarchical_solver.hpp"
+#include "support/solve_timing.hpp"
 
 namespace {
 
@@ -82,22 +81,11 @@ int main() {
   if (variants.empty()) return 1;
   auto solver = std::make_unique<Solver>();
   const concerto::qp::QpSettings settings;
-  std::vector<double> times;
-  times.reserve(kTimed);
-  long iterations = 0;
-  int failures = 0;
-  for (int r = 0; r < kUntimed + kTimed; ++r) {
-    const Problem& p = *variants[static_cast<std::size_t>(r % kVariants)];
-    const auto t0 = std::chrono::steady_clock::now();
-    const concerto::qp::QpStatus status = solver->solve(p, settings);
-    const auto t1 = std::chrono::steady_clock::now();
-    if (r < kUntimed) continue;
-    times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    iterations += solver->iterations();
-    failures += status == concerto::qp::QpStatus::kOptimal ? 0 : 1;
-  }
-  std::sort(times.begin(), times.end());
+  const concerto::bench::SolveFigures f = concerto::bench::time_solves(
+      kUntimed, kTimed, [](int) {},
+      [&](int r) { return solver->solve(*variants[static_cast<std::size_t>(r % kVariants)], settings); },
+      [&] { return solver->iterations(); });
   std::printf("hierarchy 16 vars, 10 hard rows, levels 6 / 12 / 2 rows: median %.2f us, p99 %.2f us, %.1f iterations, %d failures\n",
-              times[times.size() / 2], times[times.size() * 99 / 100], double(iterations) / kTimed, failures);
-  return failures == 0 ? 0 : 1;
+              f.median_us, f.p99_us, f.mean_iterations, f.failures);
+  return f.failures == 0 ? 0 : 1;
 }

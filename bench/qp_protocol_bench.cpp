@@ -1,8 +1,6 @@
 // Times the QP solver under the measurement protocol of ../shared/bench/README.md and
 // prints one line per problem, regime and start: median, p99 and max solve time (us),
 // mean iterations and failures. Not RT: it reads files and keeps timings in vectors.
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -12,6 +10,7 @@
 
 #include "concerto/io/qp_file.hpp"
 #include "concerto/qp/dual_active_set_solver.hpp"
+#include "support/solve_timing.hpp"
 
 namespace {
 
@@ -89,38 +88,24 @@ std::vector<std::unique_ptr<Problem>> make_variants(const concerto::io::QpData& 
   return out;
 }
 
-struct Figures {
-  double median_us, p99_us, max_us, mean_iterations;
-  int failures;
-};
-
-Figures run(const std::vector<std::unique_ptr<Problem>>& variants, bool all, bool warm) {
+concerto::bench::SolveFigures run(const std::vector<std::unique_ptr<Problem>>& variants, bool all, bool warm) {
   auto solver = std::make_unique<Solver>();
   const concerto::qp::QpSettings settings;
-  std::vector<double> times;
-  times.reserve(kTimed);
-  long iterations = 0;
-  int failures = 0;
-  for (int r = 0; r < kUntimed + kTimed; ++r) {
-    const Problem& p = *variants[static_cast<std::size_t>(r % kVariants)];
-    // Cold: nothing kept from the previous variant, except that in regime fb, where H and A
-    // do not change, the factorizations of the first solve stay (the protocol allows it).
-    if (!warm) {
-      if (all || r == 0) solver->reset();
-      else solver->clear_working_set();
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    const concerto::qp::QpStatus status =
-        (!all && r > 0) ? solver->solve_changed_vectors(p, settings) : solver->solve(p, settings);
-    const auto t1 = std::chrono::steady_clock::now();
-    if (r < kUntimed) continue;
-    times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    iterations += solver->iterations();
-    failures += status == concerto::qp::QpStatus::kOptimal ? 0 : 1;
-  }
-  std::sort(times.begin(), times.end());
-  return {times[times.size() / 2], times[times.size() * 99 / 100], times.back(), double(iterations) / kTimed,
-          failures};
+  const auto variant = [&](int r) -> const Problem& { return *variants[static_cast<std::size_t>(r % kVariants)]; };
+  return concerto::bench::time_solves(
+      kUntimed, kTimed,
+      [&](int r) {
+        // Cold: nothing kept from the previous variant, except that in regime fb, where H
+        // and A do not change, the factorizations of the first solve stay (the protocol
+        // allows it).
+        if (warm) return;
+        if (all || r == 0) solver->reset();
+        else solver->clear_working_set();
+      },
+      [&](int r) {
+        return (!all && r > 0) ? solver->solve_changed_vectors(variant(r), settings) : solver->solve(variant(r), settings);
+      },
+      [&] { return solver->iterations(); });
 }
 
 }  // namespace
@@ -157,7 +142,7 @@ int main(int argc, char** argv) {
         break;
       }
       for (const bool warm : {false, true}) {
-        const Figures f = run(variants, all, warm);
+        const concerto::bench::SolveFigures f = run(variants, all, warm);
         std::printf("%-28s %-6s %-5s %10.2f %10.2f %10.2f %8.2f %8d\n", name.c_str(), all ? "all" : "fb",
                     warm ? "warm" : "cold", f.median_us, f.p99_us, f.max_us, f.mean_iterations, f.failures);
       }
