@@ -109,6 +109,7 @@ class DualActiveSetSolver {
     active_count_ = 0;
     saved_count_ = 0;
     forward_count_ = 0;
+    dependent_entry_ = false;
     side_.fill(Side::kInactive);
   }
 
@@ -117,6 +118,7 @@ class DualActiveSetSolver {
     active_count_ = 0;
     saved_count_ = 0;
     factored_ = false;
+    dependent_entry_ = false;
     side_.fill(Side::kInactive);
   }
 
@@ -142,8 +144,10 @@ class DualActiveSetSolver {
   using ConstraintVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxConstraints, 1>;
   // The working set's unit lower triangular L (row-major) and vectors over its entries, at
   // full capacity; only the leading |W| entries are used.
-  using WorkingMatrix = Eigen::Matrix<double, kMaxWorkingSet, kMaxWorkingSet, Eigen::RowMajor>;
-  using WorkingVector = Eigen::Matrix<double, kMaxWorkingSet, 1>;
+  // One entry more than a full working set: a dependent row entering it.
+  static constexpr int kMaxEntries = kMaxWorkingSet + 1;
+  using WorkingMatrix = Eigen::Matrix<double, kMaxEntries, kMaxEntries, Eigen::RowMajor>;
+  using WorkingVector = Eigen::Matrix<double, kMaxEntries, 1>;
 
   struct SavedEntry {  // a working-set entry kept across solves of changed H and A
     bool is_bound = false;
@@ -347,6 +351,7 @@ class DualActiveSetSolver {
   void restore_working_set(const Problem& p) noexcept {
     side_.fill(Side::kInactive);
     active_count_ = 0;
+    dependent_entry_ = false;
     for (int i = 0; i < m_; ++i) previous_row_id_[i] = p.row_id[i];
     for (int s = 0; s < saved_count_; ++s) {
       const SavedEntry& e = saved_[s];
@@ -401,8 +406,8 @@ class DualActiveSetSolver {
     // x'Hx = |R x|^2 - eps |x|^2 = |u - v|^2 - eps |x|^2 from the factors (R'R = H + eps I,
     // eps = 0 without the proximal term): O(n), and H is not read again. The soft rows'
     // penalties sum_i 0.5 rho_i s_i^2 are their slack coordinates' share of |u|^2.
-    const double eps = proximal_ ? proximal_eps_ : 0.0;
-    objective_ = 0.5 * (w_.squaredNorm() - eps * x_.squaredNorm() + slack_coordinates_squared()) + p.f.dot(x_);
+    const double proximal_term = proximal_ ? proximal_eps_ * x_.squaredNorm() : 0.0;
+    objective_ = 0.5 * (w_.squaredNorm() - proximal_term + slack_coordinates_squared()) + p.f.dot(x_);
     recover_multipliers();
     return status_;
   }
@@ -410,20 +415,21 @@ class DualActiveSetSolver {
   // The dual iteration on the current row bounds, from the current working set with
   // multipliers lambda_ (dual feasible).
   QpStatus iterate(const QpSettings& settings, int budget) noexcept {
-    int pending = -1;  // a row waiting to enter after a null-space step
-    double pending_lambda = 0.0;
     bool refined = false;
     double best_distance = -1.0;  // the largest 0.5 |u|^2 (the dual objective) at a full step
     int stalled = 0;              // full steps since it last rose
     for (;;) {
       if (budget-- <= 0) {
+        drop_dependent_entry();
         compute_u();
         return QpStatus::kIterationLimit;
       }
       ++iterations_;
-      if (pending >= 0) {
-        // Try again to add the row whose entry needed a null-space step.
-        if (!enter(pending, pending_lambda, settings, pending, pending_lambda)) return QpStatus::kInfeasible;
+      if (dependent_entry_) {
+        if (!null_step(settings)) {
+          drop_dependent_entry();
+          return QpStatus::kInfeasible;
+        }
         continue;
       }
       solve_lambda_star();
@@ -479,7 +485,7 @@ class DualActiveSetSolver {
       entering_side_ = worst.side;
       if (worst.side == Side::kEquality) entering_sign_ = worst.value > hi_[i] ? 1.0 : -1.0;
       else entering_sign_ = worst.side == Side::kUpper ? 1.0 : -1.0;
-      if (!enter(i, 0.0, settings, pending, pending_lambda)) return QpStatus::kInfeasible;
+      enter(i);
     }
   }
 
@@ -539,6 +545,7 @@ class DualActiveSetSolver {
 
   // |u|^2 over the soft rows' own coordinates: lambda_k^2 times each row's share.
   double slack_coordinates_squared() const noexcept {
+    if (dimension_ == n_) return 0.0;  // no soft rows
     double sum = 0.0;
     for (int k = 0; k < active_count_; ++k) sum += lambda_[k] * lambda_[k] * soft_share_[active_[k]];
     return sum;
@@ -595,20 +602,32 @@ class DualActiveSetSolver {
     compute_u();
   }
 
-  // Adds row i with multiplier `lambda_i` to the working set. When i depends on the working
-  // set, steps lambda along the null direction instead, removes the first multiplier to
-  // reach zero and leaves i pending (returned through pending, pending_lambda); false when
-  // no multiplier blocks: the dual is unbounded, the QP infeasible.
-  bool enter(int i, double lambda_i, const QpSettings& settings, int& pending, double& pending_lambda) noexcept {
+  // Adds row i, held at entering_side_, to the working set with multiplier 0. A row dependent
+  // on the working set (or beyond a full one) enters too, as its last entry with its pivot
+  // below tolerance:
+  // null_step() then moves the multipliers along the null direction its L row gives and
+  // removes the first to reach zero, and the removal's rank-one update turns that L row and
+  // pivot into the ones of the remaining set, so the row's products are never computed twice.
+  void enter(int i) noexcept {
     const int r = active_count_;
-    if (append_active(i)) {
-      side_[i] = entering_side_;
-      lambda_[r] = lambda_i;
-      pending = -1;
-      return true;
+    if (!append_active(i)) {
+      for (int k = 0; k < r; ++k) l_(r, k) = new_row_[k];
+      l_(r, r) = 1.0;
+      d_[r] = r < dimension_ ? std::max(new_pivot_, 0.0) : 0.0;  // beyond a full set: exactly dependent
+      active_[r] = i;
+      active_count_ = r + 1;
+      dependent_entry_ = true;
     }
-    // Null direction: p_W = -sign * L^-T l, where l is the entering row's would-be L row.
-    for (int k = 0; k < r; ++k) direction_[k] = new_row_[k];
+    side_[i] = entering_side_;
+    lambda_[r] = 0.0;
+  }
+
+  // One step along the null direction of the dependent last entry: p_W = -sign L^-T l, with l
+  // its L row, until the first multiplier reaches zero; that entry leaves. False when none
+  // blocks: the dual is unbounded, the QP infeasible.
+  bool null_step(const QpSettings& settings) noexcept {
+    const int r = active_count_ - 1;  // the dependent entry
+    for (int k = 0; k < r; ++k) direction_[k] = l_(r, k);
     back_substitute(direction_.data(), r);
     int blocking = -1;
     double step = kInfinity;
@@ -626,18 +645,26 @@ class DualActiveSetSolver {
     }
     if (blocking < 0) return false;
     for (int k = 0; k < r; ++k) lambda_[k] += step * direction_[k];
+    lambda_[r] += step * entering_sign_;
     remove_active(blocking);
-    pending = i;
-    pending_lambda = lambda_i + step * entering_sign_;
+    dependent_entry_ = !(d_[active_count_ - 1] >= pivot_tolerance_);
     return true;
+  }
+
+  // A solve that ends with a dependent entry (infeasible, or out of iterations) leaves it out
+  // of the working set it keeps.
+  void drop_dependent_entry() noexcept {
+    if (!dependent_entry_) return;
+    dependent_entry_ = false;
+    remove_active(active_count_ - 1);
   }
 
   // ---- the working set's LDL' factors of M_W M_W' ---------------------------------------------
 
   // Appends row i as the last working-set entry; false (and nothing changed) when it is
   // linearly dependent on the entries (pivot below tolerance) or the working set already
-  // holds n rows. new_row_ keeps its would-be L row l = D^-1 L^-1 g (g_k = m_k'm_i) either
-  // way.
+  // holds n rows. new_row_ and new_pivot_ keep its would-be L row l = D^-1 L^-1 g
+  // (g_k = m_k'm_i) and pivot either way.
   bool append_active(int i) noexcept {
     const int r = active_count_;
     double d = 1.0;  // |m_i|^2 of a unit row, minus its projection on the working set
@@ -648,6 +675,7 @@ class DualActiveSetSolver {
       new_row_[k] = y / d_[k];
       d -= y * new_row_[k];
     }
+    new_pivot_ = d;
     if (r == dimension_ || d < pivot_tolerance_) return false;
     for (int k = 0; k < r; ++k) l_(r, k) = new_row_[k];
     l_(r, r) = 1.0;
@@ -666,8 +694,9 @@ class DualActiveSetSolver {
     for (int j = k + 1; j < r; ++j) {
       const double p = work_[j];
       const double d_new = d_[j] + alpha * p * p;
-      const double beta = alpha * p / d_new;
-      alpha = d_[j] * alpha / d_new;
+      const double inverse = d_new > 0.0 ? 1.0 / d_new : 0.0;  // 0: the dependent entry, still dependent
+      const double beta = alpha * p * inverse;
+      alpha = d_[j] * alpha * inverse;
       d_[j] = d_new;
       for (int i = j + 1; i < r; ++i) {
         work_[i] -= p * l_(i, j);
@@ -702,14 +731,30 @@ class DualActiveSetSolver {
     back_substitute(lambda_star_.data(), r);
   }
 
-  // z := L^-T z over the first r entries, as axpy updates along the rows of L.
+  // z := L^-T z over the first r entries, as updates along the rows of L, four rows at a
+  // time: their 4 x 4 triangle resolved in registers, then one pass over the entries before
+  // them (a chain of single-row updates would store and reload z once per row).
   void back_substitute(double* z, int r) const noexcept {
-    for (int k = r - 1; k > 0; --k) kernels::axpy(-z[k], address(l_, k, 0), z, k);
+    int k = r - 1;
+    for (; k >= 4; k -= 4) {
+      const double* l0 = address(l_, k, 0);
+      const double* l1 = address(l_, k - 1, 0);
+      const double* l2 = address(l_, k - 2, 0);
+      const double* l3 = address(l_, k - 3, 0);
+      const double z0 = z[k];
+      const double z1 = z[k - 1] - z0 * l0[k - 1];
+      const double z2 = z[k - 2] - (z0 * l0[k - 2] + z1 * l1[k - 2]);
+      const double z3 = z[k - 3] - ((z0 * l0[k - 3] + z1 * l1[k - 3]) + z2 * l2[k - 3]);
+      z[k - 1] = z1;
+      z[k - 2] = z2;
+      z[k - 3] = z3;
+      kernels::subtract_four(z0, z1, z2, z3, l0, l1, l2, l3, z, k - 3);
+    }
+    for (; k > 0; --k) kernels::axpy(-z[k], address(l_, k, 0), z, k);
   }
 
   // ---- primal quantities ----------------------------------------------------------------------
 
-  // u = -M_W' lambda.
   // w = u - v with u = -M_W' lambda (the point of the least-distance problem, shifted so
   // that x = R^-1 w).
   void compute_u() noexcept {
@@ -786,18 +831,20 @@ class DualActiveSetSolver {
   double v_norm_ = 0.0;
 
   // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
-  std::array<int, kMaxWorkingSet> active_{};
+  std::array<int, kMaxEntries> active_{};
   int active_count_ = 0;
   std::array<Side, kMaxConstraints> side_{};
   Side entering_side_ = Side::kInactive;
-  double entering_sign_ = 1.0;
+  double entering_sign_ = 1.0;  // the direction the entering row's multiplier moves in
+  bool dependent_entry_ = false;  // the last entry depends on the others (pivot below tolerance)
   WorkingMatrix l_ = WorkingMatrix::Zero();
-  std::array<double, kMaxWorkingSet> d_{};
-  std::array<double, kMaxWorkingSet> lambda_{};
+  std::array<double, kMaxEntries> d_{};
+  std::array<double, kMaxEntries> lambda_{};
   WorkingVector forward_ = WorkingVector::Zero();  // L^-1 (-b_W), valid for the first forward_count_
   int forward_count_ = 0;
   WorkingVector lambda_star_ = WorkingVector::Zero();
   WorkingVector new_row_ = WorkingVector::Zero();
+  double new_pivot_ = 0.0;  // the pivot D the row of new_row_ has, or would have
   WorkingVector direction_ = WorkingVector::Zero();
   WorkingVector work_ = WorkingVector::Zero();
 

@@ -80,4 +80,11 @@ inline void axpy_four(double a0, double a1, double a2, double a3, const double* 
   }
 }
 
+// y[i] -= a0 x0[i] + a1 x1[i] + a2 x2[i] + a3 x3[i] over n entries: four updates in one pass
+// over y, which is loaded and stored once; y overlaps none of x0, ..., x3.
+inline void subtract_four(double a0, double a1, double a2, double a3, const double* x0, const double* x1,
+                          const double* x2, const double* x3, double* __restrict y, int n) noexcept {
+  for (int i = 0; i < n; ++i) y[i] -= (a0 * x0[i] + a1 * x1[i]) + (a2 * x2[i] + a3 * x3[i]);
+}
+
 }  // namespace concerto::qp::kernels
