@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
       }
       for (const bool warm : {false, true}) {
         const concerto::bench::SolveFigures f = run(variants, all, warm);
-        std::printf("%-28s %-6s %-5s %10.2f %10.2f %10.2f %8.2f %8d\n", name.c_str(), all ? "all" : "fb",
+        std::printf("%-28s %-6s %-5s %10.3f %10.2f %10.2f %8.2f %8d\n", name.c_str(), all ? "all" : "fb",
                     warm ? "warm" : "cold", f.median_us, f.p99_us, f.max_us, f.mean_iterations, f.failures);
       }
     }

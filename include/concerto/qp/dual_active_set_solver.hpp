@@ -297,30 +297,32 @@ class DualActiveSetSolver {
     const int c = n + m_;
     lo_.resize(c);
     hi_.resize(c);
-    tolerance_.resize(c);
-    for (int j = 0; j < n; ++j) set_row_bounds(j, p.lb[j], p.ub[j], settings.primal_tolerance);
-    for (int i = 0; i < m_; ++i) set_row_bounds(n + i, p.lA[i], p.uA[i], settings.primal_tolerance);
+    for (int j = 0; j < n; ++j) set_row_bounds(j, p.lb[j], p.ub[j]);
+    for (int i = 0; i < m_; ++i) set_row_bounds(n + i, p.lA[i], p.uA[i]);
+    primal_tolerance_ = settings.primal_tolerance;
     forward_count_ = 0;  // the working set's right-hand side changed
   }
   // Row i's bounds scaled to its unit normal. In the least-distance space the row holds
   // m_i'u in [lo_i, hi_i] + m_i'v; the offset m_i'v is added only where a row is held (its
   // bound in b_W), and the scan compares m_i'(u - v) with [lo_i, hi_i] directly, which
   // also keeps the rounding of a large, nearly cancelling u and v out of it.
-  void set_row_bounds(int i, double lo, double hi, double primal_tolerance) noexcept {
+  void set_row_bounds(int i, double lo, double hi) noexcept {
     const double inverse_norm = inverse_norms_[i];
     if (inverse_norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
       lo_[i] = lo > 0.0 ? kInfinity : -kInfinity;
       hi_[i] = hi < 0.0 ? -kInfinity : kInfinity;
-      tolerance_[i] = primal_tolerance;
       return;
     }
     lo_[i] = lo * inverse_norm;
     hi_[i] = hi * inverse_norm;
-    // The accepted violation is relative to the row's own bounds in the problem's units,
-    // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (1 / |m_i|).
-    const double size = std::max({1.0, std::abs(lo) < kInfinity ? std::abs(lo) : 0.0,
-                                  std::abs(hi) < kInfinity ? std::abs(hi) : 0.0});
-    tolerance_[i] = primal_tolerance * size * inverse_norm;
+  }
+  // The violation row i may keep: relative to the row's own bounds in the problem's units,
+  // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (times 1 / |m_i|),
+  // which is max(1 / |m_i|, |lo_i|, |hi_i|) of the scaled bounds. Evaluated only for a row
+  // violated more than every row before it in the scan, not for every row at every solve.
+  double accepted_violation(int i) const noexcept {
+    const auto finite_size = [](double bound) { return std::abs(bound) < kInfinity ? std::abs(bound) : 0.0; };
+    return primal_tolerance_ * std::max(inverse_norms_[i], std::max(finite_size(lo_[i]), finite_size(hi_[i])));
   }
 
   // The side a row is held at, given its multiplier sign preference `current`.
@@ -510,7 +512,7 @@ class DualActiveSetSolver {
       const double below = lo_[i] - value;
       const double above = value - hi_[i];
       const double violation = std::max(below, above);
-      if (violation > worst_violation && violation > tolerance_[i]) {
+      if (violation > worst_violation && violation > accepted_violation(i)) {
         worst_violation = violation;
         worst.row = i;
         worst.value = value;
@@ -826,7 +828,7 @@ class DualActiveSetSolver {
   std::array<int, kMaxConstraints> span_end_{};
   ConstraintVector lo_;  // lA_i / |m_i| (lb_j for a bound), +-inf for a zero row
   ConstraintVector hi_;
-  ConstraintVector tolerance_;  // primal tolerance * max(1, |finite bounds|) / |m_i|
+  double primal_tolerance_ = 1e-9;  // settings.primal_tolerance of the solve
   VariableVector v_;
   double v_norm_ = 0.0;
 
