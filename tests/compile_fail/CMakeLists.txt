@@ -31,3 +31,18 @@ concerto_compile_check(compile_fail.joint_of_feature_group_twin feature_of_featu
 concerto_compile_check(compile_fail.group_outside_space group_outside_space_fail.cpp fail
                        "concerto: the group is not in this context's variable space")
 concerto_compile_check(compile_fail.group_outside_space_twin group_inside_space_pass.cpp pass)
+
+# The composition patterns' type rules (DESIGN.md section 1).
+concerto_compile_check(compile_fail.master_slave_type_iii_master master_slave_type_iii_master_fail.cpp fail
+                       "concerto: master_slave needs a master of Type I or II")
+concerto_compile_check(compile_fail.master_slave_type_ii_slave master_slave_type_ii_slave_fail.cpp fail
+                       "concerto: master_slave needs a slave of Type I")
+concerto_compile_check(compile_fail.master_slave_twin master_slave_pass.cpp pass)
+concerto_compile_check(compile_fail.peers_type_ii peers_type_ii_fail.cpp fail
+                       "concerto: peers couples two skills of Type I")
+concerto_compile_check(compile_fail.peers_twin peers_pass.cpp pass)
+concerto_compile_check(compile_fail.weight_scaling_reactive_not_iii weight_scaling_reactive_not_iii_fail.cpp fail
+                       "concerto: weight_scaling scales a Type III skill")
+concerto_compile_check(compile_fail.weight_scaling_primary_iii weight_scaling_primary_iii_fail.cpp fail
+                       "concerto: weight_scaling needs a first skill of Type I or II")
+concerto_compile_check(compile_fail.weight_scaling_twin weight_scaling_pass.cpp pass)

@@ -1,0 +1,7 @@
+# skill tests
+# Motion profiles of the Type I motion skills: the Cartesian chi profile and its
+# progress command, and the synchronized joint-space profile.
+concerto_add_test(concerto_skill_trapezoidal_profile_test trapezoidal_profile_test.cpp)
+concerto_add_test(concerto_skill_synchronized_joint_profile_test synchronized_joint_profile_test.cpp)
+# The composition patterns on minimal feature-variable skills.
+concerto_add_test(concerto_skill_composition_test composition_test.cpp)
