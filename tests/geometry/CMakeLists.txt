@@ -1,0 +1,7 @@
+# geometry tests: closest points against a brute-force reference, distance Jacobians against
+# central differences, hand-computed and degenerate cases, allocation-freedom.
+concerto_add_test(concerto_geometry_segment_closest_points_test segment_closest_points_test.cpp)
+concerto_add_test(concerto_geometry_distance_jacobian_test distance_jacobian_test.cpp)
+concerto_add_test(concerto_geometry_distance_cases_test distance_cases_test.cpp)
+concerto_add_test(concerto_geometry_distance_allocation_test distance_allocation_test.cpp)
+target_link_libraries(concerto_geometry_distance_allocation_test PRIVATE concerto_allocation_counter)
