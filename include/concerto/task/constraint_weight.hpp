@@ -1,5 +1,5 @@
 // The weight of a constraint, changed at run time without a jump: the weight used in the QP
-// follows the set point through a first-order lag, so a new weight fades in.
+// follows the set point through a first-order lag, so a changed weight fades in.
 #pragma once
 
 #include <cmath>
@@ -12,7 +12,7 @@ class ConstraintWeight {
   constexpr explicit ConstraintWeight(double weight = 1.0, double time_constant = 0.05) noexcept
       : target_(weight), value_(weight), time_constant_(time_constant) {}
 
-  // A new set point, reached with the lag; a negative, NaN or infinite weight is refused
+  // Moves the set point, reached with the lag; a negative, NaN or infinite weight is refused
   // (false) and the weight keeps its set point.
   [[nodiscard]] bool set(double weight) noexcept {
     if (!(weight >= 0.0) || !std::isfinite(weight)) return false;
