@@ -92,12 +92,12 @@ TEST(Compositions, MasterSlaveTracksAndStops) {
   for (int k = 1; k < 1001; ++k) b.cycle(ms);
   const double expected = gap_1 * std::pow(1.0 - 2.0 * kDt, 1000);
   EXPECT_NEAR(b.chi[1] - b.chi[0], expected, 0.01 * expected);
-  EXPECT_NEAR(ms.slave.progress_rate(), 0.1, 1e-2 * 0.1 + 2.0 * expected);  // follows the master's rate
+  EXPECT_NEAR(ms.second.progress_rate(), 0.1, 1e-2 * 0.1 + 2.0 * expected);  // follows the master's rate
   EXPECT_DOUBLE_EQ(ms.progress(), b.chi[0]);
   // Master stalled by a hard bound: its measured rate goes to 0 and the slave stops.
   b.upper_rate[0] = 0.0;
   for (int k = 0; k < 3000; ++k) b.cycle(ms);
-  EXPECT_LT(std::abs(ms.slave.progress_rate()), 1e-3);
+  EXPECT_LT(std::abs(ms.second.progress_rate()), 1e-3);
   EXPECT_LT(std::abs(b.chi[1] - b.chi[0]), 1e-3);
 }
 
@@ -130,8 +130,8 @@ TEST(Compositions, WeightScalingFormulaAndDeadband) {
   Bench b;
   auto ws = skill::weight_scaling(FeatureRamp<ChiA>{0.2}, FeatureHold<ChiA>{}, expr::input<expr::Scalar, 0>(), 0.2,
                                   2.0);
-  ws.primary.weights.progress = 3.0;
-  ws.reactive.weights.task = 5.0;
+  ws.first.weights.progress = 3.0;
+  ws.second.weights.task = 5.0;
   ws.activate(b.ctx);
   b.ctx.inputs()[0] = 1.5;  // inside the deadband
   b.cycle(ws);
