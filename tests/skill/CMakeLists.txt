@@ -5,3 +5,5 @@ concerto_add_test(concerto_skill_trapezoidal_profile_test trapezoidal_profile_te
 concerto_add_test(concerto_skill_synchronized_joint_profile_test synchronized_joint_profile_test.cpp)
 # The composition patterns on minimal feature-variable skills.
 concerto_add_test(concerto_skill_composition_test composition_test.cpp)
+# The skill library in the simple simulation (joints integrate the commanded velocity).
+concerto_add_test(concerto_skill_cartesian_motion_test cartesian_motion_test.cpp)

@@ -14,7 +14,7 @@ namespace concerto::skill {
 //   SkillWeights weights;         // its w_t, w_p
 //   template <class Ctx, class W> bool write_task_rows(const Ctx&, W&, SkillWeights factors);
 //   template <class Ctx, class W> bool write_progress_rows(const Ctx&, W&, SkillWeights factors);
-//   template <class Ctx> void activate(const Ctx&);         // on entry: start from the current state
+//   template <class Ctx> void activate(Ctx&);  // on entry: start from the current state, set its chis
 //   template <class Ctx> void step(const Ctx&, double dt);  // after the solve of a cycle
 //   double progress() const;               // s (Type I), its estimate (Type II), 0 (Type III)
 //   double progress_rate() const;          // ds/dt over the last cycle, 1/s

@@ -15,8 +15,9 @@ struct SkillPair {
   Second second;
   SkillWeights weights{};
 
+  // Context may be mutable: a skill starts its feature variables on activation.
   template <class Context>
-  void activate(const Context& ctx) noexcept {
+  void activate(Context& ctx) noexcept {
     first.activate(ctx);
     second.activate(ctx);
   }

@@ -27,15 +27,6 @@ void set_joint_bounds(const Layout& layout, const JointVelocityBounds<G::size>& 
   problem.hard.ub.template segment<G::size>(column) = bounds.upper;
 }
 
-// Hard bounds on a feature group's rates (chidot), in its own unit per s.
-template <class G, class Layout, class Problem, class Vector>
-void set_feature_bounds(const Layout& layout, const Vector& lower, const Vector& upper, Problem& problem) noexcept {
-  const int column = layout.template offset<G>();
-  if (column < 0) return;
-  problem.hard.lb.template segment<G::size>(column) = lower;
-  problem.hard.ub.template segment<G::size>(column) = upper;
-}
-
 // One row qdot_j = recovery velocity per joint of G outside its range, on kRecoveryLevel
 // with `weight`; false when the writer has no room.
 template <class G, class Writer>

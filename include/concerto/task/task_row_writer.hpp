@@ -61,6 +61,18 @@ class TaskRowWriter {
     problem_.hi[row] = hi;
   }
 
+  // Narrows the hard bounds of entry `index` of group G's columns (a skill's limit on its
+  // own feature variable's rate) to [lower, upper] intersected with what they were.
+  template <class G>
+  void bound_variable(int index, double lower, double upper) noexcept {
+    const int column = layout_.template offset<G>();
+    if (column < 0) return;
+    auto& lb = problem_.hard.lb[column + index];
+    auto& ub = problem_.hard.ub[column + index];
+    lb = lower > lb ? lower : lb;
+    ub = upper < ub ? upper : ub;
+  }
+
   [[nodiscard]] int rows_written() const noexcept { return next_; }
   [[nodiscard]] bool overflowed() const noexcept { return overflow_; }
 

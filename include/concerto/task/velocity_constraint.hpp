@@ -11,7 +11,8 @@
 namespace concerto::task {
 
 // Rows (kRows of the expression's kind): J x = v_d - de/dt|partial, where v_d is the value
-// of the Desired expression, a scalar for one row or a vector of kRows entries, in the
+// of the Desired expression times `gain` entry by entry (1 by default), the desired a
+// scalar for one row or a vector of kRows entries, in the
 // kind's derivative coordinates (a frame's twist [v; w], base coordinates). Only the
 // desired expression's value is used: a desired velocity is a set point, not a task on
 // what it reads. Examples: admittance J_flange x = A W_meas; force control along n,
@@ -26,6 +27,7 @@ struct VelocityConstraint {
 
   E expression;
   Desired desired;
+  KindRows<Kind> gain = KindRows<Kind>::Ones();  // v_d = gain .* desired (a diagonal admittance)
   ConstraintWeight weight{};
   int level = 1;
   KindRows<Kind> target_rate = KindRows<Kind>::Zero();  // v_d at the last write
@@ -39,6 +41,7 @@ struct VelocityConstraint {
     } else {
       target_rate = d.value;
     }
+    target_rate = target_rate.cwiseProduct(gain);
     const KindRows<Kind> rhs = target_rate - r.time_derivative();
     const int first = writer.template claim<kRows>(level, weight.value() * weight_factor);
     if (first < 0) return false;
