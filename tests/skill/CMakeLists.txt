@@ -7,3 +7,4 @@ concerto_add_test(concerto_skill_synchronized_joint_profile_test synchronized_jo
 concerto_add_test(concerto_skill_composition_test composition_test.cpp)
 # The skill library in the simple simulation (joints integrate the commanded velocity).
 concerto_add_test(concerto_skill_cartesian_motion_test cartesian_motion_test.cpp)
+concerto_add_test(concerto_skill_joint_motion_test joint_motion_test.cpp)
