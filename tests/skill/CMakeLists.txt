@@ -8,3 +8,4 @@ concerto_add_test(concerto_skill_composition_test composition_test.cpp)
 # The skill library in the simple simulation (joints integrate the commanded velocity).
 concerto_add_test(concerto_skill_cartesian_motion_test cartesian_motion_test.cpp)
 concerto_add_test(concerto_skill_joint_motion_test joint_motion_test.cpp)
+concerto_add_test(concerto_skill_guarded_motion_test guarded_motion_test.cpp)
