@@ -23,3 +23,8 @@ target_link_libraries(hierarchy_bench PRIVATE concerto_core concerto_warnings)
 # FRI codecs: encode and decode time per datagram.
 add_executable(fri_codec_bench fri_codec_bench.cpp)
 target_link_libraries(fri_codec_bench PRIVATE benchmark::benchmark concerto_fri concerto_warnings)
+
+# Whole cycles of the nested skill composition of the skill-model issue: assembly and solve.
+add_executable(skill_cycle_bench skill_cycle_bench.cpp)
+target_include_directories(skill_cycle_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(skill_cycle_bench PRIVATE concerto concerto_robots concerto_warnings)
