@@ -77,6 +77,7 @@ class DualActiveSetSolver {
       for (int j = 0; j < n_; ++j) scale = std::max(scale, std::abs(problem.H(j, j)));
       for (int i = 0; i < m_; ++i)
         if (problem.soft_weight[i] > 0.0) scale = std::max(scale, problem.soft_weight[i] * problem.A.row(i).squaredNorm());
+      proximal_scale_ = scale;
       proximal_eps_ = settings.proximal_weight * scale;
       if (!factorize(problem.H, proximal_eps_)) return fail(QpStatus::kNumericalFailure);
     }
@@ -387,6 +388,7 @@ class DualActiveSetSolver {
       // Proximal point: min 0.5 x'Hx + f'x + eps/2 |x - x_k|^2, from x_0 = 0.
       x_prox_.setZero(n_);
       status_ = QpStatus::kIterationLimit;
+      double previous_change = kInfinity;
       for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
         const VariableVector f_eff = p.f - proximal_eps_ * x_prox_;
         compute_row_bounds(p, f_eff, settings);
@@ -398,10 +400,32 @@ class DualActiveSetSolver {
         }
         const double change = (x_ - x_prox_).cwiseAbs().maxCoeff();
         x_prox_ = x_;
-        if (change <= settings.proximal_tolerance * std::max(1.0, x_.cwiseAbs().maxCoeff())) {
+        // x_k+1 solves the QP up to a stationarity residual of exactly eps (x_k+1 - x_k).
+        // Along a flat direction rounding leaves a gradient of a few hundred eps of the
+        // data, which the proximal term turns into a steady drift of gradient / eps per
+        // iteration: stop once that residual is at the rounding level of the gradient
+        // (|f| + scale |x|), as well as when x stops moving.
+        const double gradient_scale = std::max({1.0, p.f.cwiseAbs().maxCoeff(), proximal_scale_ * x_.cwiseAbs().maxCoeff()});
+        if (change <= settings.proximal_tolerance * std::max(1.0, x_.cwiseAbs().maxCoeff()) ||
+            proximal_eps_ * change <= kStationarityFloor * gradient_scale) {
           status_ = QpStatus::kOptimal;
           break;
         }
+        // Where the objective's curvature along the path to the optimum is far below eps
+        // (a soft row nearly orthogonal to the directions the bounds leave free), each
+        // iteration moves x by about the same step and the method crawls: a step that did
+        // not halve makes eps ten times smaller (down to kMinProximalWeight of the scale),
+        // refactorized with the same working set.
+        if (change > 0.5 * previous_change && proximal_eps_ > 10.0 * kMinProximalWeight * proximal_scale_) {
+          proximal_eps_ *= 0.1;
+          if (!factorize(p.H, proximal_eps_)) {
+            status_ = QpStatus::kNumericalFailure;
+            break;
+          }
+          compute_normals(p);
+          refactorize_working_set();
+        }
+        previous_change = change;
       }
     }
     if (status_ == QpStatus::kOptimal && !x_.allFinite()) status_ = QpStatus::kNumericalFailure;
@@ -803,13 +827,16 @@ class DualActiveSetSolver {
   static constexpr double kRefinementPivot = 1e-6;     // refine lambda below this D of a unit row
   static constexpr double kMaxPivotTolerance = 1e-6;   // the cycling guard raises the pivot tolerance up to this
   static constexpr double kRoundingFloor = 1e-14;      // accepted violation per unit of |u| + |v|, about 45 eps
+  static constexpr double kMinProximalWeight = 1e-10;  // the smallest eps, relative to the scale of H
+  static constexpr double kStationarityFloor = 1e-12;  // proximal stop: residual per unit of the gradient, ~4500 eps
 
   // Problem sizes and mode.
   int n_ = 0;
   int m_ = 0;
   int dimension_ = 0;  // of the least-distance space: n plus one slack coordinate per soft row
   bool proximal_ = false;
-  double proximal_eps_ = 0.0;  // eps of H + eps I in proximal mode
+  double proximal_eps_ = 0.0;    // eps of H + eps I in proximal mode
+  double proximal_scale_ = 1.0;  // the scale of H eps is relative to
   bool factored_ = false;
   double pivot_tolerance_ = 1e-12;  // settings.pivot_tolerance, raised by the cycling guard within a solve
   QpStatus status_ = QpStatus::kInvalidInput;

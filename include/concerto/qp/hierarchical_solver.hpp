@@ -16,9 +16,10 @@
 
 namespace concerto::qp {
 
-// Method. Level l is one QP in x, its rows soft (DualActiveSetSolver's soft rows, weight
-// rho_i = 2 w_i: the slack of each row is a coordinate of its own in the least-distance
-// space, never a variable):
+// Method. Level l is one QP in x: its equality rows (lo_i = hi_i = r_i) folded into the
+// objective, H += 2 w_i J_i'J_i, f -= 2 w_i r_i J_i (exactly w_i (J_i x - r_i)^2, no row),
+// its inequality rows soft (DualActiveSetSolver's soft rows, weight rho_i = 2 w_i: the slack
+// of each row is a coordinate of its own in the least-distance space, never a variable):
 //   minimize sum_i w_i dist(J_i x, [lo_i, hi_i])^2 (+ regularization |x|^2 at the last level)
 //   subject to level 0 and every row of a level above held to what that level achieved:
 //   J_j x in [min(lo_j, v_j), max(hi_j, v_j)] widened by the primal tolerance, v_j = J_j x
@@ -27,11 +28,14 @@ namespace concerto::qp {
 // in the values J x of its rows, so every optimizer of the level gives the same values,
 // and a row held within them can neither lose its own achievement nor let another row of
 // its level lose one. So a level is never traded for a lower one beyond that tolerance.
-// Cost per level: one QP with n variables and m + t rows (t task rows in all, t_l of them
-// soft), warm started from the same level's working set of the previous solve (rows keyed
+// Folding the equalities matters for robustness, not only speed: as soft rows beside a
+// small regularization their slack coordinates are tiny, so with active bounds they are
+// nearly dependent and rounding could fake a certificate of infeasibility.
+// Cost per level: one QP with n variables and m + t rows (t task rows in all, the level's
+// inequalities soft, its equalities none: t_l^eq n^2 flops to fold), warm started from the same level's working set of the previous solve (rows keyed
 // by identity, so a cycle whose data moved starts where the last one ended); the levels
-// above the last have no curvature in x and take the proximal iterations of the solver,
-// the last one is strictly convex. Storage: one solver per level. Measured against the
+// above the last have curvature in x only from their equalities and take the proximal
+// iterations of the solver where that leaves H singular; the last one is strictly convex. Storage: one solver per level. Measured against the
 // former formulation with one slack variable per row and cold levels: bench/hierarchy_bench.
 template <int kMaxVariables, int kMaxHardRows, int kMaxTaskRows, int kMaxLevels>
 class HierarchicalSolver {
@@ -72,7 +76,10 @@ class HierarchicalSolver {
         solver.reset();  // the next solve of this level starts cold
         return status_;
       }
-      x_ = solver.x();
+      // The level's solution within the hard bounds exactly (the solver holds them to its
+      // tolerance): the point the frozen rows below are measured at then satisfies the
+      // bounds too, so the levels below always have it as a feasible point.
+      x_ = solver.x().cwiseMax(problem.hard.lb).cwiseMin(problem.hard.ub);
       // Freeze what this level achieved, for the levels below it.
       double achieved = 0.0;
       for (int i = 0; i < t; ++i) {
@@ -106,7 +113,10 @@ class HierarchicalSolver {
     const int m = p.hard.rows();
     const int t = p.task_rows();
     int rows = m;
-    for (int i = 0; i < t; ++i) rows += p.level[static_cast<std::size_t>(i)] <= l ? 1 : 0;
+    for (int i = 0; i < t; ++i) {
+      const int level = p.level[static_cast<std::size_t>(i)];
+      rows += level < l || (level == l && !folded(p, i)) ? 1 : 0;
+    }
     (void)level_qp_.resize(n, rows);
     level_qp_.H.diagonal().setConstant(last ? 2.0 * p.regularization : 0.0);
     level_qp_.lb = p.hard.lb;
@@ -120,6 +130,12 @@ class HierarchicalSolver {
     for (int i = 0; i < t; ++i) {
       const int level = p.level[static_cast<std::size_t>(i)];
       if (level > l) continue;
+      if (level == l && folded(p, i)) {
+        // w (J_i x - r_i)^2 = x' (w J_i'J_i) x - 2 w r_i J_i x + const: into H and f.
+        level_qp_.H.noalias() += (2.0 * p.weight[i]) * p.J.row(i).transpose() * p.J.row(i);
+        level_qp_.f.noalias() -= (2.0 * p.weight[i] * p.lo[i]) * p.J.row(i).transpose();
+        continue;
+      }
       level_qp_.A.row(row) = p.J.row(i);
       level_qp_.row_id[static_cast<std::size_t>(row)] = kTaskRowId + static_cast<std::uint32_t>(i);
       if (level < l) {
@@ -133,6 +149,10 @@ class HierarchicalSolver {
       ++row;
     }
   }
+
+  // An equality task row of the level being solved enters its objective through H and f
+  // (no row); an inequality task row is a soft row.
+  [[nodiscard]] static bool folded(const Problem& p, int i) noexcept { return p.lo[i] == p.hi[i]; }
 
   static constexpr std::uint32_t kTaskRowId = 1u << 24;  // above any hard row's index
   using LevelSolver = DualActiveSetSolver<kMaxVariables, kMaxHardRows + kMaxTaskRows, kMaxTaskRows>;
