@@ -68,8 +68,7 @@ class CartesianMotion {
   }
   template <class Context, class Writer>
   [[nodiscard]] bool write_progress_rows(const Context& ctx, Writer& writer, SkillWeights factors) noexcept {
-    return progress_.write_progress_row(ctx, writer, parameters.level, factors.progress * weights.progress,
-                                        parameters.cycle_time);
+    return progress_.write_progress_row(ctx, writer, parameters.level, factors.progress * weights.progress);
   }
   template <class Context, class Writer>
   [[nodiscard]] bool write_progress_tracking(const Context& ctx, Writer& writer, double target, double target_rate,

@@ -31,15 +31,16 @@ class ProfiledProgress {
     rate_ = 0.0;
     target_rate_ = 0.0;
   }
+  // First in a cycle (with the task rows): the chidot bound and this cycle's profile rate,
+  // which a composition reads as the nominal rate even where it replaces the progress row.
   template <class Writer>
-  void bound_rate(Writer& writer, double dt) const noexcept {
+  void bound_rate(Writer& writer, double dt) noexcept {
     const double step = profile_.zero_motion() ? kInfinity : profile_.chiddot_limit() * dt;
     writer.template bound_variable<F>(0, 0.0, std::max(rate_, 0.0) + step);
+    target_rate_ = profile_.next_chidot(s_, kInfinity, dt);
   }
   template <class Context, class Writer>
-  [[nodiscard]] bool write_progress_row(const Context& ctx, Writer& writer, int level, double weight,
-                                        double dt) noexcept {
-    target_rate_ = profile_.next_chidot(s_, kInfinity, dt);
+  [[nodiscard]] bool write_progress_row(const Context& ctx, Writer& writer, int level, double weight) noexcept {
     return write_rate_row(ctx, writer, level, weight, target_rate_);
   }
   // The coupling of a composition in place of the progress row: chidot = rate + K (target - s).
