@@ -3,7 +3,7 @@
 #pragma once
 
 #include "concerto/expr.hpp"
-#include "concerto/skill/skill_type.hpp"
+#include "concerto/skill/reactive_skill.hpp"
 #include "concerto/task/velocity_constraint.hpp"
 
 namespace concerto::skill {
@@ -18,34 +18,21 @@ struct AdmittanceParameters {
 // environment applies at the flange origin, base coordinates (N, N m), read from the
 // context's inputs at doubles [kWrenchSlot, kWrenchSlot + 6).
 template <class G, int kWrenchSlot>
-class Admittance {
+class Admittance : public ReactiveSkill {
   static_assert(G::kIsRobot, "concerto: Admittance moves the flange of a JointGroup");
   using Row = task::VelocityConstraint<expr::RobotFrame<G>, expr::Input<expr::Vector6, kWrenchSlot>>;
 
  public:
-  static constexpr SkillType kType = SkillType::kIII;
   static constexpr int kRows = Row::kRows;
 
   AdmittanceParameters parameters{};
-  SkillWeights weights{};
 
-  template <class Context>
-  void activate(Context&) noexcept {}
   template <class Context, class Writer>
   [[nodiscard]] bool write_task_rows(const Context& ctx, Writer& writer, SkillWeights factors) noexcept {
     row_.gain << Eigen::Vector3d::Constant(parameters.linear_gain), Eigen::Vector3d::Constant(parameters.angular_gain);
     row_.level = parameters.level;
     return row_.write(ctx, writer, factors.task * weights.task);
   }
-  template <class Context, class Writer>
-  [[nodiscard]] bool write_progress_rows(const Context&, Writer&, SkillWeights) noexcept {
-    return true;
-  }
-  template <class Context>
-  void step(const Context&, double) noexcept {}
-  [[nodiscard]] double progress() const noexcept { return 0.0; }
-  [[nodiscard]] double progress_rate() const noexcept { return 0.0; }
-  [[nodiscard]] double nominal_progress_rate() const noexcept { return 0.0; }
   // The twist the wrench asked for at the last write, [m/s; rad/s], base coordinates.
   [[nodiscard]] const task::KindRows<expr::FrameKind>& commanded_twist() const noexcept { return row_.target_rate; }
 

@@ -7,7 +7,7 @@
 #include "concerto/expr.hpp"
 #include "concerto/math/so3.hpp"
 #include "concerto/skill/skill_type.hpp"
-#include "concerto/skill/profiled_progress.hpp"
+#include "concerto/skill/profiled_motion.hpp"
 #include "concerto/task/position_constraint.hpp"
 
 namespace concerto::skill {
@@ -28,7 +28,7 @@ struct CartesianMotionParameters {
 //   length in m (the angle in rad for a pure rotation), the profile timed by both the
 //   linear and the angular limits. s = chi. Parameters set before activate().
 template <class G, class F>
-class CartesianMotion {
+class CartesianMotion : public ProfiledMotion<CartesianMotion<G, F>, F> {
   static_assert(G::kIsRobot, "concerto: CartesianMotion moves the flange of a JointGroup");
   static_assert(!F::kIsRobot && F::size == 1, "concerto: CartesianMotion's chi is a FeatureGroup of one variable");
 
@@ -40,11 +40,9 @@ class CartesianMotion {
   using Task = task::PositionConstraint<expr::RobotFrame<G>, PathPose>;
 
  public:
-  static constexpr SkillType kType = SkillType::kI;
   static constexpr int kRows = Task::kRows + 1;
 
   CartesianMotionParameters parameters{};
-  SkillWeights weights{};
 
   // Starts from the flange's present pose: the path, the profile, chi = 0.
   template <class Context>
@@ -56,35 +54,17 @@ class CartesianMotion {
     task_.gain = parameters.task_gain;
     const double length = d.norm();
     const double angle = omega.norm();
-    progress_.start(TrapezoidalProfile(length, angle, parameters.limits), length > 0.0 ? length : angle);
+    this->progress_.start(TrapezoidalProfile(length, angle, parameters.limits), length > 0.0 ? length : angle);
     ctx.template set_values<F>(Eigen::Matrix<double, 1, 1>::Zero().eval());
   }
 
   template <class Context, class Writer>
   [[nodiscard]] bool write_task_rows(const Context& ctx, Writer& writer, SkillWeights factors) noexcept {
     task_.level = parameters.level;
-    progress_.bound_rate(writer, parameters.cycle_time);
-    return task_.write(ctx, writer, factors.task * weights.task);
+    this->progress_.bound_rate(writer, parameters.cycle_time);
+    return task_.write(ctx, writer, factors.task * this->weights.task);
   }
-  template <class Context, class Writer>
-  [[nodiscard]] bool write_progress_rows(const Context& ctx, Writer& writer, SkillWeights factors) noexcept {
-    return progress_.write_progress_row(ctx, writer, parameters.level, factors.progress * weights.progress);
-  }
-  template <class Context, class Writer>
-  [[nodiscard]] bool write_progress_tracking(const Context& ctx, Writer& writer, double target, double target_rate,
-                                             double gain, double weight) noexcept {
-    return progress_.write_tracking_row(ctx, writer, parameters.level, weight, target, target_rate, gain);
-  }
-  template <class Context>
-  void step(const Context& ctx, double dt) noexcept {
-    progress_.step(ctx, dt);
-  }
-
-  [[nodiscard]] double progress() const noexcept { return progress_.progress(); }
-  [[nodiscard]] double progress_rate() const noexcept { return progress_.rate(); }
-  [[nodiscard]] double nominal_progress_rate() const noexcept { return progress_.target_rate(); }
-  [[nodiscard]] bool done() const noexcept { return progress_.done(); }
-  [[nodiscard]] const TrapezoidalProfile& profile() const noexcept { return progress_.profile(); }
+  [[nodiscard]] const TrapezoidalProfile& profile() const noexcept { return this->progress_.profile(); }
   // The flange's error from the path pose at chi at the last write: [m; rad], base coordinates.
   [[nodiscard]] const task::KindRows<expr::FrameKind>& path_error() const noexcept { return task_.error; }
 
@@ -98,7 +78,6 @@ class CartesianMotion {
   }
 
   Task task_ = make_task(Frame{}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-  ProfiledProgress<F> progress_{};
 };
 
 }  // namespace concerto::skill

@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "concerto/expr/expression.hpp"
-#include "concerto/skill/skill_type.hpp"
+#include "concerto/skill/reactive_skill.hpp"
 
 namespace concerto::skill {
 
@@ -49,23 +49,19 @@ struct CollisionAvoidanceParameters {
 // A level below 1 in the parameters is written as level 1 (never hard).
 // Cost: one evaluation of each distance expression, no heap.
 template <class... Distances>
-class CollisionAvoidance {
+class CollisionAvoidance : public ReactiveSkill {
   static_assert(sizeof...(Distances) > 0, "concerto: collision avoidance needs at least one pair");
   static_assert((expr::is_scalar_kind<expr::KindOf<Distances>> && ...),
                 "concerto: each collision pair is a scalar distance expression");
 
  public:
-  static constexpr SkillType kType = SkillType::kIII;
   static constexpr int kRows = static_cast<int>(sizeof...(Distances));
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
   CollisionAvoidanceParameters parameters{};
-  SkillWeights weights{};
 
   explicit CollisionAvoidance(const Distances&... pairs) noexcept : pairs_(pairs...) {}
 
-  template <class Context>
-  void activate(Context&) noexcept {}
   template <class Context, class Writer>
   [[nodiscard]] bool write_task_rows(const Context& ctx, Writer& writer, SkillWeights factors) noexcept {
     const double weight = factors.task * weights.task;
@@ -73,15 +69,6 @@ class CollisionAvoidance {
       return (write_pair<I>(ctx, writer, weight) && ...);
     }(std::index_sequence_for<Distances...>{});
   }
-  template <class Context, class Writer>
-  [[nodiscard]] bool write_progress_rows(const Context&, Writer&, SkillWeights) noexcept {
-    return true;
-  }
-  template <class Context>
-  void step(const Context&, double) noexcept {}
-  [[nodiscard]] double progress() const noexcept { return 0.0; }
-  [[nodiscard]] double progress_rate() const noexcept { return 0.0; }
-  [[nodiscard]] double nominal_progress_rate() const noexcept { return 0.0; }
 
   // Monitoring: each pair's signed distance d at the last write (m; +inf before the first),
   // in the order of the pairs, and the smallest of them.

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 
 #include "concerto/expr.hpp"
-#include "concerto/skill/skill_type.hpp"
+#include "concerto/skill/reactive_skill.hpp"
 
 namespace concerto::skill {
 
@@ -16,17 +16,15 @@ struct HoldParameters {
 
 // Task rows (one per joint, weight w_t): qdot_j = K (q_hold_j - q_j).
 template <class G>
-class Hold {
+class Hold : public ReactiveSkill {
   static_assert(G::kIsRobot, "concerto: Hold keeps the joints of a JointGroup");
   static constexpr int kDof = G::size;
   using Vector = Eigen::Matrix<double, kDof, 1>;
 
  public:
-  static constexpr SkillType kType = SkillType::kIII;
   static constexpr int kRows = kDof;
 
   HoldParameters parameters{};
-  SkillWeights weights{};
 
   template <class Context>
   void activate(Context& ctx) noexcept {
@@ -44,15 +42,6 @@ class Hold {
     for (int j = 0; j < kDof; ++j) writer.set_bounds(first + j, parameters.gain * error_[j], parameters.gain * error_[j]);
     return true;
   }
-  template <class Context, class Writer>
-  [[nodiscard]] bool write_progress_rows(const Context&, Writer&, SkillWeights) noexcept {
-    return true;
-  }
-  template <class Context>
-  void step(const Context&, double) noexcept {}
-  [[nodiscard]] double progress() const noexcept { return 0.0; }
-  [[nodiscard]] double progress_rate() const noexcept { return 0.0; }
-  [[nodiscard]] double nominal_progress_rate() const noexcept { return 0.0; }
   [[nodiscard]] const Vector& error() const noexcept { return error_; }  // q_hold - q, rad
 
  private:

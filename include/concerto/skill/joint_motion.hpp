@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 
 #include "concerto/expr.hpp"
-#include "concerto/skill/profiled_progress.hpp"
+#include "concerto/skill/profiled_motion.hpp"
 #include "concerto/skill/skill_type.hpp"
 #include "concerto/skill/synchronized_joint_profile.hpp"
 
@@ -27,7 +27,7 @@ struct JointMotionParameters {
 // ProfiledProgress scaled by |d| (rad), the profile of SynchronizedJointProfile (the
 // slowest joint sets the duration, every joint within its own limits). s = chi.
 template <class G, class F>
-class JointMotion {
+class JointMotion : public ProfiledMotion<JointMotion<G, F>, F> {
   static_assert(G::kIsRobot, "concerto: JointMotion moves the joints of a JointGroup");
   static constexpr int kDof = G::size;
   using Vector = Eigen::Matrix<double, kDof, 1>;
@@ -35,11 +35,9 @@ class JointMotion {
   using Rows = expr::Result<expr::Vector<kDof>, Cols>;
 
  public:
-  static constexpr SkillType kType = SkillType::kI;
   static constexpr int kRows = kDof + 1;
 
   JointMotionParameters<kDof> parameters{};
-  SkillWeights weights{};
 
   template <class Context>
   void activate(Context& ctx) noexcept {
@@ -47,13 +45,13 @@ class JointMotion {
     for (int j = 0; j < kDof; ++j) start[j] = ctx.template values<G>()[j];
     profile_ = SynchronizedJointProfile<kDof>(start, parameters.goal, parameters.velocity_max,
                                               parameters.acceleration_max);
-    progress_.start(profile_.chi_profile(), profile_.displacement().norm());
+    this->progress_.start(profile_.chi_profile(), profile_.displacement().norm());
     ctx.template set_values<F>(Eigen::Matrix<double, 1, 1>::Zero().eval());
   }
   template <class Context, class Writer>
   [[nodiscard]] bool write_task_rows(const Context& ctx, Writer& writer, SkillWeights factors) noexcept {
-    progress_.bound_rate(writer, parameters.cycle_time);
-    const int first = writer.template claim<kDof>(parameters.level, factors.task * weights.task);
+    this->progress_.bound_rate(writer, parameters.cycle_time);
+    const int first = writer.template claim<kDof>(parameters.level, factors.task * this->weights.task);
     if (first < 0) return false;
     const Vector on_path = profile_.position_at(ctx.template values<F>()[0]);
     Rows rows;
@@ -70,31 +68,12 @@ class JointMotion {
     for (int j = 0; j < kDof; ++j) writer.set_bounds(first + j, parameters.task_gain * error_[j], parameters.task_gain * error_[j]);
     return true;
   }
-  template <class Context, class Writer>
-  [[nodiscard]] bool write_progress_rows(const Context& ctx, Writer& writer, SkillWeights factors) noexcept {
-    return progress_.write_progress_row(ctx, writer, parameters.level, factors.progress * weights.progress);
-  }
-  template <class Context, class Writer>
-  [[nodiscard]] bool write_progress_tracking(const Context& ctx, Writer& writer, double target, double target_rate,
-                                             double gain, double weight) noexcept {
-    return progress_.write_tracking_row(ctx, writer, parameters.level, weight, target, target_rate, gain);
-  }
-  template <class Context>
-  void step(const Context& ctx, double dt) noexcept {
-    progress_.step(ctx, dt);
-  }
-
-  [[nodiscard]] double progress() const noexcept { return progress_.progress(); }
-  [[nodiscard]] double progress_rate() const noexcept { return progress_.rate(); }
-  [[nodiscard]] double nominal_progress_rate() const noexcept { return progress_.target_rate(); }
-  [[nodiscard]] bool done() const noexcept { return progress_.done(); }
   [[nodiscard]] const SynchronizedJointProfile<kDof>& profile() const noexcept { return profile_; }
   [[nodiscard]] const Vector& path_error() const noexcept { return error_; }  // q(chi) - q, rad
 
  private:
   Vector error_ = Vector::Zero();
   SynchronizedJointProfile<kDof> profile_{};
-  ProfiledProgress<F> progress_{};
 };
 
 }  // namespace concerto::skill
