@@ -23,7 +23,7 @@ class ProfiledProgress {
   using Chi = expr::GroupVariable<F>;
 
  public:
-  // A new motion: chi restarts at 0 (the caller sets the context's chi).
+  // Starts a motion: chi restarts at 0 (the caller sets the context's chi).
   void start(const TrapezoidalProfile& profile, double scale) noexcept {
     profile_ = profile;
     scale_ = scale > 0.0 ? scale : 1.0;
