@@ -31,6 +31,10 @@ struct HierarchicalProblem {
   TaskVector hi;
   TaskVector weight;
   std::array<int, kMaxTaskRows> level{};  // 1..level_count()
+  // Identity of each task row across cycles, for the warm start: a row keeps the working-set
+  // share it had when its id is the same (resize() numbers them 0, 1, ...; a writer that
+  // places a state's rows by identity gives them ids that change only with that state).
+  std::array<std::uint32_t, kMaxTaskRows> row_id{};
   double regularization = 1e-6;           // on |x|^2 at the last level
 
   // n variables, m hard rows, t task rows, all on level 1 with weight 1 and unbounded.
@@ -41,6 +45,17 @@ struct HierarchicalProblem {
     hi.setConstant(t, kInfinity);
     weight.setOnes(t);
     level.fill(1);
+    for (int i = 0; i < t; ++i) row_id[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(i);
+    return true;
+  }
+  // Keeps the first t task rows (1 <= t <= task_rows()): a writer that claimed fewer rows
+  // than resize() made room for drops the unused tail. No allocation (fixed capacity).
+  [[nodiscard]] bool shrink_task_rows(int t) noexcept {
+    if (t < 1 || t > task_rows()) return false;
+    J.conservativeResize(t, Eigen::NoChange);
+    lo.conservativeResize(t);
+    hi.conservativeResize(t);
+    weight.conservativeResize(t);
     return true;
   }
   [[nodiscard]] int variables() const noexcept { return hard.variables(); }

@@ -107,7 +107,7 @@ class HierarchicalSolver {
  private:
   // The QP of level l: the hard rows, the rows of the levels above at their frozen
   // intervals, and the rows of level l, soft with rho_i = 2 w_i. Row ids: a hard row its
-  // index, a task row kTaskRowId + its index, the same in every cycle.
+  // index, a task row kTaskRowId + its row_id (its index unless the writer gave it an identity).
   void build_level(const Problem& p, int l, bool last) noexcept {
     const int n = p.variables();
     const int m = p.hard.rows();
@@ -137,7 +137,7 @@ class HierarchicalSolver {
         continue;
       }
       level_qp_.A.row(row) = p.J.row(i);
-      level_qp_.row_id[static_cast<std::size_t>(row)] = kTaskRowId + static_cast<std::uint32_t>(i);
+      level_qp_.row_id[static_cast<std::size_t>(row)] = kTaskRowId + p.row_id[static_cast<std::size_t>(i)];
       if (level < l) {
         level_qp_.lA[row] = frozen_lo_[static_cast<std::size_t>(i)];
         level_qp_.uA[row] = frozen_hi_[static_cast<std::size_t>(i)];
@@ -154,7 +154,7 @@ class HierarchicalSolver {
   // (no row); an inequality task row is a soft row.
   [[nodiscard]] static bool folded(const Problem& p, int i) noexcept { return p.lo[i] == p.hi[i]; }
 
-  static constexpr std::uint32_t kTaskRowId = 1u << 24;  // above any hard row's index
+  static constexpr std::uint32_t kTaskRowId = 1u << 24;  // above any hard row's index; task row ids stay below 2^31
   using LevelSolver = DualActiveSetSolver<kMaxVariables, kMaxHardRows + kMaxTaskRows, kMaxTaskRows>;
 
   std::array<LevelSolver, kMaxLevels> solvers_{};

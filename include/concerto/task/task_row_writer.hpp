@@ -2,6 +2,7 @@
 // its level, weight and bounds, its Jacobian placed in the QP's columns by a ColumnLayout.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 
 #include <Eigen/Core>
@@ -35,6 +36,7 @@ class TaskRowWriter {
     free_end_ = weight > 0.0 ? first : next_;
     problem_.J.template middleRows<kRows>(first).setZero();
     for (int i = first; i < next_; ++i) {
+      problem_.row_id[static_cast<std::size_t>(i)] = block_id_ + static_cast<std::uint32_t>(i - block_first_);
       problem_.level[static_cast<std::size_t>(i)] = level;
       problem_.weight[i] = weight > 0.0 ? weight : 1.0;
       problem_.lo[i] = -kUnbounded;
@@ -73,6 +75,16 @@ class TaskRowWriter {
     ub = upper < ub ? upper : ub;
   }
 
+  // Rows claimed from here on are identified (problem.row_id, the solver's warm-start key)
+  // as id_base, id_base + 1, ... whatever their position: a state machine gives each
+  // region's active state a base that changes only when the state does, so the working-set
+  // share of the other regions' rows survives a state change. Before the first call rows
+  // are identified by their index. id_base + rows < 2^31.
+  void begin_identity_block(std::uint32_t id_base) noexcept {
+    block_first_ = next_;
+    block_id_ = id_base;
+  }
+
   [[nodiscard]] int rows_written() const noexcept { return next_; }
   [[nodiscard]] bool overflowed() const noexcept { return overflow_; }
 
@@ -84,6 +96,8 @@ class TaskRowWriter {
   const Layout& layout_;
   int next_ = 0;
   bool overflow_ = false;
+  int block_first_ = 0;         // the first row of the current identity block
+  std::uint32_t block_id_ = 0;  // its id
   int free_first_ = 0;  // the last claim's rows [free_first_, free_end_) are free (weight 0)
   int free_end_ = 0;
 };

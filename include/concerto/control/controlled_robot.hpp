@@ -1,0 +1,52 @@
+// One robot as the controller sees it: its joint group and wrench input slot (types), its
+// limits (configuration), the port's inputs of this cycle and the command it gets back.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "concerto/port/joint_command.hpp"
+#include "concerto/port/joint_state.hpp"
+#include "concerto/port/wrench.hpp"
+#include "concerto/task/joint_limits.hpp"
+
+namespace concerto::control {
+
+inline constexpr int kNoWrench = -1;
+
+// G: the robot's expr::JointGroup. kWrenchSlot: where its skills read the flange wrench
+// (base coordinates, [F; tau], six inputs of the context), or kNoWrench.
+template <class G, int kWrenchSlot = kNoWrench>
+struct Robot {
+  static_assert(G::kIsRobot, "concerto: a controlled robot is a JointGroup");
+  using Group = G;
+  static constexpr int kDof = G::size;
+  static constexpr int kWrench = kWrenchSlot;
+};
+
+// The channel between a port and the controller for one robot (ros2_control's read /
+// update / write split): the port writes `measured` and `wrench` before update(), reads
+// `command` after it.
+template <class R>
+struct RobotChannel {
+  using Vector = Eigen::Matrix<double, R::kDof, 1>;
+
+  // Configuration.
+  task::JointLimits<R::kDof> limits;
+  const char* name = "robot";
+  const char* speed_limit_name = "flange speed";  // its flange speed limit in cycle reports
+
+  // Inputs of this cycle (from the port).
+  JointState<R::kDof> measured;
+  Wrench wrench;  // flange coordinates, used when R::kWrench != kNoWrench
+
+  // Output of this cycle (to the port): positions and their velocity feed-forward.
+  JointCommand<R::kDof> command;
+
+  // The controller's own state (read-only for ports and tests).
+  Vector q_cmd = Vector::Zero();  // rad: the commanded position, kept within max_tracking_error of the measured one
+  Vector qdot = Vector::Zero();   // rad/s: the commanded velocity of the last cycle
+  task::JointVelocityBounds<R::kDof> bounds;
+  Eigen::Vector3d flange_velocity = Eigen::Vector3d::Zero();  // m/s, base coordinates, of the last command at the measured pose
+};
+
+}  // namespace concerto::control

@@ -1,0 +1,444 @@
+// The controller: one cycle from the ports' measurements to joint commands (DESIGN.md
+// section 4) for the robots of a cell, driven by a compile-time state machine. No heap, no
+// exceptions, no locks, no I/O in update().
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <tuple>
+#include <utility>
+
+#include <Eigen/Core>
+
+#include "concerto/control/controlled_robot.hpp"
+#include "concerto/control/controller_parameters.hpp"
+#include "concerto/control/cycle_report.hpp"
+#include "concerto/control/cycle_status.hpp"
+#include "concerto/control/parameter_handoff.hpp"
+#include "concerto/control/safe_stop.hpp"
+#include "concerto/expr/eval_context.hpp"
+#include "concerto/expr/variable_space.hpp"
+#include "concerto/qp/hierarchical_solver.hpp"
+#include "concerto/qp/qp_settings.hpp"
+#include "concerto/task/qp_assembly.hpp"
+#include "concerto/task/task_row_writer.hpp"
+
+namespace concerto::control {
+
+// Machine: an fsm::Machine; Context: the expr::EvalContext of the cell's variable space
+// (robots and feature groups; every group gets QP columns in storage order); kTaskRows the
+// QP's task-row capacity; kLevels its priority levels; Robots: control::Robot<G, slot>...
+//
+// One update(now, io):
+//  1. inputs: every joint state (and the wrench of a robot whose skills read one) checked
+//     for validity, finiteness and age; a force above max_force is a spike. Any of these
+//     latches a fault.
+//  2. kinematics on the measured joint positions, once per robot (EvalContext::set_values);
+//     the wrench into the context in base coordinates.
+//  3. hard rows: joint velocity bounds (position, velocity, acceleration limits; a joint
+//     beyond its hard threshold latches a fault) and each flange's linear speed:
+//     u' J_v qdot <= v_max with u the direction of the last commanded flange velocity, the
+//     tangent plane of |v| <= v_max where the velocity is (from rest |v| grows by at most
+//     |J_v| a_max dt per cycle, so |v| <= sqrt(v_max^2 + (|J_v| a_max dt)^2) always).
+//  4. soft rows: recovery rows of joints outside their range (level 1), the machine's rows.
+//  5. the solve; a failure is a fallback (the previous qdot decelerated within the hard
+//     bounds), counted, and a fault event; max_fallbacks_in_row in a row latch.
+//  6. integration: feature variables chi += chidot dt; q_cmd += qdot dt kept within
+//     max_tracking_error of the measured position.
+//  7. the skills' step, the machine's transitions (faults as events), the report.
+// While a fault is latched: the commands ramp to standstill and hold (never a NaN, never a
+// jump), the machine is still stepped and dispatched (so it enters its safe states), until
+// a new fault_reset value arrives through the hand-off.
+// Memory: the QP (kTaskRows x columns), one solver per level, the machine; all inside the
+// object (allocate it once at configuration, e.g. static or make_unique).
+template <class Machine, class Context, int kTaskRows, int kLevels, class... Robots>
+class Controller {
+  using Space = typename Context::SpaceType;
+
+ public:
+  template <int I>
+  using RobotAt = std::tuple_element_t<static_cast<std::size_t>(I), std::tuple<Robots...>>;
+  static constexpr int kRobots = static_cast<int>(sizeof...(Robots));
+  static constexpr int kColumns = Space::kSize;
+  static constexpr int kJoints = (0 + ... + Robots::kDof);
+  // The machine's rows (each region's largest state, couplings, always-active skills) and
+  // one recovery row per joint.
+  static constexpr int kRowsNeeded = Machine::kRows + kJoints;
+  static_assert(kRobots > 0, "concerto: a controller drives at least one robot");
+  static_assert(kRowsNeeded <= kTaskRows,
+                "concerto: the QP capacity is too small for the state machine (the sum over regions of each "
+                "region's largest state, plus couplings and always-active skills, plus one recovery row per joint)");
+  static constexpr int kBlocks = Machine::kRegions + 2 + kRobots;  // regions, always, recovery, speed limits
+
+  using Problem = qp::HierarchicalProblem<kColumns, kRobots, kTaskRows>;
+  using Solver = qp::HierarchicalSolver<kColumns, kRobots, kTaskRows, kLevels>;
+  using Layout = expr::ColumnLayout<Space>;
+  using Writer = task::TaskRowWriter<Problem, Layout>;
+  using Report = CycleReport<Machine::kRegions, kBlocks>;
+  using Channels = std::tuple<RobotChannel<Robots>...>;
+
+  explicit Controller(const ControllerParameters& parameters = {}, const Machine& machine = Machine{}) noexcept
+      : machine_(machine), handoff_(parameters), parameters_(parameters) {
+    place_columns(std::make_index_sequence<Space::kGroupCount>{});
+  }
+
+  // Configuration (not RT).
+  template <int I, int kMaxSegments>
+  [[nodiscard]] ChainStatus set_chain(const SerialChain<kMaxSegments>& chain) noexcept {
+    return ctx_.template set_chain<typename RobotAt<I>::Group>(chain);
+  }
+  template <int I>
+  [[nodiscard]] RobotChannel<RobotAt<I>>& robot() noexcept {
+    return std::get<static_cast<std::size_t>(I)>(channels_);
+  }
+  template <int I>
+  [[nodiscard]] const RobotChannel<RobotAt<I>>& robot() const noexcept {
+    return std::get<static_cast<std::size_t>(I)>(channels_);
+  }
+  [[nodiscard]] Machine& machine() noexcept { return machine_; }
+  [[nodiscard]] const Machine& machine() const noexcept { return machine_; }
+  [[nodiscard]] Context& context() noexcept { return ctx_; }
+  [[nodiscard]] const Context& context() const noexcept { return ctx_; }
+  [[nodiscard]] const Layout& layout() const noexcept { return layout_; }
+  [[nodiscard]] qp::QpSettings& qp_settings() noexcept { return settings_; }
+  // The last cycle's QP (e.g. to write it in the solver's text format) and its solution.
+  [[nodiscard]] const Problem& problem() const noexcept { return problem_; }
+  [[nodiscard]] const Solver& solver() const noexcept { return solver_; }
+  // Parameters: published by a non-RT thread, taken at the start of a cycle.
+  [[nodiscard]] ParameterHandoff<ControllerParameters>& parameter_handoff() noexcept { return handoff_; }
+  [[nodiscard]] const ControllerParameters& parameters() const noexcept { return parameters_; }
+  [[nodiscard]] std::uint32_t latched_faults() const noexcept { return latched_; }
+  [[nodiscard]] const Report& report() const noexcept { return report_; }
+
+  // One cycle at now_ns (the monotonic clock the samples are stamped with). Io: the
+  // application's devices, handed to the machine's events and entry actions.
+  template <class Io>
+  const Report& update(std::int64_t now_ns, Io& io) noexcept {
+    const auto started_at = Clock::now();
+    take_parameters();
+    report_.constraint_count = 0;
+    report_.qp_iterations = 0;
+    report_.transitions = 0;
+    report_.qp_status = qp::QpStatus::kInvalidInput;
+    ++report_.cycles;
+    std::uint32_t cycle_faults = validate_inputs(now_ns);
+    const double dt = parameters_.cycle_time;
+
+    if (!started_) {
+      if ((cycle_faults & (kJointStateInvalid | kWrenchInvalid)) != 0) {
+        for_each_robot([&]<int I>(auto& r) { r.command.mode = CommandMode::kNone; });
+        report_.status = CycleStatus::kNotStarted;
+        report_.faults = cycle_faults;
+        return finish(started_at, io, 0);
+      }
+      start(io);
+    }
+    latched_ |= cycle_faults & kLatchedFaults;
+
+    if (latched_ == 0) {
+      load_measurements();
+      cycle_faults |= compute_bounds(dt);
+      latched_ |= cycle_faults & kLatchedFaults;
+    }
+    if (latched_ == 0) {
+      if (!assemble()) latched_ |= kCapacity;
+    }
+    bool commanded = false;  // this cycle's qdot is set (solved or fallback)
+    if (latched_ == 0) {
+      commanded = true;
+      report_.qp_status = solver_.solve(problem_, settings_);
+      report_.qp_iterations = solver_.iterations();
+      if (report_.qp_status == qp::QpStatus::kOptimal && solver_.x().allFinite()) {
+        fallbacks_in_row_ = 0;
+        apply_solution(dt);
+        report_.status = CycleStatus::kOk;
+      } else {
+        cycle_faults |= kSolveFailed;
+        ++report_.fallbacks;
+        if (++fallbacks_in_row_ >= parameters_.max_fallbacks_in_row) latched_ |= kFallbackLimit;
+        fallback(dt);
+        report_.status = CycleStatus::kFallback;
+      }
+    }
+    if (latched_ != 0) {
+      if (!commanded) safe_stop(dt);  // a fallback that latched has decelerated already
+      report_.status = CycleStatus::kSafeStop;
+    }
+    write_commands(now_ns, latched_ == 0);
+    machine_.step(ctx_, dt);
+    report_.faults = cycle_faults | latched_;
+    return finish(started_at, io, report_.faults);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  template <class S>
+  struct GroupsOf;
+  template <class... G>
+  struct GroupsOf<expr::VariableSpace<G...>> {
+    using type = std::tuple<G...>;
+  };
+  template <std::size_t I>
+  using GroupAt = std::tuple_element_t<I, typename GroupsOf<Space>::type>;
+
+  template <class F>
+  void for_each_robot(F&& f) noexcept {
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+      (f.template operator()<static_cast<int>(I)>(std::get<I>(channels_)), ...);
+    }(std::index_sequence_for<Robots...>{});
+  }
+
+  // Every group of the space gets its columns in storage order: robots' joints and
+  // feature variables alike.
+  template <std::size_t... I>
+  void place_columns(std::index_sequence<I...>) noexcept {
+    (layout_.template place<GroupAt<I>>(Space::template storage_offset<GroupAt<I>>()), ...);
+  }
+
+  void take_parameters() noexcept {
+    if (!handoff_.take()) return;
+    const ControllerParameters& p = handoff_.current();
+    if (p.check() != ParametersCheck::kOk) return;  // an invalid set is ignored, the old one stays
+    if (p.fault_reset != parameters_.fault_reset) {
+      latched_ = 0;
+      fallbacks_in_row_ = 0;
+      overruns_in_row_ = 0;
+    }
+    parameters_ = p;
+  }
+
+  // Input validation: a fault bit per kind of bad input (none when all are usable).
+  std::uint32_t validate_inputs(std::int64_t now_ns) noexcept {
+    std::uint32_t faults = 0;
+    for_each_robot([&]<int I>(auto& r) {
+      if (r.measured.check(now_ns, parameters_.max_sample_age_ns) != SampleStatus::kOk) faults |= kJointStateInvalid;
+      if constexpr (RobotAt<I>::kWrench != kNoWrench) {
+        if (r.wrench.check(now_ns, parameters_.max_sample_age_ns) != SampleStatus::kOk)
+          faults |= kWrenchInvalid;
+        else if (!(r.wrench.force.norm() <= parameters_.max_force))
+          faults |= kWrenchLimit;
+      }
+    });
+    return faults;
+  }
+
+  // The first cycle with valid inputs: commands start at the measured positions at rest.
+  template <class Io>
+  void start(Io& io) noexcept {
+    for_each_robot([&]<int I>(auto& r) {
+      for (int j = 0; j < RobotAt<I>::kDof; ++j) r.q_cmd[j] = r.measured.position[static_cast<std::size_t>(j)];
+      r.qdot.setZero();
+      r.flange_velocity.setZero();
+    });
+    load_measurements();
+    machine_.start(ctx_, io);
+    started_ = true;
+  }
+
+  void load_measurements() noexcept {
+    for_each_robot([&]<int I>(auto& r) {
+      using G = typename RobotAt<I>::Group;
+      Eigen::Matrix<double, G::size, 1> q;
+      for (int j = 0; j < G::size; ++j) q[j] = r.measured.position[static_cast<std::size_t>(j)];
+      ctx_.template set_values<G>(q);  // the robot's kinematics, once per cycle
+      if constexpr (RobotAt<I>::kWrench != kNoWrench) {
+        const Wrench base = r.wrench.in_base(ctx_.template kinematics<G>().flange().rotation);
+        double* in = ctx_.inputs() + RobotAt<I>::kWrench;
+        for (int k = 0; k < 3; ++k) {
+          in[k] = base.force[k];
+          in[3 + k] = base.torque[k];
+        }
+      }
+    });
+  }
+
+  std::uint32_t compute_bounds(double dt) noexcept {
+    std::uint32_t faults = 0;
+    for_each_robot([&]<int I>(auto& r) {
+      Eigen::Matrix<double, RobotAt<I>::kDof, 1> q;
+      for (int j = 0; j < RobotAt<I>::kDof; ++j) q[j] = r.measured.position[static_cast<std::size_t>(j)];
+      const task::JointLimitStatus s = task::joint_velocity_bounds(r.limits, q, r.qdot, dt, r.bounds);
+      if (s == task::JointLimitStatus::kBeyondHardLimit) faults |= kBeyondHardLimit;
+      else if (s != task::JointLimitStatus::kOk) faults |= kJointStateInvalid;
+    });
+    return faults;
+  }
+
+  // The QP of this cycle; false when the rows do not fit.
+  bool assemble() noexcept {
+    int outside = 0;
+    for_each_robot([&]<int I>(auto& r) { outside += r.bounds.outside_count; });
+    if (!problem_.resize(kColumns, kRobots, Machine::kRows + outside)) return false;
+    problem_.hard.lb.setConstant(-parameters_.feature_rate_limit);
+    problem_.hard.ub.setConstant(parameters_.feature_rate_limit);
+    problem_.hard.A.setZero();
+    for_each_robot([&]<int I>(auto& r) {
+      using G = typename RobotAt<I>::Group;
+      task::set_joint_bounds<G>(layout_, r.bounds, problem_);
+      // The flange speed row: u' J_v qdot <= v_max.
+      const auto& jac = ctx_.template kinematics<G>().flange_jacobian();
+      const Eigen::Vector3d v = jac.template topRows<3>() * r.qdot;
+      const double speed = v.norm();
+      if (speed > kDirectionFloor) {
+        const Eigen::Vector3d u = v / speed;
+        problem_.hard.A.row(I).template segment<G::size>(layout_.template offset<G>()) = u.transpose() * jac.template topRows<3>();
+      }
+      problem_.hard.lA[I] = -kInfinity;
+      problem_.hard.uA[I] = parameters_.flange_speed_limit;
+    });
+    Writer writer(problem_, layout_);
+    bool ok = true;
+    const int recovery_first = writer.rows_written();
+    for_each_robot([&]<int I>(auto& r) {
+      ok = ok && task::write_recovery_rows<typename RobotAt<I>::Group>(writer, r.bounds, 1.0);
+    });
+    add_block("joint recovery", recovery_first, writer.rows_written());
+    ok = ok && machine_.write_rows(ctx_, writer, [&](const char* name, int first, int end) { add_block(name, first, end); });
+    if (!ok) return false;
+    // The machine may have written fewer rows than its capacity: drop the unused tail (one
+    // free row stays when nothing was written, the problem's minimum).
+    return problem_.shrink_task_rows(std::max(1, writer.rows_written()));
+  }
+
+  void add_block(const char* name, int first, int end) noexcept {
+    if (report_.constraint_count >= kBlocks) return;
+    ConstraintReport& c = report_.constraints[static_cast<std::size_t>(report_.constraint_count++)];
+    c.name = name;
+    c.rows = end - first;
+    first_row_[static_cast<std::size_t>(report_.constraint_count - 1)] = first;
+    c.residual = 0.0;
+    c.binding = false;
+  }
+
+  void apply_solution(double dt) noexcept {
+    const auto& x = solver_.x();
+    for_each_robot([&]<int I>(auto& r) {
+      using G = typename RobotAt<I>::Group;
+      r.qdot = x.template segment<G::size>(layout_.template offset<G>());
+    });
+    integrate_features(x, dt);
+    score_blocks(x);
+  }
+
+  // Residual and binding of each reported block at the solution x (task rows only; the
+  // speed limits are reported from the hard rows).
+  template <class X>
+  void score_blocks(const X& x) noexcept {
+    const int task_blocks = report_.constraint_count;
+    for (int b = 0; b < task_blocks; ++b) {
+      ConstraintReport& c = report_.constraints[static_cast<std::size_t>(b)];
+      const int first = first_row_[static_cast<std::size_t>(b)];
+      for (int i = first; i < first + c.rows; ++i) {
+        const double v = problem_.J.row(i).dot(x);
+        const double lo = problem_.lo[i];
+        const double hi = problem_.hi[i];
+        c.residual = std::max({c.residual, lo - v, v - hi});
+        if (lo != hi) {
+          const double tol = 1e-9 * std::max(1.0, std::abs(v));
+          c.binding = c.binding || (std::isfinite(lo) && v <= lo + tol) || (std::isfinite(hi) && v >= hi - tol);
+        }
+      }
+    }
+    for_each_robot([&]<int I>(auto& r) {
+      if (report_.constraint_count >= kBlocks) return;
+      ConstraintReport& c = report_.constraints[static_cast<std::size_t>(report_.constraint_count++)];
+      const double v = problem_.hard.A.row(I).dot(x);
+      c.name = r.speed_limit_name;
+      c.rows = 1;
+      c.residual = std::max(0.0, v - parameters_.flange_speed_limit);
+      c.binding = v >= parameters_.flange_speed_limit * (1.0 - 1e-9);
+    });
+  }
+
+  template <class X>
+  void integrate_features(const X& x, double dt) noexcept {
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+      (integrate_group<GroupAt<I>>(x, dt), ...);
+    }(std::make_index_sequence<Space::kGroupCount>{});
+  }
+  template <class G, class X>
+  void integrate_group(const X& x, double dt) noexcept {
+    if constexpr (!G::kIsRobot) {
+      using Values = Eigen::Matrix<double, G::size, 1>;
+      const Values now = Eigen::Map<const Values>(ctx_.template values<G>()) +
+                         dt * x.template segment<G::size>(layout_.template offset<G>());
+      ctx_.template set_values<G>(now);
+    }
+  }
+
+  void fallback(double dt) noexcept {
+    for_each_robot([&]<int I>(auto& r) {
+      decelerate_within(r.qdot, r.limits.acceleration_max, r.bounds.lower, r.bounds.upper, dt);
+    });
+  }
+  void safe_stop(double dt) noexcept {
+    for_each_robot([&]<int I>(auto& r) { ramp_to_standstill(r.qdot, r.limits.acceleration_max, dt); });
+  }
+
+  // q_cmd += qdot dt, within max_tracking_error of the measurement when it is trusted (not
+  // in a safe stop: a corrupt reading must not pull the command), the flange velocity for
+  // the next cycle's speed row, and the port's command.
+  void write_commands(std::int64_t now_ns, bool measurement_trusted) noexcept {
+    const double dt = parameters_.cycle_time;
+    const double delta = parameters_.max_tracking_error;
+    for_each_robot([&]<int I>(auto& r) {
+      using G = typename RobotAt<I>::Group;
+      for (int j = 0; j < G::size; ++j) {
+        double q = r.q_cmd[j] + r.qdot[j] * dt;
+        const double measured = r.measured.position[static_cast<std::size_t>(j)];
+        if (measurement_trusted) q = std::clamp(q, measured - delta, measured + delta);
+        r.q_cmd[j] = q;
+        r.command.position[static_cast<std::size_t>(j)] = q;
+        r.command.velocity[static_cast<std::size_t>(j)] = r.qdot[j];
+        r.command.torque[static_cast<std::size_t>(j)] = 0.0;
+      }
+      r.flange_velocity = ctx_.template kinematics<G>().flange_jacobian().template topRows<3>() * r.qdot;
+      r.command.mode = CommandMode::kPosition;
+      r.command.stamp_ns = now_ns;
+    });
+  }
+
+  template <class Io>
+  const Report& finish(Clock::time_point started_at, Io& io, std::uint32_t faults) noexcept {
+    if (started_) report_.transitions = machine_.dispatch(ctx_, io, faults);
+    for (int r = 0; r < Machine::kRegions; ++r) {
+      report_.state[static_cast<std::size_t>(r)] = machine_.active_state(r);
+      report_.state_name[static_cast<std::size_t>(r)] = machine_.active_name(r);
+    }
+    ctx_.set_time(ctx_.time() + parameters_.cycle_time);
+    report_.compute_ns = std::chrono::duration<double, std::nano>(Clock::now() - started_at).count();
+    report_.overrun = report_.compute_ns > parameters_.compute_budget_ns;
+    if (report_.overrun) {
+      ++report_.overruns;
+      if (++overruns_in_row_ >= parameters_.max_overruns_in_row) latched_ |= kOverrunLimit;
+    } else {
+      overruns_in_row_ = 0;
+    }
+    return report_;
+  }
+
+  static constexpr double kDirectionFloor = 1e-9;  // m/s: below it the flange is at rest, no speed row
+
+  Context ctx_;
+  Layout layout_;
+  Machine machine_;
+  Channels channels_;
+  Problem problem_;
+  Solver solver_;
+  qp::QpSettings settings_{};
+  ParameterHandoff<ControllerParameters> handoff_;
+  ControllerParameters parameters_;
+  Report report_;
+  std::array<int, kBlocks> first_row_{};
+  std::uint32_t latched_ = 0;
+  int fallbacks_in_row_ = 0;
+  int overruns_in_row_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace concerto::control

@@ -1,0 +1,335 @@
+// The controller cycle on one iiwa14 with a three-state machine (a Cartesian motion, then
+// hold; any fault leads to a safe hold): the motion through the cycle, input faults and
+// solver failures giving their status and a safe ramp (never a NaN, never a jump), the
+// latched fault and its reset through the hand-off, the flange speed limit, the tracking
+// bound of q_cmd, the cycle report, and no allocation in a cycle.
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "concerto/control/controller.hpp"
+#include "concerto/fsm/machine.hpp"
+#include "concerto/skill/cartesian_motion.hpp"
+#include "concerto/skill/hold.hpp"
+#include "robots/kuka_iiwa14.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace concerto::test {
+namespace {
+
+using Arm = expr::JointGroup<0, 7>;
+using Chi = expr::FeatureGroup<5, 1>;
+using Space = expr::VariableSpace<Arm, Chi>;
+using Context = expr::EvalContext<Space, 8, 8>;
+constexpr int kWrenchSlot = 0;
+
+struct Move { static constexpr const char* kName = "move"; };
+struct Stay { static constexpr const char* kName = "stay"; };
+struct Safe { static constexpr const char* kName = "safe"; };
+using Motion = skill::CartesianMotion<Arm, Chi>;
+using Region = fsm::Region<Move,
+                           fsm::StateList<fsm::State<Move, Motion>, fsm::State<Stay, skill::Hold<Arm>>,
+                                          fsm::State<Safe, skill::Hold<Arm>>>,
+                           fsm::TransitionTable<fsm::Transition<fsm::AnyState, fsm::Fault, Safe>,
+                                                fsm::Transition<Move, fsm::Done, Stay>>>;
+using Machine = fsm::Machine<fsm::Regions<Region>>;
+using Controller = control::Controller<Machine, Context, 24, 2, control::Robot<Arm, kWrenchSlot>>;
+struct NoDevices {};
+
+using Vector7 = Eigen::Matrix<double, 7, 1>;
+constexpr std::int64_t kPeriodNs = 1'000'000;
+
+Vector7 home() {
+  Vector7 q;
+  q << 0.3, 0.6, -0.2, -1.2, 0.4, 0.8, 0.1;
+  return q;
+}
+
+// The robot and its port in one: the measured position is the last command (an ideal
+// servo) unless frozen; the wrench is zero with a fresh stamp.
+struct Cell {
+  std::unique_ptr<Controller> controller = std::make_unique<Controller>();
+  NoDevices io;
+  Vector7 q = home();
+  std::int64_t now_ns = 0;
+  bool frozen = false;  // the robot does not move (held by an obstacle)
+
+  explicit Cell(const Eigen::Vector3d& offset = Eigen::Vector3d(0.0, -0.2, 0.1), double speed = 0.1) {
+    EXPECT_EQ(controller->set_chain<0>(robots::kKukaIiwa14), ChainStatus::kOk);
+    auto& r = controller->robot<0>();
+    for (int j = 0; j < 7; ++j) {
+      const ChainSegment* s = robots::kKukaIiwa14.joint(j);
+      r.limits.position_min[j] = s->lower;
+      r.limits.position_max[j] = s->upper;
+      r.limits.velocity_max[j] = s->velocity;
+    }
+    r.limits.acceleration_max.setConstant(10.0);
+    // The target is relative to the start pose: read it from a context at home.
+    Context probe;
+    EXPECT_EQ(probe.set_chain<Arm>(robots::kKukaIiwa14), ChainStatus::kOk);
+    probe.set_values<Arm>(q);
+    Motion& m = controller->machine().region<0>().skill<Move>();
+    m.parameters.target = probe.kinematics<Arm>().flange();
+    m.parameters.target.origin += offset;
+    m.parameters.limits = {speed, 0.5, 0.5, 1.0};
+    m.weights = {10.0, 1.0};
+  }
+  void measure() {
+    auto& r = controller->robot<0>();
+    for (int j = 0; j < 7; ++j) r.measured.position[static_cast<std::size_t>(j)] = q[j];
+    r.measured.fields = kJointPosition;
+    r.measured.valid = true;
+    r.measured.stamp_ns = now_ns;
+    r.wrench = Wrench{};
+    r.wrench.valid = true;
+    r.wrench.stamp_ns = now_ns;
+  }
+  const Controller::Report& cycle() {
+    const auto& report = controller->update(now_ns, io);
+    apply();
+    return report;
+  }
+  void apply() {
+    const auto& c = controller->robot<0>().command;
+    if (!frozen && c.mode == CommandMode::kPosition)
+      for (int j = 0; j < 7; ++j) q[j] = c.position[static_cast<std::size_t>(j)];
+    now_ns += kPeriodNs;
+  }
+  const Controller::Report& step() {
+    measure();
+    return cycle();
+  }
+  [[nodiscard]] Vector7 command() const {
+    Vector7 c;
+    for (int j = 0; j < 7; ++j) c[j] = controller->robot<0>().command.position[static_cast<std::size_t>(j)];
+    return c;
+  }
+  [[nodiscard]] const Vector7& qdot() const { return controller->robot<0>().qdot; }
+};
+
+TEST(Controller, RunsTheMotionThenHoldsWithItsReport) {
+  Cell cell;
+  const auto& first = cell.step();
+  EXPECT_EQ(first.status, control::CycleStatus::kOk);
+  EXPECT_EQ(first.qp_status, qp::QpStatus::kOptimal);
+  EXPECT_STREQ(first.state_name[0], "move");
+  // Blocks: the recovery rows (none written), the motion state (6 task + 1 progress), the
+  // flange speed limit.
+  ASSERT_EQ(first.constraint_count, 3);
+  EXPECT_STREQ(first.constraints[0].name, "joint recovery");
+  EXPECT_EQ(first.constraints[0].rows, 0);
+  EXPECT_STREQ(first.constraints[1].name, "move");
+  EXPECT_EQ(first.constraints[1].rows, 7);
+  EXPECT_STREQ(first.constraints[2].name, "flange speed");
+  double worst_task_residual = 0.0;
+  int k = 0;
+  for (; k < 5000 && cell.controller->machine().region<0>().is_active<Move>(); ++k) {
+    const auto& r = cell.step();
+    ASSERT_EQ(r.status, control::CycleStatus::kOk) << k;
+    ASSERT_TRUE(cell.command().allFinite());
+    worst_task_residual = std::max(worst_task_residual, r.constraints[1].residual);
+  }
+  // 0.224 m at 0.1 m/s, 0.5 m/s^2: 2.24 + 0.2 = 2.44 s of profile.
+  EXPECT_NEAR(k * 1e-3, 2.44, 0.01);
+  EXPECT_STREQ(cell.controller->report().state_name[0], "stay");
+  EXPECT_EQ(cell.controller->report().transitions, 1u);
+  const Frame& flange = cell.controller->context().kinematics<Arm>().flange();
+  const Frame& target = cell.controller->machine().region<0>().skill<Move>().parameters.target;
+  EXPECT_LT((flange.origin - target.origin).norm(), 1e-3);
+  EXPECT_GT(worst_task_residual, 0.0) << "the progress row and the task rows trade off: not all are met exactly";
+  EXPECT_EQ(cell.controller->report().fallbacks, 0u);
+}
+
+// A fault: the status, the bit, commands finite, each joint's velocity falls by at most
+// a_max dt per cycle to zero, q_cmd moves by qdot dt (no jump), the machine goes to safe.
+void expect_safe_ramp(Cell& cell, std::uint32_t bit, const std::function<void()>& corrupt) {
+  for (int k = 0; k < 800; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
+  Vector7 qdot = cell.qdot();
+  Vector7 command = cell.command();
+  ASSERT_GT(qdot.norm(), 0.05) << "the arm moves when the fault comes";
+  for (int k = 0; k < 300; ++k) {
+    cell.measure();
+    corrupt();
+    const auto& r = cell.cycle();
+    ASSERT_EQ(r.status, control::CycleStatus::kSafeStop) << k;
+    ASSERT_NE(r.faults & bit, 0u) << control::fault_name(r.faults);
+    const Vector7 now = cell.command();
+    ASSERT_TRUE(now.allFinite());
+    for (int j = 0; j < 7; ++j) {
+      ASSERT_LE(std::abs(cell.qdot()[j]), std::abs(qdot[j]) + 1e-15);
+      ASSERT_LE(std::abs(cell.qdot()[j] - qdot[j]), 10.0 * 1e-3 + 1e-12);
+      ASSERT_NEAR(now[j] - command[j], cell.qdot()[j] * 1e-3, 1e-12);
+    }
+    qdot = cell.qdot();
+    command = now;
+  }
+  EXPECT_EQ(cell.qdot().norm(), 0.0) << "standstill within 300 ms";
+  EXPECT_STREQ(cell.controller->report().state_name[0], "safe");
+}
+
+TEST(Controller, NanJointReadingGivesASafeRamp) {
+  Cell cell;
+  expect_safe_ramp(cell, control::kJointStateInvalid, [&] {
+    cell.controller->robot<0>().measured.position[3] = std::numeric_limits<double>::quiet_NaN();
+  });
+}
+
+TEST(Controller, StaleJointStateGivesASafeRamp) {
+  Cell cell;
+  expect_safe_ramp(cell, control::kJointStateInvalid,
+                   [&] { cell.controller->robot<0>().measured.stamp_ns = cell.now_ns - 10 * kPeriodNs; });
+}
+
+TEST(Controller, WrenchSpikeGivesASafeRamp) {
+  Cell cell;
+  expect_safe_ramp(cell, control::kWrenchLimit, [&] { cell.controller->robot<0>().wrench.force.x() = 400.0; });
+}
+
+TEST(Controller, JointBeyondItsHardThresholdGivesASafeRamp) {
+  Cell cell;
+  expect_safe_ramp(cell, control::kBeyondHardLimit, [&] {
+    auto& r = cell.controller->robot<0>();
+    r.measured.position[0] = r.limits.position_max[0] + r.limits.hard_margin + 0.01;
+  });
+}
+
+TEST(Controller, LatchedFaultClearsOnlyThroughTheHandOff) {
+  Cell cell;
+  for (int k = 0; k < 100; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
+  cell.measure();
+  cell.controller->robot<0>().measured.valid = false;
+  EXPECT_EQ(cell.cycle().status, control::CycleStatus::kSafeStop);
+  for (int k = 0; k < 50; ++k) EXPECT_EQ(cell.step().status, control::CycleStatus::kSafeStop) << "latched";
+  control::ControllerParameters p = cell.controller->parameters();
+  p.fault_reset += 1;
+  cell.controller->parameter_handoff().publish(p);
+  EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);
+  EXPECT_EQ(cell.controller->latched_faults(), 0u);
+}
+
+TEST(Controller, IterationCapGivesTheCountedFallback) {
+  Cell cell;
+  for (int k = 0; k < 500; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
+  const Vector7 before = cell.qdot();
+  cell.controller->qp_settings().max_iterations = 0;  // every level stops at once
+  const auto& r = cell.step();
+  EXPECT_EQ(r.status, control::CycleStatus::kFallback);
+  EXPECT_EQ(r.qp_status, qp::QpStatus::kIterationLimit);
+  EXPECT_NE(r.faults & control::kSolveFailed, 0u);
+  EXPECT_EQ(r.fallbacks, 1u);
+  for (int j = 0; j < 7; ++j) EXPECT_LE(std::abs(cell.qdot()[j] - before[j]), 10.0 * 1e-3 + 1e-12);
+  EXPECT_LE(cell.qdot().cwiseAbs().maxCoeff(), before.cwiseAbs().maxCoeff());
+  EXPECT_STREQ(r.state_name[0], "safe") << "a failed solve is a fault event for the machine";
+  // Failures in a row latch after max_fallbacks_in_row (20).
+  for (int k = 1; k < 19; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kFallback) << k;
+  EXPECT_EQ(cell.step().status, control::CycleStatus::kSafeStop);
+  EXPECT_NE(cell.controller->latched_faults() & control::kFallbackLimit, 0u);
+  EXPECT_EQ(cell.controller->report().fallbacks, 20u);
+}
+
+// A skill whose hard bounds on its feature variable contradict each other: no solution.
+struct ContradictoryBounds : skill::ReactiveSkill {
+  static constexpr int kRows = 1;
+  template <class Ctx, class W>
+  bool write_task_rows(const Ctx&, W& writer, skill::SkillWeights) noexcept {
+    writer.template bound_variable<Chi>(0, 1.0, 2.0);
+    writer.template bound_variable<Chi>(0, -2.0, -1.0);
+    const int row = writer.template claim<1>(1, 1.0);
+    return row >= 0;
+  }
+};
+struct Broken { static constexpr const char* kName = "broken"; };
+using BrokenRegion = fsm::Region<Broken, fsm::StateList<fsm::State<Broken, ContradictoryBounds>>, fsm::TransitionTable<>>;
+using BrokenController =
+    control::Controller<fsm::Machine<fsm::Regions<BrokenRegion>>, Context, 16, 1, control::Robot<Arm, kWrenchSlot>>;
+
+TEST(Controller, InfeasibleConstraintSetGivesTheFallbackNeverANan) {
+  auto controller = std::make_unique<BrokenController>();
+  ASSERT_EQ(controller->set_chain<0>(robots::kKukaIiwa14), ChainStatus::kOk);
+  auto& r = controller->robot<0>();
+  r.limits.acceleration_max.setConstant(10.0);
+  for (int j = 0; j < 7; ++j) {
+    r.limits.position_min[j] = -3.0;
+    r.limits.position_max[j] = 3.0;
+    r.limits.velocity_max[j] = 1.0;
+  }
+  NoDevices io;
+  const Vector7 q = home();
+  for (int k = 0; k < 3; ++k) {
+    for (int j = 0; j < 7; ++j) r.measured.position[static_cast<std::size_t>(j)] = q[j];
+    r.measured.fields = kJointPosition;
+    r.measured.valid = true;
+    r.measured.stamp_ns = k * kPeriodNs;
+    r.wrench.valid = true;
+    r.wrench.stamp_ns = k * kPeriodNs;
+    const auto& report = controller->update(k * kPeriodNs, io);
+    EXPECT_EQ(report.status, control::CycleStatus::kFallback);
+    EXPECT_NE(report.qp_status, qp::QpStatus::kOptimal);
+    EXPECT_NE(report.faults & control::kSolveFailed, 0u);
+    for (int j = 0; j < 7; ++j) {
+      EXPECT_EQ(r.command.position[static_cast<std::size_t>(j)], q[j]) << "at rest, the fallback holds";
+    }
+  }
+}
+
+TEST(Controller, FlangeSpeedStaysWithinTheLimitsTangentBound) {
+  // Asked for 0.6 m/s along a 0.5 m line: the speed row (hard) holds the flange to
+  // 0.25 m/s; the bound for a tangent plane one cycle old is sqrt(v^2 + (|J_v| a dt)^2)
+  // with |J_v| <= 1.3 m (the iiwa's reach) and |delta qdot| <= a dt sqrt(7).
+  Cell cell(Eigen::Vector3d(0.0, -0.5, 0.0), 0.6);
+  cell.controller->machine().region<0>().skill<Move>().parameters.limits = {0.6, 2.0, 0.5, 2.0};
+  const double bound = std::hypot(0.25, 1.3 * 10.0 * 1e-3 * std::sqrt(7.0));
+  double fastest = 0.0;
+  bool bound_seen_binding = false;
+  for (int k = 0; k < 4000 && cell.controller->machine().region<0>().is_active<Move>(); ++k) {
+    const auto& r = cell.step();
+    ASSERT_EQ(r.status, control::CycleStatus::kOk);
+    fastest = std::max(fastest, cell.controller->robot<0>().flange_velocity.norm());
+    bound_seen_binding = bound_seen_binding || r.constraints[static_cast<std::size_t>(r.constraint_count - 1)].binding;
+  }
+  EXPECT_LE(fastest, bound);
+  EXPECT_GT(fastest, 0.24) << "the motion does reach the limit";
+  EXPECT_TRUE(bound_seen_binding);
+}
+
+TEST(Controller, CommandStaysWithinTheTrackingBoundOfAStuckRobot) {
+  Cell cell;
+  cell.frozen = true;  // the robot does not follow
+  for (int k = 0; k < 1500; ++k) {
+    const auto& r = cell.step();
+    ASSERT_NE(r.status, control::CycleStatus::kNotStarted);
+    for (int j = 0; j < 7; ++j) ASSERT_LE(std::abs(cell.command()[j] - cell.q[j]), 0.02 + 1e-15);
+  }
+}
+
+TEST(Controller, NothingIsCommandedBeforeAValidJointState) {
+  Cell cell;
+  cell.measure();
+  cell.controller->robot<0>().measured.valid = false;
+  const auto& r = cell.cycle();
+  EXPECT_EQ(r.status, control::CycleStatus::kNotStarted);
+  EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kNone);
+  EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);
+  EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kPosition);
+}
+
+TEST(Controller, ACycleAllocatesNothing) {
+  Cell cell;
+  cell.step();
+  CountingScope scope;
+  for (int k = 0; k < 3000; ++k) cell.step();  // the motion, its end, the hold
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_STREQ(cell.controller->report().state_name[0], "stay");
+  // Positive control: the counter does count in this binary.
+  CountingScope control_scope;
+  auto* p = new int(3);
+  escape(p);
+  delete p;
+  EXPECT_GT(control_scope.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace concerto::test
