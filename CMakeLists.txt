@@ -19,6 +19,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
 
 # Warnings for the project's own code only; Eigen comes in as a SYSTEM include.
 add_library(concerto_warnings INTERFACE)

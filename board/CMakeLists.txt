@@ -4,4 +4,14 @@ add_library(concerto::robots ALIAS concerto_robots)
 target_include_directories(concerto_robots INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(concerto_robots INTERFACE concerto_core)
 
+# The dual-arm compressor assembly cell (board/README.md) and its simulation: the library
+# the demo, its integration test and the latency tool share.
+add_library(concerto_board_assembly STATIC cell/dual_arm_cell.cpp apps/assembly_simulation.cpp apps/qp_dump.cpp)
+target_include_directories(concerto_board_assembly PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(concerto_board_assembly PUBLIC concerto concerto_robots PRIVATE concerto_warnings)
+
+# concerto-demo: the main job (./scripts/demo).
+add_executable(concerto-demo apps/dual_arm_demo.cpp)
+target_link_libraries(concerto-demo PRIVATE concerto_board_assembly concerto_warnings Threads::Threads)
+
 add_subdirectory(tools)

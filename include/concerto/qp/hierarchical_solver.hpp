@@ -103,12 +103,20 @@ class HierarchicalSolver {
   [[nodiscard]] double achieved(int level) const noexcept { return achieved_[static_cast<std::size_t>(level - 1)]; }
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   [[nodiscard]] int levels_solved() const noexcept { return levels_solved_; }
+  // The QP of level l (1-based) as the last solve() built it: the hard rows, the rows of
+  // the levels above held to what they achieved, level l's inequality rows soft (weight
+  // 2 w_i) and its equalities folded into H and f. For diagnostics (a dump of one cycle);
+  // valid for l <= levels_solved() + 1 of the last solve of `problem`.
+  void level_problem(const Problem& problem, int l, LevelQp& out) const noexcept {
+    build_level_into(problem, l, l == problem.level_count(), out);
+  }
 
  private:
   // The QP of level l: the hard rows, the rows of the levels above at their frozen
   // intervals, and the rows of level l, soft with rho_i = 2 w_i. Row ids: a hard row its
   // index, a task row kTaskRowId + its row_id (its index unless the writer gave it an identity).
-  void build_level(const Problem& p, int l, bool last) noexcept {
+  void build_level(const Problem& p, int l, bool last) noexcept { build_level_into(p, l, last, level_qp_); }
+  void build_level_into(const Problem& p, int l, bool last, LevelQp& out) const noexcept {
     const int n = p.variables();
     const int m = p.hard.rows();
     const int t = p.task_rows();
@@ -117,14 +125,14 @@ class HierarchicalSolver {
       const int level = p.level[static_cast<std::size_t>(i)];
       rows += level < l || (level == l && !folded(p, i)) ? 1 : 0;
     }
-    (void)level_qp_.resize(n, rows);
-    level_qp_.H.diagonal().setConstant(last ? 2.0 * p.regularization : 0.0);
-    level_qp_.lb = p.hard.lb;
-    level_qp_.ub = p.hard.ub;
+    (void)out.resize(n, rows);
+    out.H.diagonal().setConstant(last ? 2.0 * p.regularization : 0.0);
+    out.lb = p.hard.lb;
+    out.ub = p.hard.ub;
     if (m > 0) {
-      level_qp_.A.topRows(m) = p.hard.A;
-      level_qp_.lA.head(m) = p.hard.lA;
-      level_qp_.uA.head(m) = p.hard.uA;
+      out.A.topRows(m) = p.hard.A;
+      out.lA.head(m) = p.hard.lA;
+      out.uA.head(m) = p.hard.uA;
     }
     int row = m;
     for (int i = 0; i < t; ++i) {
@@ -132,19 +140,19 @@ class HierarchicalSolver {
       if (level > l) continue;
       if (level == l && folded(p, i)) {
         // w (J_i x - r_i)^2 = x' (w J_i'J_i) x - 2 w r_i J_i x + const: into H and f.
-        level_qp_.H.noalias() += (2.0 * p.weight[i]) * p.J.row(i).transpose() * p.J.row(i);
-        level_qp_.f.noalias() -= (2.0 * p.weight[i] * p.lo[i]) * p.J.row(i).transpose();
+        out.H.noalias() += (2.0 * p.weight[i]) * p.J.row(i).transpose() * p.J.row(i);
+        out.f.noalias() -= (2.0 * p.weight[i] * p.lo[i]) * p.J.row(i).transpose();
         continue;
       }
-      level_qp_.A.row(row) = p.J.row(i);
-      level_qp_.row_id[static_cast<std::size_t>(row)] = kTaskRowId + p.row_id[static_cast<std::size_t>(i)];
+      out.A.row(row) = p.J.row(i);
+      out.row_id[static_cast<std::size_t>(row)] = kTaskRowId + p.row_id[static_cast<std::size_t>(i)];
       if (level < l) {
-        level_qp_.lA[row] = frozen_lo_[static_cast<std::size_t>(i)];
-        level_qp_.uA[row] = frozen_hi_[static_cast<std::size_t>(i)];
+        out.lA[row] = frozen_lo_[static_cast<std::size_t>(i)];
+        out.uA[row] = frozen_hi_[static_cast<std::size_t>(i)];
       } else {
-        level_qp_.lA[row] = p.lo[i];
-        level_qp_.uA[row] = p.hi[i];
-        level_qp_.soft_weight[row] = 2.0 * p.weight[i];
+        out.lA[row] = p.lo[i];
+        out.uA[row] = p.hi[i];
+        out.soft_weight[row] = 2.0 * p.weight[i];
       }
       ++row;
     }

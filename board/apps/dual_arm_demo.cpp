@@ -1,0 +1,248 @@
+// concerto-demo: the dual-arm compressor assembly of Pane et al. in simulation, at 1 kHz
+// simulated time. Prints each state change and a summary, writes per-cycle CSV traces
+// through a lock-free ring drained by a writer thread, and renders the paper's Fig. 7 and
+// Fig. 8 with gnuplot. Not RT (a host tool): it allocates, prints and writes files; the
+// cycle it runs does not.
+#include <atomic>
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <string_view>
+#include <thread>
+
+#include "apps/assembly_simulation.hpp"
+#include "apps/qp_dump.hpp"
+#include "concerto/control/spsc_ring.hpp"
+
+namespace {
+
+using concerto::board::AssemblyOptions;
+using concerto::board::AssemblySimulation;
+using concerto::board::AssemblySummary;
+using concerto::board::TraceRecord;
+namespace cell = concerto::board::cell;
+
+constexpr const char* kUsage =
+    "usage: concerto-demo [options]\n"
+    "Runs the dual-arm compressor assembly (KUKA LBR iiwa14 and LWR4+) in simulation at 1 kHz\n"
+    "and prints each state change and a summary.\n"
+    "  --duration S      simulated seconds at most (default 120; the run ends when both arms finish)\n"
+    "  --no-disturbance  no pushes on the iiwa during its pre-pick\n"
+    "  --seed N          seed of the sensor noise (default 1)\n"
+    "  --out DIR         where the traces and plots go (default out/demo)\n"
+    "  --dump-qp N       write the QP levels of cycle N in the solver's text format into DIR\n"
+    "  --help            this text\n"
+    "Files: trace.csv (one row per cycle), fig7_pre_pick.png, fig8_synchronization.png (when gnuplot is installed).\n";
+
+struct Arguments {
+  AssemblyOptions options;
+  std::filesystem::path out = "out/demo";
+  long dump_qp = -1;
+};
+
+bool parse_number(std::string_view text, double& value) {
+  char* end = nullptr;
+  const std::string s(text);
+  value = std::strtod(s.c_str(), &end);
+  return end != s.c_str() && *end == '\0';
+}
+template <class T>
+bool parse_integer(std::string_view text, T& value) {
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return ec == std::errc{} && ptr == text.data() + text.size();
+}
+
+// 0: run, 1: help printed, 2: bad usage.
+int parse(int argc, char** argv, Arguments& a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      return 1;
+    } else if (arg == "--no-disturbance") {
+      a.options.disturbance = false;
+    } else if (arg == "--duration" && has_value) {
+      if (!parse_number(argv[++i], a.options.duration) || !(a.options.duration > 0.0)) {
+        std::cerr << "concerto-demo: --duration needs a positive number of seconds, got '" << argv[i] << "'\n";
+        return 2;
+      }
+    } else if (arg == "--seed" && has_value) {
+      if (!parse_integer(argv[++i], a.options.seed)) {
+        std::cerr << "concerto-demo: --seed needs a non-negative integer, got '" << argv[i] << "'\n";
+        return 2;
+      }
+    } else if (arg == "--out" && has_value) {
+      a.out = argv[++i];
+    } else if (arg == "--dump-qp" && has_value) {
+      if (!parse_integer(argv[++i], a.dump_qp) || a.dump_qp < 0) {
+        std::cerr << "concerto-demo: --dump-qp needs a cycle number >= 0, got '" << argv[i] << "'\n";
+        return 2;
+      }
+    } else {
+      std::cerr << "concerto-demo: unknown or incomplete option '" << arg << "'\n" << kUsage;
+      return 2;
+    }
+  }
+  return 0;
+}
+
+const char* state_name(int arm, int state) {
+  return arm == cell::kIiwaArm ? cell::IiwaRegion::name_of(state) : cell::LwrRegion::name_of(state);
+}
+
+void write_header(std::ostream& csv) {
+  csv << "t,iiwa_state,lwr_state,iiwa_s,lwr_s,scaling_w,motion_task_weight,motion_progress_weight,admittance_weight,"
+         "iiwa_force,lwr_force,push,min_distance,coupled,sync_error";
+  for (int j = 0; j < 14; ++j) csv << ",q" << j;
+  for (int j = 0; j < 14; ++j) csv << ",q_cmd" << j;
+  csv << ",qp_iterations,compute_us,status\n";
+}
+void write_row(std::ostream& csv, const TraceRecord& r) {
+  char line[2048];
+  int n = std::snprintf(line, sizeof line, "%.3f,%s,%s,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.5f,%d,%.6f", r.t,
+                        state_name(0, r.state[0]), state_name(1, r.state[1]), r.progress[0], r.progress[1], r.scaling,
+                        r.motion_task_weight, r.motion_progress_weight, r.admittance_weight, r.iiwa_force, r.lwr_force,
+                        r.push, r.min_distance, r.coupled ? 1 : 0, r.sync_error);
+  for (double v : r.q) n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ",%.6f", v);
+  for (double v : r.q_cmd) n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ",%.6f", v);
+  std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ",%d,%.2f,%s\n", r.qp_iterations, r.compute_us,
+                concerto::control::to_string(static_cast<concerto::control::CycleStatus>(r.status)));
+  csv << line;
+}
+
+// gnuplot scripts for the paper's two figures, from trace.csv.
+void render_plots(const std::filesystem::path& out, const AssemblySummary& s) {
+  const auto& iiwa = s.phases[cell::kIiwaArm];
+  double pre_pick_start = 0.0, pre_pick_end = 0.0;
+  for (int k = 0; k < s.phase_count[cell::kIiwaArm]; ++k)
+    if (iiwa[static_cast<std::size_t>(k)].state == cell::IiwaRegion::index_of<cell::PrePick>) {
+      pre_pick_start = iiwa[static_cast<std::size_t>(k)].start;
+      pre_pick_end = iiwa[static_cast<std::size_t>(k)].end;
+    }
+  const double sync_start = s.sync_start;
+  std::ofstream gp(out / "figures.gp");
+  gp << "set datafile separator ','\nset terminal pngcairo size 1000,800\nset key outside top\nset grid\n";
+  gp << "set output '" << (out / "fig7_pre_pick.png").string() << "'\n";
+  gp << "set multiplot layout 3,1 title 'Fig. 7: the iiwa's pre-pick under two pushes (weight scaling with admittance)'\n";
+  gp << "set xrange [" << pre_pick_start << ":" << pre_pick_end << "]\n";
+  gp << "set ylabel 'weight'\nplot '" << (out / "trace.csv").string()
+     << "' using 1:7 with lines title 'motion task weight (1-w) w_t', '' using 1:9 with lines title 'admittance weight w w_t'\n";
+  gp << "set ylabel 'force (N)'\nplot '' using 1:10 with lines title '|F| measured', '' using 1:12 with lines title 'push (truth)'\n";
+  gp << "set ylabel 'progress s'\nset xlabel 'time (s)'\nplot '' using 1:($2 eq \"pre-pick\" ? $4 : 1/0) with lines title 'iiwa pre-pick s'\n";
+  gp << "unset multiplot\n";
+  gp << "set output '" << (out / "fig8_synchronization.png").string() << "'\n";
+  gp << "set multiplot layout 2,1 title 'Fig. 8: master-slave synchronization (LWR4 pre-pick master, iiwa pre-insert slave)'\n";
+  gp << "set xrange [" << (sync_start - 1.0) << ":" << (sync_start + 12.0) << "]\nunset xlabel\n";
+  gp << "set ylabel 'progress s'\nplot '' using 1:($3 eq \"pre-pick\" ? $5 : 1/0) with lines title 'master: LWR4 pre-pick', "
+        "'' using 1:($2 eq \"pre-insert\" ? $4 : 1/0) with lines title 'slave: iiwa pre-insert'\n";
+  gp << "set ylabel '|s_slave - s_master|'\nset xlabel 'time (s)'\nplot '' using 1:($14 == 1 ? $15 : 1/0) with lines title 'progress error'\n";
+  gp << "unset multiplot\n";
+  gp.close();
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+    std::cout << "gnuplot is not installed: figures not rendered (script: " << (out / "figures.gp").string() << ")\n";
+    return;
+  }
+  const std::string command = "gnuplot '" + (out / "figures.gp").string() + "'";
+  if (std::system(command.c_str()) == 0)
+    std::cout << "figures: " << (out / "fig7_pre_pick.png").string() << ", " << (out / "fig8_synchronization.png").string() << "\n";
+  else
+    std::cout << "gnuplot failed on " << (out / "figures.gp").string() << "\n";
+}
+
+void print_summary(const AssemblySummary& s) {
+  std::printf("\nsummary\n");
+  for (int a = 0; a < 2; ++a) {
+    std::printf("  %s phases:", a == 0 ? "iiwa" : "lwr4");
+    for (int k = 0; k < s.phase_count[static_cast<std::size_t>(a)]; ++k) {
+      const auto& p = s.phases[static_cast<std::size_t>(a)][static_cast<std::size_t>(k)];
+      const double end = p.end < 0.0 ? s.finish_time[static_cast<std::size_t>(a)] : p.end;
+      std::printf(" %s %.2f s%s", state_name(a, p.state), end - p.start, k + 1 < s.phase_count[static_cast<std::size_t>(a)] ? "," : "");
+    }
+    std::printf("\n  %s: %s at %.2f s, rotor %s (depth %.1f mm), peak contact force %.1f N\n", a == 0 ? "iiwa" : "lwr4",
+                s.finished[static_cast<std::size_t>(a)] ? "finished" : "NOT finished", s.finish_time[static_cast<std::size_t>(a)],
+                s.inserted[static_cast<std::size_t>(a)] ? "inserted" : "NOT inserted",
+                1e3 * s.insertion_depth[static_cast<std::size_t>(a)], s.peak_insertion_force[static_cast<std::size_t>(a)]);
+  }
+  std::printf("  iiwa total %.2f s, nominal %.2f s (profiles, grippers, guarded and insertion at nominal speed)\n",
+              s.finish_time[0], s.iiwa_nominal_total);
+  std::printf("  minimum distance between the arms: %.1f mm (margin 50 mm)\n", 1e3 * s.min_distance);
+  std::printf("  master-slave progress error: max %.4f, max %.4f from 1 s after the slave started, below 0.02 after %.2f s\n",
+              s.max_sync_error, s.max_sync_error_after_1s, s.sync_below_002);
+  for (int w = 0; w < 2; ++w)
+    std::printf("  push %d: iiwa pre-pick advanced %.4f (nominal %.4f, %.1f %%), rate 1.5 s after it %.4f /s (cruise %.4f /s)\n",
+                w + 1, s.push_s_end[static_cast<std::size_t>(w)] - s.push_s_start[static_cast<std::size_t>(w)],
+                s.push_nominal_advance[static_cast<std::size_t>(w)],
+                s.push_nominal_advance[static_cast<std::size_t>(w)] > 0.0
+                    ? 100.0 * (s.push_s_end[static_cast<std::size_t>(w)] - s.push_s_start[static_cast<std::size_t>(w)]) /
+                          s.push_nominal_advance[static_cast<std::size_t>(w)]
+                    : 0.0,
+                s.resume_rate[static_cast<std::size_t>(w)], s.pre_pick_cruise_rate);
+  std::printf("  QP iterations: median %d, max %d; fallbacks %llu; overruns %llu; safe-stop cycles %llu\n",
+              s.iterations_median, s.iterations_max, static_cast<unsigned long long>(s.fallbacks),
+              static_cast<unsigned long long>(s.overruns), static_cast<unsigned long long>(s.safe_stop_cycles));
+  std::printf("  cycle compute time: median %.1f us, p99 %.1f us, max %.1f us over %llu cycles\n", s.compute_median_us,
+              s.compute_p99_us, s.compute_max_us, static_cast<unsigned long long>(s.cycles));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Arguments args;
+  if (const int r = parse(argc, argv, args); r != 0) return r == 1 ? 0 : 2;
+  std::error_code ec;
+  std::filesystem::create_directories(args.out, ec);
+  std::ofstream csv(args.out / "trace.csv");
+  if (!csv) {
+    std::cerr << "concerto-demo: cannot write " << (args.out / "trace.csv").string() << "\n";
+    return 1;
+  }
+  write_header(csv);
+
+  AssemblySimulation sim(args.options);
+  // The trace leaves the loop through the ring; this thread writes it (not RT).
+  auto ring = std::make_unique<concerto::control::SpscRing<TraceRecord, 8192>>();
+  std::atomic<bool> running{true};
+  std::thread writer([&] {
+    TraceRecord r;
+    for (;;) {
+      if (ring->pop(r)) {
+        write_row(csv, r);
+      } else if (!running.load(std::memory_order_acquire)) {
+        if (!ring->pop(r)) break;
+        write_row(csv, r);
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  });
+
+  std::printf("concerto demo: dual-arm compressor assembly, %s, seed %llu\n",
+              args.options.disturbance ? "pushes on the iiwa" : "no disturbance",
+              static_cast<unsigned long long>(args.options.seed));
+  bool running_sim = true;
+  while (running_sim) {
+    running_sim = sim.step();
+    // Simulated time, not real time: the loop waits for the writer rather than drop.
+    while (!ring->push(sim.record())) std::this_thread::yield();
+    const std::uint64_t changed = sim.transitions();
+    for (int a = 0; a < 2; ++a)
+      if ((changed >> a) & 1u)
+        std::printf("%8.3f s  %-4s -> %s\n", sim.time(), a == 0 ? "iiwa" : "lwr4",
+                    state_name(a, sim.record().state[static_cast<std::size_t>(a)]));
+    if (args.dump_qp >= 0 && sim.cycle() == static_cast<std::uint64_t>(args.dump_qp) + 1)
+      concerto::board::dump_cycle_qp(sim.controller(), args.out, args.dump_qp);
+  }
+  running.store(false, std::memory_order_release);
+  writer.join();
+  csv.close();
+  const AssemblySummary s = sim.summary();
+  print_summary(s);
+  std::printf("  trace: %s (%llu rows)\n", (args.out / "trace.csv").string().c_str(), static_cast<unsigned long long>(sim.cycle()));
+  render_plots(args.out, s);
+  return s.finished[0] && s.finished[1] ? 0 : 1;
+}
