@@ -246,7 +246,10 @@ void AssemblySimulation::record_cycle() noexcept {
     const double rel = t_ - pre_pick_entered_;
     for (std::size_t w = 0; w < 2; ++w) {
       const PushWindow& window = push_.windows[w];
-      if (std::abs(rel - window.start) < 0.5 * kDt) s.push_s_start[w] = pre_pick.progress();
+      if (std::abs(rel - window.start) < 0.5 * kDt) {
+        s.push_s_start[w] = pre_pick.progress();
+        s.push_s_nominal_start[w] = pre_pick.first.profile().chi(rel);
+      }
       if (std::abs(rel - window.end) < 0.5 * kDt) {
         s.push_s_end[w] = pre_pick.progress();
         s.push_nominal_advance[w] = s.pre_pick_cruise_rate * (window.end - window.start);

@@ -74,6 +74,7 @@ struct AssemblySummary {
   // The iiwa's pre-pick under the pushes: its progress at each window's start and end, and
   // the nominal advance over the window (cruise rate of its profile times the duration).
   std::array<double, 2> push_s_start{};
+  std::array<double, 2> push_s_nominal_start{};  // the profile's s at each window's start (undisturbed)
   std::array<double, 2> push_s_end{};
   std::array<double, 2> push_nominal_advance{};
   std::array<double, 2> resume_rate{};       // its progress rate 1.5 s after each push ended, 1/s

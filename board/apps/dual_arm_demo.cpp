@@ -126,20 +126,20 @@ void render_plots(const std::filesystem::path& out, const AssemblySummary& s) {
     }
   const double sync_start = s.sync_start;
   std::ofstream gp(out / "figures.gp");
-  gp << "set datafile separator ','\nset terminal pngcairo size 1000,800\nset key outside top\nset grid\n";
+  gp << "set datafile separator ','\nset terminal pngcairo size 1000,800\nset key outside top\nset lmargin 10\nset rmargin 34\nset grid\n";
   gp << "set output '" << (out / "fig7_pre_pick.png").string() << "'\n";
-  gp << "set multiplot layout 3,1 title 'Fig. 7: the iiwa's pre-pick under two pushes (weight scaling with admittance)'\n";
+  gp << "set multiplot layout 3,1 title 'Fig. 7: pre-pick of the iiwa under two pushes (weight scaling with admittance)'\n";
   gp << "set xrange [" << pre_pick_start << ":" << pre_pick_end << "]\n";
   gp << "set ylabel 'weight'\nplot '" << (out / "trace.csv").string()
      << "' using 1:7 with lines title 'motion task weight (1-w) w_t', '' using 1:9 with lines title 'admittance weight w w_t'\n";
   gp << "set ylabel 'force (N)'\nplot '' using 1:10 with lines title '|F| measured', '' using 1:12 with lines title 'push (truth)'\n";
-  gp << "set ylabel 'progress s'\nset xlabel 'time (s)'\nplot '' using 1:($2 eq \"pre-pick\" ? $4 : 1/0) with lines title 'iiwa pre-pick s'\n";
+  gp << "set ylabel 'progress s'\nset xlabel 'time (s)'\nplot '' using 1:(strcol(2) eq \"pre-pick\" ? $4 : 1/0) with lines title 'iiwa pre-pick s'\n";
   gp << "unset multiplot\n";
   gp << "set output '" << (out / "fig8_synchronization.png").string() << "'\n";
   gp << "set multiplot layout 2,1 title 'Fig. 8: master-slave synchronization (LWR4 pre-pick master, iiwa pre-insert slave)'\n";
   gp << "set xrange [" << (sync_start - 1.0) << ":" << (sync_start + 12.0) << "]\nunset xlabel\n";
-  gp << "set ylabel 'progress s'\nplot '' using 1:($3 eq \"pre-pick\" ? $5 : 1/0) with lines title 'master: LWR4 pre-pick', "
-        "'' using 1:($2 eq \"pre-insert\" ? $4 : 1/0) with lines title 'slave: iiwa pre-insert'\n";
+  gp << "set ylabel 'progress s'\nplot '' using 1:(strcol(3) eq \"pre-pick\" ? $5 : 1/0) with lines title 'master: LWR4 pre-pick', "
+        "'' using 1:(strcol(2) eq \"pre-insert\" ? $4 : 1/0) with lines title 'slave: iiwa pre-insert'\n";
   gp << "set ylabel '|s_slave - s_master|'\nset xlabel 'time (s)'\nplot '' using 1:($14 == 1 ? $15 : 1/0) with lines title 'progress error'\n";
   gp << "unset multiplot\n";
   gp.close();

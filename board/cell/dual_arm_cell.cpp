@@ -101,6 +101,7 @@ void configure(Controller& controller) {
   pre_pick.zeta_0 = kPushDeadband;
   // The LWR4's pre-pick: the master of the iiwa's pre-insert.
   configure_motion(rl.skill<PrePick>(), lwr_task().grasp, kMotionSpeed);
+  ri.skill<PreInsert>().parameters.limits.a_max = kSlaveAcceleration;
   m.coupling<0>().gain = kSyncGain;
 
   auto& avoidance = m.always<0>();

@@ -166,10 +166,11 @@ using ArmRegion = fsm::Region<
                    fsm::State<SafeStop, skill::Hold<G>>>,
     fsm::TransitionTable<
         fsm::Transition<fsm::AnyState, fsm::Fault, SafeStop>,
-        // The iiwa goes on to its pre-pick at once; the LWR4 waits until the iiwa starts
-        // its pre-insert, then its pre-pick is the master of that motion.
+        // The iiwa goes on to its pre-pick at once; the LWR4 waits until the iiwa's post-pick
+        // is 85 % done, so its pre-pick (the master) has a head start of about 0.7 s when
+        // the iiwa's pre-insert (the slave) begins and has to catch up with it.
         fsm::Transition<Approach, fsm::Done, std::conditional_t<kArm == kIiwaArm, PrePick, Wait>>,
-        fsm::Transition<Wait, fsm::InState<kIiwaArm, PreInsert>, PrePick>, fsm::Transition<PrePick, fsm::Done, Grasp>,
+        fsm::Transition<Wait, fsm::Reached<kIiwaArm, PostPick, 850>, PrePick>, fsm::Transition<PrePick, fsm::Done, Grasp>,
         fsm::Transition<Grasp, GripperDone<kArm>, PostPick>, fsm::Transition<PostPick, fsm::Done, PreInsert>,
         fsm::Transition<PreInsert, fsm::Done, GuardedApproach>, fsm::Transition<GuardedApproach, fsm::Contact, Insert>,
         fsm::Transition<GuardedApproach, NoContact, SafeStop>, fsm::Transition<Insert, fsm::Done, Release>,
@@ -220,7 +221,8 @@ inline constexpr double kRegionWeightLwr = 1.0;
 inline constexpr skill::SkillWeights kProgressingSkillWeights{10.0, 1.0};  // w_t = 10 w_p in every progressing skill
 inline constexpr double kPushDeadband = 3.0;   // N: zeta_0 of the weight scaling (6 sigma of the sensor noise's norm)
 inline constexpr double kPushAlpha = 0.2;      // 1/N: w(25 N) = tanh(4.4) = 0.9997
-inline constexpr double kSyncGain = 2.0;       // 1/s, K of the master-slave coupling
+inline constexpr double kSyncGain = 4.0;       // 1/s, K of the master-slave coupling
+inline constexpr double kSlaveAcceleration = 0.3;  // m/s^2 of the iiwa's pre-insert: room to catch up
 inline constexpr double kJointDampingWeight = 0.001;  // of qdot = 0 per joint, against w_t = 10 (x region weight) of the tasks
 inline constexpr double kPrePickSpeed = 0.045;  // m/s: the iiwa's pre-pick, 0.66 m in 15.1 s
 inline constexpr double kMotionSpeed = 0.1;     // m/s: every other Cartesian motion

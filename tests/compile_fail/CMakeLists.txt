@@ -46,3 +46,15 @@ concerto_compile_check(compile_fail.weight_scaling_reactive_not_iii weight_scali
 concerto_compile_check(compile_fail.weight_scaling_primary_iii weight_scaling_primary_iii_fail.cpp fail
                        "concerto: weight_scaling needs a first skill of Type I or II")
 concerto_compile_check(compile_fail.weight_scaling_twin weight_scaling_pass.cpp pass)
+
+# The state machines' rules: transitions and couplings name existing states, the QP holds
+# the machine's rows.
+concerto_compile_check(compile_fail.fsm_transition_to_missing_state fsm_transition_to_missing_state_fail.cpp fail
+                       "concerto: a transition enters a state that is not in its region")
+concerto_compile_check(compile_fail.fsm_transition_to_missing_state_twin fsm_transition_to_existing_state_pass.cpp pass)
+concerto_compile_check(compile_fail.fsm_coupling_missing_state fsm_coupling_missing_state_fail.cpp fail
+                       "concerto: a coupling names a region or a state that does not exist")
+concerto_compile_check(compile_fail.fsm_coupling_missing_state_twin fsm_coupling_existing_state_pass.cpp pass)
+concerto_compile_check(compile_fail.fsm_capacity_too_small fsm_capacity_too_small_fail.cpp fail
+                       "concerto: the QP capacity is too small for the state machine")
+concerto_compile_check(compile_fail.fsm_capacity_sufficient fsm_capacity_sufficient_pass.cpp pass)

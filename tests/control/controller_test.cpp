@@ -305,6 +305,31 @@ TEST(Controller, CommandStaysWithinTheTrackingBoundOfAStuckRobot) {
   }
 }
 
+TEST(Controller, OverrunsInARowLatchAFault) {
+  Cell cell;
+  control::ControllerParameters p = cell.controller->parameters();
+  p.compute_budget_ns = 1.0;  // every cycle takes longer than 1 ns
+  p.max_overruns_in_row = 3;
+  cell.controller->parameter_handoff().publish(p);
+  EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);  // overrun 1 (counted at the end of the cycle)
+  EXPECT_TRUE(cell.controller->report().overrun);
+  EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);  // 2
+  EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);  // 3: latched for the next cycle
+  const auto& r = cell.step();
+  EXPECT_EQ(r.status, control::CycleStatus::kSafeStop);
+  EXPECT_NE(r.faults & control::kOverrunLimit, 0u);
+  EXPECT_EQ(r.overruns, 4u);
+}
+
+TEST(Controller, AnInvalidParameterSetIsIgnored) {
+  Cell cell;
+  control::ControllerParameters p = cell.controller->parameters();
+  p.flange_speed_limit = std::numeric_limits<double>::quiet_NaN();
+  cell.controller->parameter_handoff().publish(p);
+  EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);
+  EXPECT_EQ(cell.controller->parameters().flange_speed_limit, 0.25);
+}
+
 TEST(Controller, NothingIsCommandedBeforeAValidJointState) {
   Cell cell;
   cell.measure();

@@ -150,6 +150,19 @@ TEST(StateMachine, SequencesOnDoneAfterAndAnotherRegionsState) {
   EXPECT_EQ(run.machine.region<0>().entries(), 3u);  // first, pause, second
 }
 
+// Region 1 starts when region 0's first ramp is 60 % done.
+using RegionEarly = fsm::Region<Waiting,
+                                fsm::StateList<fsm::State<Waiting, HoldB>, fsm::State<Follow, RampB, RestartAtZero<ChiB>>>,
+                                fsm::TransitionTable<fsm::Transition<Waiting, fsm::Reached<0, First, 600>, Follow>>>;
+
+TEST(StateMachine, ReachedFiresAtTheOtherRegionsProgress) {
+  Harness<fsm::Machine<fsm::Regions<RegionA, RegionEarly>>> run;
+  while (run.changes.empty()) ASSERT_TRUE(run.cycle());
+  EXPECT_EQ(run.changes[0].second, "1:follow");
+  EXPECT_NEAR(run.changes[0].first, 0.6 / 0.5, 1.5 * kDt);  // s = 0.5 t reaches 0.6
+  EXPECT_TRUE(run.machine.region<0>().is_active<First>());
+}
+
 TEST(StateMachine, AFaultLeadsEveryRegionToItsSafeState) {
   Harness<Uncoupled> run;
   for (int k = 0; k < 500; ++k) ASSERT_TRUE(run.cycle());

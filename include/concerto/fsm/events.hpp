@@ -63,6 +63,19 @@ struct InState {
   }
 };
 
+// Region kRegion is in the state tagged Tag and that state's progress is at least
+// kPermille / 1000: a robot starts a motion shortly before another robot's motion that it
+// will lead (integer permille: no floating-point template parameters).
+template <int kRegion, class Tag, int kPermille>
+struct Reached {
+  static_assert(kPermille >= 0 && kPermille <= 1000, "concerto: Reached takes a progress in permille, 0 to 1000");
+  template <class Skill, class Source>
+  [[nodiscard]] static bool occurred(const Skill&, const Source& src) noexcept {
+    const auto& region = src.machine.template region<kRegion>();
+    return region.template is_active<Tag>() && region.template skill<Tag>().progress() >= 1e-3 * kPermille;
+  }
+};
+
 // The region has been in its state for at least kMilliseconds (integer: no floating-point
 // template parameters, DESIGN.md section 3).
 template <int kMilliseconds>
