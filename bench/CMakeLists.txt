@@ -28,3 +28,8 @@ target_link_libraries(fri_codec_bench PRIVATE benchmark::benchmark concerto_fri 
 add_executable(skill_cycle_bench skill_cycle_bench.cpp)
 target_include_directories(skill_cycle_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(skill_cycle_bench PRIVATE concerto concerto_robots concerto_warnings)
+
+# concerto-latency: the dual-arm controller cycle in its busiest state, optionally paced at
+# 1 kHz on a real-time thread, and with every sampled solve cold (the bound the warm start hides).
+add_executable(concerto-latency cycle_latency.cpp)
+target_link_libraries(concerto-latency PRIVATE concerto_board_assembly concerto_board_rt concerto_warnings)

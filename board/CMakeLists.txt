@@ -10,6 +10,11 @@ add_library(concerto_board_assembly STATIC cell/dual_arm_cell.cpp apps/assembly_
 target_include_directories(concerto_board_assembly PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(concerto_board_assembly PUBLIC concerto concerto_robots PRIVATE concerto_warnings)
 
+# Real-time set-up and pacing (Linux): the latency tool and the hardware runners.
+add_library(concerto_board_rt STATIC rt/realtime_setup.cpp)
+target_include_directories(concerto_board_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(concerto_board_rt PUBLIC Threads::Threads PRIVATE concerto_warnings)
+
 # concerto-demo: the main job (./scripts/demo).
 add_executable(concerto-demo apps/dual_arm_demo.cpp)
 target_link_libraries(concerto-demo PRIVATE concerto_board_assembly concerto_warnings Threads::Threads)

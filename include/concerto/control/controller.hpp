@@ -108,6 +108,8 @@ class Controller {
   // The last cycle's QP (e.g. to write it in the solver's text format) and its solution.
   [[nodiscard]] const Problem& problem() const noexcept { return problem_; }
   [[nodiscard]] const Solver& solver() const noexcept { return solver_; }
+  // The next solve starts cold (no working set kept): for the latency tool's worst case.
+  void reset_warm_start() noexcept { solver_.reset(); }
   // Parameters: published by a non-RT thread, taken at the start of a cycle.
   [[nodiscard]] ParameterHandoff<ControllerParameters>& parameter_handoff() noexcept { return handoff_; }
   [[nodiscard]] const ControllerParameters& parameters() const noexcept { return parameters_; }
@@ -124,6 +126,7 @@ class Controller {
     report_.qp_iterations = 0;
     report_.transitions = 0;
     report_.qp_status = qp::QpStatus::kInvalidInput;
+    report_.solve_ns = 0.0;
     ++report_.cycles;
     std::uint32_t cycle_faults = validate_inputs(now_ns);
     const double dt = parameters_.cycle_time;
@@ -150,7 +153,9 @@ class Controller {
     bool commanded = false;  // this cycle's qdot is set (solved or fallback)
     if (latched_ == 0) {
       commanded = true;
+      const auto solve_started = Clock::now();
       report_.qp_status = solver_.solve(problem_, settings_);
+      report_.solve_ns = std::chrono::duration<double, std::nano>(Clock::now() - solve_started).count();
       report_.qp_iterations = solver_.iterations();
       if (report_.qp_status == qp::QpStatus::kOptimal && solver_.x().allFinite()) {
         fallbacks_in_row_ = 0;

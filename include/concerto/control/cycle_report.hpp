@@ -34,6 +34,7 @@ struct CycleReport {
   std::array<const char*, kRegions> state_name{};  // its name
   std::uint64_t transitions = 0;                   // bit r: region r changed state at the end of this cycle
   double compute_ns = 0.0;                         // the cycle's own time, steady clock
+  double solve_ns = 0.0;                           // of which the QP solve (0 when none ran)
   bool overrun = false;                            // compute_ns above the configured budget
   int constraint_count = 0;
   std::array<ConstraintReport, kBlocks> constraints{};

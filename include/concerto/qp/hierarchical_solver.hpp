@@ -97,6 +97,11 @@ class HierarchicalSolver {
     return status_;
   }
 
+  // Forgets every level's working set and factorizations: the next solve starts cold.
+  void reset() noexcept {
+    for (LevelSolver& s : solvers_) s.reset();
+  }
+
   [[nodiscard]] QpStatus status() const noexcept { return status_; }
   [[nodiscard]] const VariableVector& x() const noexcept { return x_; }
   // sum_i w_i dist(J_i x, [lo_i, hi_i])^2 over the rows of level l (1-based) at the end.
