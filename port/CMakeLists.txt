@@ -8,5 +8,9 @@ add_library(concerto::fri ALIAS concerto_fri)
 target_include_directories(concerto_fri PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/port>)
 target_link_libraries(concerto_fri PUBLIC concerto_core PRIVATE concerto_warnings)
 
-# Sunrise FRI (LBR iiwa): the hand-written protobuf codec.
-target_sources(concerto_fri PRIVATE fri/iiwa_codec.cpp)
+# Sunrise FRI (LBR iiwa): the hand-written protobuf codec and the client session.
+target_sources(concerto_fri PRIVATE fri/iiwa_codec.cpp fri/iiwa_session.cpp)
+
+# A simulated Sunrise controller over UDP for tests and the demo (not RT).
+target_sources(concerto_fri PRIVATE fri/simulated_sunrise.cpp)
+add_subdirectory(socketcan)

@@ -114,4 +114,19 @@ UdpStatus UdpEndpoint::reply(const std::uint8_t* data, std::size_t size) noexcep
   return UdpStatus::kOk;
 }
 
+UdpStatus UdpEndpoint::send_to_controller(const std::uint8_t* data, std::size_t size) noexcept {
+  if (fd_ < 0) return UdpStatus::kNotOpen;
+  if (controller_port_ == 0) return UdpStatus::kNoPeer;
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_addr = controller_;
+  to.sin_port = htons(controller_port_);
+  const ssize_t n = ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  if (n != static_cast<ssize_t>(size)) {
+    errno_ = errno;
+    return UdpStatus::kSocketError;
+  }
+  return UdpStatus::kOk;
+}
+
 }  // namespace concerto::fri

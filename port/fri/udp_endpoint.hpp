@@ -42,12 +42,19 @@ class UdpEndpoint {
   [[nodiscard]] UdpStatus open(const UdpConfig& config) noexcept;
   void close() noexcept;
 
+  // Accepts (and sends to) this controller port from now on, 0 for any: for two endpoints
+  // on ephemeral ports, each of which must know the other's port (not in the cycle).
+  void set_controller_port(std::uint16_t port) noexcept { controller_port_ = port; }
+
   // Waits up to timeout_ms for a datagram from the controller and copies it into buffer.
   // Datagrams from anyone else are dropped and counted; the wait goes on until the timeout.
   [[nodiscard]] UdpStatus receive(std::uint8_t* buffer, std::size_t capacity, std::size_t& size,
                                   int timeout_ms) noexcept;
   // Sends to the sender of the last accepted datagram.
   [[nodiscard]] UdpStatus reply(const std::uint8_t* data, std::size_t size) noexcept;
+  // Sends to the configured controller address and port (kNoPeer when the port is 0): for
+  // the side that speaks first, a simulated robot controller whose "controller" is the client.
+  [[nodiscard]] UdpStatus send_to_controller(const std::uint8_t* data, std::size_t size) noexcept;
 
   [[nodiscard]] std::uint32_t foreign_datagrams() const noexcept { return foreign_; }
   [[nodiscard]] std::uint32_t truncated_datagrams() const noexcept { return truncated_; }

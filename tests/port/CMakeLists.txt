@@ -15,3 +15,22 @@ target_link_libraries(fri_iiwa_codec_test PRIVATE concerto_fri)
 # The FRI UDP endpoint on loopback: controller only, replies, timeout, oversized datagrams.
 concerto_add_test(fri_udp_endpoint_test fri_udp_endpoint_test.cpp)
 target_link_libraries(fri_udp_endpoint_test PRIVATE concerto_fri)
+
+# The Sunrise FRI client contract: the SDK's replies reproduced, counters, multiplier, IDLE,
+# mirror, IPO start, step and limit guards, mode fields, stale and malformed input, no heap.
+concerto_add_test(fri_iiwa_session_test fri_iiwa_session_test.cpp)
+target_link_libraries(fri_iiwa_session_test PRIVATE concerto_fri concerto_allocation_counter)
+
+# The live oracle: protoc (Debian protobuf-compiler) with a .proto written from WIRE.md
+# encodes and decodes thousands of seeded random messages both ways against the codec;
+# skips, naming protoc, where it is not installed.
+concerto_add_test(fri_iiwa_oracle_test fri_iiwa_oracle_test.cpp)
+target_link_libraries(fri_iiwa_oracle_test PRIVATE concerto_fri)
+target_compile_definitions(fri_iiwa_oracle_test PRIVATE
+                           CONCERTO_FRI_ORACLE_PROTO="${CMAKE_CURRENT_SOURCE_DIR}/data/fri_oracle.proto")
+
+# Full Sunrise FRI sessions on loopback against the simulated controller, with loss,
+# bursts, duplicates, reordering, garbled datagrams and a stranger.
+find_package(Threads REQUIRED)
+concerto_add_test(fri_iiwa_simulation_test fri_iiwa_simulation_test.cpp)
+target_link_libraries(fri_iiwa_simulation_test PRIVATE concerto_fri Threads::Threads)

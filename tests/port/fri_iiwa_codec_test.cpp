@@ -16,14 +16,18 @@
 
 #include "fri/iiwa_codec.hpp"
 #include "fri/protobuf_wire.hpp"
+#include "port/fri_golden.hpp"
 #include "support/shared_data.hpp"
 
 namespace concerto::fri {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
+using test::Bytes;
+using test::golden_of_kind;
+using test::GoldenDatagram;
+using test::read_golden;
 
-constexpr const char* kGoldenFile = "fri/golden_position_mode.txt";
+constexpr const char* kGoldenFile = test::kFriGoldenFile;
 
 // The joint positions of every golden message, as their IEEE bit patterns read off the
 // hex: 0, 0.1, 0.2, 0.1 * 3, 0.4, 0.5, 0.6 + 1 ulp (the SDK example computes 0.1 * i).
@@ -31,46 +35,6 @@ constexpr std::uint64_t kGoldenJointBits[kIiwaJointCount] = {
     0x0000000000000000, 0x3fb999999999999a, 0x3fc999999999999a, 0x3fd3333333333334,
     0x3fd999999999999a, 0x3fe0000000000000, 0x3fe3333333333334,
 };
-
-struct GoldenDatagram {
-  std::string label;  // e.g. "monitor MONITORING_WAIT", "command reply COMMANDING_ACTIVE"
-  Bytes bytes;
-
-  [[nodiscard]] bool is_monitoring() const { return label.rfind("monitor ", 0) == 0; }
-  [[nodiscard]] std::string session_state_name() const { return label.substr(label.rfind(' ') + 1); }
-};
-
-Bytes from_hex(const std::string& hex) {
-  Bytes bytes;
-  for (std::size_t i = 0; i + 1 < hex.size(); i += 2) {
-    bytes.push_back(static_cast<std::uint8_t>(std::stoul(hex.substr(i, 2), nullptr, 16)));
-  }
-  return bytes;
-}
-
-// "label: hex" per line; '#' lines are comments.
-std::vector<GoldenDatagram> read_golden(const std::filesystem::path& path) {
-  std::vector<GoldenDatagram> datagrams;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    const std::size_t colon = line.find(':');
-    if (colon == std::string::npos) continue;
-    std::string hex = line.substr(colon + 1);
-    hex.erase(0, hex.find_first_not_of(' '));
-    hex.erase(hex.find_last_not_of(" \r") + 1);
-    datagrams.push_back({line.substr(0, colon), from_hex(hex)});
-  }
-  return datagrams;
-}
-
-std::vector<GoldenDatagram> golden_of_kind(const std::vector<GoldenDatagram>& all, bool monitoring) {
-  std::vector<GoldenDatagram> selected;
-  for (const GoldenDatagram& d : all) {
-    if (d.is_monitoring() == monitoring) selected.push_back(d);
-  }
-  return selected;
-}
 
 SessionState session_state_named(const std::string& name) {
   if (name == "IDLE") return SessionState::kIdle;

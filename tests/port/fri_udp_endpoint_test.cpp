@@ -82,6 +82,35 @@ TEST(FriUdpEndpoint, AcceptsTheControllerAndRepliesToIt) {
   EXPECT_EQ(controller.receive(), std::vector<std::uint8_t>(answer.begin(), answer.end()));
 }
 
+TEST(FriUdpEndpoint, SpeaksFirstToTheConfiguredController) {
+  Peer client;
+  UdpEndpoint controller_side;  // a simulated controller: its "controller" is the client
+  ASSERT_EQ(controller_side.open(loopback_config(client)), UdpStatus::kOk);
+  const std::array<std::uint8_t, 4> hello = {4, 3, 2, 1};
+  ASSERT_EQ(controller_side.send_to_controller(hello.data(), hello.size()), UdpStatus::kOk);
+  EXPECT_EQ(client.receive(), std::vector<std::uint8_t>(hello.begin(), hello.end()));
+  UdpConfig any_port = loopback_config(client);
+  any_port.controller_port = 0;  // no port to send to
+  UdpEndpoint unaddressed;
+  ASSERT_EQ(unaddressed.open(any_port), UdpStatus::kOk);
+  EXPECT_EQ(unaddressed.send_to_controller(hello.data(), hello.size()), UdpStatus::kNoPeer);
+  UdpEndpoint closed;
+  EXPECT_EQ(closed.send_to_controller(hello.data(), hello.size()), UdpStatus::kNotOpen);
+  // Given the port later, it sends there and accepts only that port.
+  unaddressed.set_controller_port(client.port());
+  ASSERT_EQ(unaddressed.send_to_controller(hello.data(), hello.size()), UdpStatus::kOk);
+  EXPECT_EQ(client.receive(), std::vector<std::uint8_t>(hello.begin(), hello.end()));
+  Peer stranger;
+  stranger.send_to(unaddressed.bound_port(), {1});
+  client.send_to(unaddressed.bound_port(), {2});
+  std::array<std::uint8_t, 16> buffer{};
+  std::size_t size = 0;
+  ASSERT_EQ(unaddressed.receive(buffer.data(), buffer.size(), size, 1000), UdpStatus::kOk);
+  EXPECT_EQ(size, 1u);
+  EXPECT_EQ(buffer[0], 2);
+  EXPECT_EQ(unaddressed.foreign_datagrams(), 1u);
+}
+
 TEST(FriUdpEndpoint, DropsAndCountsForeignSendersThenTimesOut) {
   Peer controller;
   Peer stranger;

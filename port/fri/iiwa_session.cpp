@@ -1,0 +1,256 @@
+#include "fri/iiwa_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace concerto::fri {
+namespace {
+
+bool all_finite(const IiwaJointArray& values) noexcept {
+  return std::all_of(values.begin(), values.end(), [](double x) { return std::isfinite(x); });
+}
+
+bool is_monitoring(SessionState s) noexcept {
+  return s == SessionState::kMonitoringWait || s == SessionState::kMonitoringReady;
+}
+
+bool is_commanding(SessionState s) noexcept {
+  return s == SessionState::kCommandingWait || s == SessionState::kCommandingActive;
+}
+
+}  // namespace
+
+IiwaConfigStatus validate(const IiwaSessionConfig& config) noexcept {
+  for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
+    if (!std::isfinite(config.lower_limit[k]) || !std::isfinite(config.upper_limit[k]) ||
+        config.lower_limit[k] > config.upper_limit[k]) {
+      return IiwaConfigStatus::kBadLimits;
+    }
+    if (!std::isfinite(config.max_torque[k]) || config.max_torque[k] < 0.0) return IiwaConfigStatus::kBadTorque;
+  }
+  if (!std::isfinite(config.max_step) || !(config.max_step > 0.0)) return IiwaConfigStatus::kBadStep;
+  if (config.lost_after_periods < 1) return IiwaConfigStatus::kBadLossPeriods;
+  return IiwaConfigStatus::kOk;
+}
+
+const char* to_string(IiwaConfigStatus status) noexcept {
+  switch (status) {
+    case IiwaConfigStatus::kOk: return "ok";
+    case IiwaConfigStatus::kBadLimits: return "joint limits not finite or lower above upper";
+    case IiwaConfigStatus::kBadStep: return "max_step not finite or not positive";
+    case IiwaConfigStatus::kBadTorque: return "max_torque not finite or negative";
+    case IiwaConfigStatus::kBadLossPeriods: return "lost_after_periods below 1";
+  }
+  return "unknown";
+}
+
+const char* to_string(IiwaMessageNote note) noexcept {
+  switch (note) {
+    case IiwaMessageNote::kReplyDue: return "reply due";
+    case IiwaMessageNote::kNoReplyDue: return "no reply due";
+    case IiwaMessageNote::kStale: return "stale (duplicate or reordered)";
+    case IiwaMessageNote::kIncomplete: return "incomplete (a field the session state needs is absent or not finite)";
+    case IiwaMessageNote::kMalformed: return "malformed datagram";
+  }
+  return "unknown";
+}
+
+const char* to_string(IiwaReplyNote note) noexcept {
+  switch (note) {
+    case IiwaReplyNote::kAsCommanded: return "as commanded";
+    case IiwaReplyNote::kMirrored: return "mirrored commandedJointPosition";
+    case IiwaReplyNote::kIpoPosition: return "ipoData.jointPosition";
+    case IiwaReplyNote::kHeld: return "held (no position command)";
+    case IiwaReplyNote::kStepClamped: return "step clamped";
+    case IiwaReplyNote::kLimitClamped: return "limit clamped";
+    case IiwaReplyNote::kTorqueClamped: return "torque clamped";
+    case IiwaReplyNote::kNotFinite: return "not finite, held";
+    case IiwaReplyNote::kNotDue: return "no reply due";
+  }
+  return "unknown";
+}
+
+IiwaMessageNote IiwaSession::on_datagram(const std::uint8_t* data, std::size_t size, std::int64_t now_ns) noexcept {
+  last_decode_status_ = decode_monitoring(data, size, message_);
+  if (last_decode_status_ != DecodeStatus::kOk) {
+    ++malformed_;
+    return IiwaMessageNote::kMalformed;  // the previous message's reply, if due, stays due
+  }
+  return on_monitoring(message_, now_ns);
+}
+
+IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int64_t now_ns) noexcept {
+  if (received_) {
+    // Serial-number arithmetic on the 32-bit counter, so the wrap at 2^32 is no jump.
+    const auto ahead = static_cast<std::int32_t>(m.header.sequence_counter - last_sequence_);
+    if (ahead <= 0) {
+      if (static_cast<std::uint32_t>(-static_cast<std::int64_t>(ahead)) <= kReorderWindow) {
+        ++stale_;
+        return IiwaMessageNote::kStale;
+      }
+      ++resyncs_;
+    }
+  }
+  reply_due_ = false;
+  received_ = true;
+  last_sequence_ = m.header.sequence_counter;
+  last_receive_ns_ = now_ns;
+
+  const MessageMonitorData& data = m.monitor_data;
+  joint_state_.fields = 0;
+  joint_state_.valid = m.has_monitor_data && data.has_measured_joint_position;
+  joint_state_.stamp_ns = now_ns;
+  if (joint_state_.valid) {
+    joint_state_.position = data.measured_joint_position;
+    joint_state_.fields |= kJointPosition;
+  }
+  if (m.has_monitor_data && data.has_measured_torque) {
+    joint_state_.torque = data.measured_torque;
+    joint_state_.fields |= kJointTorque;
+  }
+  if (m.has_monitor_data && data.has_external_torque) {
+    joint_state_.external_torque = data.external_torque;
+    joint_state_.fields |= kJointExternalTorque;
+  }
+  has_controller_time_ = m.has_monitor_data && data.has_timestamp;
+  if (has_controller_time_) controller_time_ = data.timestamp;
+  has_ipo_position_ = m.has_ipo_data && m.ipo_data.has_joint_position;
+  if (has_ipo_position_) ipo_position_ = m.ipo_data.joint_position;
+  client_command_mode_ =
+      m.has_ipo_data && m.ipo_data.has_client_command_mode ? m.ipo_data.client_command_mode : ClientCommandMode::kNone;
+
+  if (!m.has_connection_info) {
+    ++incomplete_;
+    return IiwaMessageNote::kIncomplete;
+  }
+  const ConnectionInfo& info = m.connection_info;
+  session_state_ = info.session_state;
+  quality_ = info.quality;
+  // Absent or 0 keeps the last known value: 0 would mean "never reply" and a zero period.
+  if (info.has_send_period && info.send_period > 0) send_period_ms_ = info.send_period;
+  if (info.has_receive_multiplier && info.receive_multiplier > 0) receive_multiplier_ = info.receive_multiplier;
+
+  // Leaving COMMANDING_ACTIVE ends the controller's command: the next time it starts from
+  // the IPO position again.
+  if (session_state_ != SessionState::kCommandingActive) commanding_ = false;
+  if (session_state_ == SessionState::kIdle) {
+    since_reply_ = 0;
+    return IiwaMessageNote::kNoReplyDue;
+  }
+
+  ++since_reply_;
+  bool source_ok = false;
+  if (is_monitoring(session_state_)) {
+    source_ok = m.has_monitor_data && data.has_commanded_joint_position && all_finite(data.commanded_joint_position);
+    if (source_ok) mirror_position_ = data.commanded_joint_position;
+  } else if (is_commanding(session_state_)) {
+    source_ok = has_ipo_position_ && all_finite(ipo_position_);
+  }  // else: a session state this version does not know: nothing safe to answer
+  if (!source_ok) {
+    ++incomplete_;
+    return IiwaMessageNote::kIncomplete;
+  }
+  if (since_reply_ < receive_multiplier_) return IiwaMessageNote::kNoReplyDue;
+  reply_due_ = true;
+  return IiwaMessageNote::kReplyDue;
+}
+
+IiwaReplyNote IiwaSession::make_reply(const JointCommand<kIiwaJoints>& desired, CommandMessage& out) noexcept {
+  if (!reply_due_) return IiwaReplyNote::kNotDue;
+  reply_due_ = false;
+  since_reply_ = 0;
+
+  out = CommandMessage{};
+  out.header.message_identifier = kCommandMessageId;
+  out.header.sequence_counter = own_sequence_++;  // wraps at 2^32, as the controller's
+  out.header.reflected_sequence_counter = last_sequence_;
+  out.has_command_data = true;
+  MessageCommandData& data = out.command_data;
+
+  torque_.fill(0.0);
+  IiwaReplyNote note = IiwaReplyNote::kMirrored;
+  if (is_monitoring(session_state_)) {
+    sent_position_ = mirror_position_;
+  } else if (session_state_ == SessionState::kCommandingWait) {
+    sent_position_ = ipo_position_;
+    note = IiwaReplyNote::kIpoPosition;
+  } else {
+    note = command_active(desired);
+  }
+  data.has_joint_position = true;
+  data.joint_position = sent_position_;
+  add_mode_fields(data);
+
+  ++replies_;
+  if (note >= IiwaReplyNote::kStepClamped) ++faults_;
+  return note;
+}
+
+IiwaReplyNote IiwaSession::command_active(const JointCommand<kIiwaJoints>& desired) noexcept {
+  if (!commanding_) {
+    sent_position_ = ipo_position_;  // start exactly where the interpolator holds the arm
+    commanding_ = true;
+  }
+  const bool torque_mode = client_command_mode_ == ClientCommandMode::kTorque;
+  const bool moves = desired.mode == CommandMode::kPosition;
+  const bool pushes = torque_mode && (desired.mode == CommandMode::kPosition || desired.mode == CommandMode::kTorque);
+  if ((moves && !all_finite(desired.position)) || (pushes && !all_finite(desired.torque))) {
+    return IiwaReplyNote::kNotFinite;  // position held, torque zero
+  }
+  IiwaReplyNote note = moves ? IiwaReplyNote::kAsCommanded : IiwaReplyNote::kHeld;
+  if (moves) {
+    for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
+      const double previous = sent_position_[k];
+      // A joint already beyond a limit (the robot's own start position may be) may stay
+      // or move back, never further out; clamping it onto the limit would be a jump.
+      const double lower = std::min(config_.lower_limit[k], previous);
+      const double upper = std::max(config_.upper_limit[k], previous);
+      double q = desired.position[k];
+      if (q < lower || q > upper) {
+        q = std::clamp(q, lower, upper);
+        note = std::max(note, IiwaReplyNote::kLimitClamped);
+      }
+      const double step = q - previous;
+      if (std::abs(step) > config_.max_step) {
+        q = previous + std::copysign(config_.max_step, step);
+        // The sum rounds and may land an ulp beyond the step: back off toward the
+        // previous position until the difference, as anyone computes it, is within it.
+        while (std::abs(q - previous) > config_.max_step) q = std::nextafter(q, previous);
+        note = std::max(note, IiwaReplyNote::kStepClamped);
+      }
+      sent_position_[k] = q;
+    }
+  }
+  if (pushes) {
+    for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
+      const double limit = config_.max_torque[k];
+      torque_[k] = std::clamp(desired.torque[k], -limit, limit);
+      if (torque_[k] != desired.torque[k]) note = std::max(note, IiwaReplyNote::kTorqueClamped);
+    }
+  }
+  return note;
+}
+
+// Every commanding message carries every field its client command mode needs: TORQUE a
+// jointTorque, WRENCH a six-element Cartesian wrench (zero: JointCommand carries none).
+void IiwaSession::add_mode_fields(MessageCommandData& data) const noexcept {
+  if (!is_commanding(session_state_)) return;
+  if (client_command_mode_ == ClientCommandMode::kTorque) {
+    data.has_joint_torque = true;
+    data.joint_torque = torque_;
+  } else if (client_command_mode_ == ClientCommandMode::kWrench) {
+    data.has_cartesian_wrench_feed_forward = true;
+    data.cartesian_wrench_feed_forward.element.fill(0.0);
+    data.cartesian_wrench_feed_forward.element_count = kCartesianVectorCapacity;
+  }
+}
+
+bool IiwaSession::connection_lost(std::int64_t now_ns) const noexcept {
+  if (!received_) return true;
+  constexpr std::int64_t kNsPerMs = 1'000'000;
+  const std::int64_t limit_ns =
+      static_cast<std::int64_t>(config_.lost_after_periods) * static_cast<std::int64_t>(send_period_ms_) * kNsPerMs;
+  return now_ns - last_receive_ns_ > limit_ns;
+}
+
+}  // namespace concerto::fri

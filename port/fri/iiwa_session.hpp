@@ -1,0 +1,179 @@
+// The client side of one Sunrise FRI connection (LBR iiwa): turns each monitoring message
+// into the controller's joint state and answers it with the command message the client
+// contract of ../shared/fri/WIRE.md section 1 asks for. No I/O here (the transport sends the
+// bytes), no allocation, noexcept; the transport clocks it with the robot's packets.
+//
+// Contract, per monitoring message (a reply is due only on every receiveMultiplier-th one):
+//  - IDLE: nothing is sent;
+//  - MONITORING_WAIT, MONITORING_READY: commandedJointPosition mirrored as jointPosition;
+//  - COMMANDING_WAIT: exactly ipoData.jointPosition (plus a zero jointTorque or a zero
+//    Cartesian wrench when the client command mode is TORQUE or WRENCH);
+//  - COMMANDING_ACTIVE: the controller's position, starting from ipoData.jointPosition and
+//    moving at most max_step per reply, inside the joint limits; its torque in TORQUE mode.
+// Header: id 0x34001, own sequenceCounter from 0 and +1 per reply, reflectedSequenceCounter
+// = the monitoring message's sequenceCounter. No NaN or infinity is ever written.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "concerto/port/joint_command.hpp"
+#include "concerto/port/joint_state.hpp"
+#include "fri/iiwa_codec.hpp"
+#include "fri/iiwa_messages.hpp"
+
+namespace concerto::fri {
+
+inline constexpr int kIiwaJoints = static_cast<int>(kIiwaJointCount);
+inline constexpr std::uint16_t kIiwaDefaultPort = 30200;
+
+using IiwaJointArray = std::array<double, kIiwaJointCount>;
+
+struct IiwaSessionConfig {
+  IiwaJointArray lower_limit{};  // rad, the joint-limit guard of the controller's command
+  IiwaJointArray upper_limit{};  // rad
+  // rad per reply (the robot interpolates between replies, sendPeriod * receiveMultiplier
+  // apart); a larger step is clamped to it and counted as a fault.
+  double max_step = 0.002;
+  // Nm, |jointTorque| sent in TORQUE mode; a larger torque is clamped and counted.
+  IiwaJointArray max_torque{};
+  // No monitoring message for this many send periods is a lost connection (the
+  // controller's sendPeriod, 1 ms until the first message says otherwise).
+  int lost_after_periods = 3;
+};
+
+enum class IiwaConfigStatus : std::uint8_t {
+  kOk,
+  kBadLimits,  // a limit not finite, or lower_limit > upper_limit
+  kBadStep,    // max_step not finite or not > 0
+  kBadTorque,  // max_torque not finite or negative
+  kBadLossPeriods,  // lost_after_periods < 1
+};
+
+// Checked once at configuration; the session assumes a valid configuration.
+[[nodiscard]] IiwaConfigStatus validate(const IiwaSessionConfig& config) noexcept;
+[[nodiscard]] const char* to_string(IiwaConfigStatus status) noexcept;
+
+// What a received monitoring message led to.
+enum class IiwaMessageNote : std::uint8_t {
+  kReplyDue,    // make_reply() now, and send what it writes
+  kNoReplyDue,  // IDLE, or not the receiveMultiplier-th message since the last reply
+  kStale,       // sequenceCounter not newer than the last accepted one (a duplicate or a
+                // reordered datagram): ignored, nothing of it is used, counted
+  kIncomplete,  // no connectionInfo, or a field the session state needs (commandedJoint-
+                // Position in monitoring, ipoData.jointPosition in commanding) absent or not
+                // finite: no reply (the controller sees a missing reply and lowers the
+                // quality; a made-up reply would break the contract), counted
+  kMalformed,   // on_datagram() only: the bytes did not decode (see last_decode_status())
+};
+
+[[nodiscard]] const char* to_string(IiwaMessageNote note) noexcept;
+
+// What the last reply had to do with the controller's command. The faults, from
+// kStepClamped on, are ordered by severity: a reply reports the worst it met.
+enum class IiwaReplyNote : std::uint8_t {
+  kAsCommanded,   // COMMANDING_ACTIVE: the controller's command passed every guard unchanged
+  kMirrored,      // monitoring: the controller's own commandedJointPosition sent back
+  kIpoPosition,   // COMMANDING_WAIT: ipoData.jointPosition sent exactly
+  kHeld,          // COMMANDING_ACTIVE without a position command (CommandMode kNone or
+                  // kVelocity): the last position sent, held; torque zero
+  kStepClamped,   // a joint moved more than max_step: clamped, a fault
+  kLimitClamped,  // a joint beyond its limit: clamped to it (never further out), a fault
+  kTorqueClamped, // |torque| above max_torque in TORQUE mode: clamped, a fault
+  kNotFinite,     // a NaN or infinity in the command: last position held, torque zero, a fault
+  kNotDue,        // no reply was due: nothing written, nothing to send, no counter moved
+};
+
+[[nodiscard]] const char* to_string(IiwaReplyNote note) noexcept;
+
+class IiwaSession {
+ public:
+  explicit IiwaSession(const IiwaSessionConfig& config) noexcept : config_(config) {}
+
+  // A decoded monitoring message received at now_ns (monotonic clock, ns).
+  [[nodiscard]] IiwaMessageNote on_monitoring(const MonitoringMessage& m, std::int64_t now_ns) noexcept;
+
+  // The same from the datagram's bytes, decoded into the session's own message buffer.
+  [[nodiscard]] IiwaMessageNote on_datagram(const std::uint8_t* data, std::size_t size,
+                                            std::int64_t now_ns) noexcept;
+
+  // The reply due to the last accepted monitoring message (see the contract above). When
+  // no reply is due it returns kNotDue and leaves `out` as it was.
+  [[nodiscard]] IiwaReplyNote make_reply(const JointCommand<kIiwaJoints>& desired, CommandMessage& out) noexcept;
+
+  // Measured positions (rad), measured and external torques (Nm) of the last accepted
+  // message, stamped with its arrival time; invalid until one carried measured positions.
+  [[nodiscard]] const JointState<kIiwaJoints>& joint_state() const noexcept { return joint_state_; }
+  [[nodiscard]] SessionState session_state() const noexcept { return session_state_; }
+  [[nodiscard]] ConnectionQuality quality() const noexcept { return quality_; }
+  [[nodiscard]] ClientCommandMode client_command_mode() const noexcept { return client_command_mode_; }
+  [[nodiscard]] std::uint32_t send_period_ms() const noexcept { return send_period_ms_; }
+  [[nodiscard]] std::uint32_t receive_multiplier() const noexcept { return receive_multiplier_; }
+  // The controller's clock of the last accepted message (monitorData.timestamp), if any.
+  [[nodiscard]] bool has_controller_time() const noexcept { return has_controller_time_; }
+  [[nodiscard]] TimeStamp controller_time() const noexcept { return controller_time_; }
+  // ipoData.jointPosition of the last accepted message (rad): where the controller's own
+  // command starts when commanding begins (DESIGN.md section 4).
+  [[nodiscard]] bool has_ipo_position() const noexcept { return has_ipo_position_; }
+  [[nodiscard]] const IiwaJointArray& ipo_position() const noexcept { return ipo_position_; }
+  // The joint position of the last reply (rad).
+  [[nodiscard]] const IiwaJointArray& last_sent_position() const noexcept { return sent_position_; }
+  // The last reply carried the controller's command (COMMANDING_ACTIVE).
+  [[nodiscard]] bool commanding() const noexcept { return commanding_; }
+
+  // No accepted monitoring message for lost_after_periods send periods (or none yet).
+  [[nodiscard]] bool connection_lost(std::int64_t now_ns) const noexcept;
+
+  [[nodiscard]] bool received() const noexcept { return received_; }
+  [[nodiscard]] DecodeStatus last_decode_status() const noexcept { return last_decode_status_; }
+  [[nodiscard]] std::uint32_t replies() const noexcept { return replies_; }
+  [[nodiscard]] std::uint32_t faults() const noexcept { return faults_; }  // replies noted kStepClamped and up
+  [[nodiscard]] std::uint32_t stale_messages() const noexcept { return stale_; }
+  [[nodiscard]] std::uint32_t incomplete_messages() const noexcept { return incomplete_; }
+  [[nodiscard]] std::uint32_t malformed_datagrams() const noexcept { return malformed_; }
+  // Sequence counters that jumped back by more than the reorder window: the controller
+  // restarted its counter, and the session followed it.
+  [[nodiscard]] std::uint32_t resynchronizations() const noexcept { return resyncs_; }
+
+  // A datagram whose sequenceCounter is behind the last accepted one by at most this many
+  // is a duplicate or reordered; further behind is a controller that restarted counting.
+  static constexpr std::uint32_t kReorderWindow = 64;
+
+ private:
+  // COMMANDING_ACTIVE: the guarded command into sent_position_ and torque_.
+  IiwaReplyNote command_active(const JointCommand<kIiwaJoints>& desired) noexcept;
+  void add_mode_fields(MessageCommandData& data) const noexcept;
+
+  IiwaSessionConfig config_;
+  MonitoringMessage message_;  // on_datagram()'s decode buffer (fixed size, a few kB)
+  JointState<kIiwaJoints> joint_state_;
+  SessionState session_state_ = SessionState::kIdle;
+  ConnectionQuality quality_ = ConnectionQuality::kPoor;
+  ClientCommandMode client_command_mode_ = ClientCommandMode::kNone;
+  std::uint32_t send_period_ms_ = 1;
+  std::uint32_t receive_multiplier_ = 1;
+  bool has_controller_time_ = false;
+  TimeStamp controller_time_;
+  bool has_ipo_position_ = false;
+  IiwaJointArray ipo_position_{};
+  IiwaJointArray mirror_position_{};  // commandedJointPosition of the last accepted message
+  IiwaJointArray sent_position_{};    // jointPosition of the last reply
+  IiwaJointArray torque_{};           // jointTorque of the reply being made (TORQUE mode)
+  bool commanding_ = false;
+  bool reply_due_ = false;
+  bool received_ = false;
+  std::int64_t last_receive_ns_ = 0;
+  std::uint32_t last_sequence_ = 0;
+  std::uint32_t own_sequence_ = 0;    // the next reply's sequenceCounter
+  std::uint32_t since_reply_ = 0;     // accepted non-IDLE messages since the last reply
+  DecodeStatus last_decode_status_ = DecodeStatus::kOk;
+  std::uint32_t replies_ = 0;
+  std::uint32_t faults_ = 0;
+  std::uint32_t stale_ = 0;
+  std::uint32_t incomplete_ = 0;
+  std::uint32_t malformed_ = 0;
+  std::uint32_t resyncs_ = 0;
+};
+
+}  // namespace concerto::fri

@@ -1,0 +1,756 @@
+// The Sunrise FRI client contract (../shared/fri/WIRE.md section 1) of IiwaSession: the
+// SDK's own replies to the golden monitoring messages reproduced byte for byte, counters,
+// receiveMultiplier, silence in IDLE, the mirror, the IPO position in COMMANDING_WAIT, the
+// start from it and the step and limit guards in COMMANDING_ACTIVE, the fields each client
+// command mode needs, stale and malformed datagrams, loss detection, no NaN on the wire and
+// no heap. Synthetic monitoring messages are encoded by the codec and fed as bytes.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "fri/iiwa_codec.hpp"
+#include "fri/iiwa_session.hpp"
+#include "port/fri_golden.hpp"
+#include "support/allocation_counter.hpp"
+#include "support/shared_data.hpp"
+
+namespace concerto::fri {
+namespace {
+
+using test::Bytes;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::int64_t kMs = 1'000'000;  // ns
+
+IiwaSessionConfig config() {
+  IiwaSessionConfig c;
+  c.lower_limit.fill(-2.0);
+  c.upper_limit.fill(2.0);
+  c.max_step = 0.01;
+  c.max_torque.fill(50.0);
+  return c;
+}
+
+// Positions the synthetic controller reports: measured, commanded (the mirror source) and
+// the interpolator's, all different so a reply taken from the wrong one shows. Product and
+// sum are separate statements: clang's default -ffp-contract=on may fuse "a * b + c" where
+// it folds a constant and not where it computes at run time, and the tests compare bits.
+double tenth_of(std::size_t k) {
+  const double tenth = 0.1 * static_cast<double>(k);
+  return tenth;
+}
+double measured_at(std::size_t k) {
+  const double tenth = tenth_of(k);
+  return tenth + 0.003;
+}
+double commanded_at(std::size_t k) { return tenth_of(k); }
+double ipo_at(std::size_t k) {
+  const double tenth = tenth_of(k);
+  return tenth - 0.02;
+}
+
+MonitoringMessage monitoring(std::uint32_t sequence, SessionState state,
+                             ClientCommandMode mode = ClientCommandMode::kPosition, std::uint32_t multiplier = 1,
+                             std::uint32_t period_ms = 1) {
+  MonitoringMessage m;
+  m.header = {kMonitoringMessageId, sequence, 0};
+  m.has_monitor_data = true;
+  MessageMonitorData& d = m.monitor_data;
+  d.has_measured_joint_position = d.has_measured_torque = d.has_commanded_joint_position = true;
+  d.has_external_torque = d.has_timestamp = true;
+  for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
+    d.measured_joint_position[k] = measured_at(k);
+    d.commanded_joint_position[k] = commanded_at(k);
+    d.measured_torque[k] = 10.0 + static_cast<double>(k);
+    d.external_torque[k] = -1.0 - static_cast<double>(k);
+  }
+  d.timestamp = {1000 + sequence / 1000, (sequence % 1000) * 1'000'000};
+  m.has_connection_info = true;
+  m.connection_info = {state, ConnectionQuality::kExcellent, true, period_ms, true, multiplier};
+  if (state == SessionState::kCommandingWait || state == SessionState::kCommandingActive) {
+    m.has_ipo_data = true;
+    m.ipo_data.has_joint_position = true;
+    for (std::size_t k = 0; k < kIiwaJointCount; ++k) m.ipo_data.joint_position[k] = ipo_at(k);
+    m.ipo_data.has_client_command_mode = true;
+    m.ipo_data.client_command_mode = mode;
+    m.ipo_data.has_overlay_type = true;
+    m.ipo_data.overlay_type = OverlayType::kJoint;
+  }
+  return m;
+}
+
+Bytes encoded(const MonitoringMessage& m) {
+  Bytes out(kMaxDatagramSize);
+  const EncodeResult r = encode_monitoring(m, out.data(), out.size());
+  EXPECT_TRUE(r.ok()) << to_string(r.status);
+  out.resize(r.size);
+  return out;
+}
+
+Bytes encoded(const CommandMessage& c) {
+  Bytes out(kMaxDatagramSize);
+  const EncodeResult r = encode_command(c, out.data(), out.size());
+  EXPECT_TRUE(r.ok()) << to_string(r.status);
+  out.resize(r.size);
+  return out;
+}
+
+// Through the bytes, as the transport delivers them.
+IiwaMessageNote feed(IiwaSession& s, const MonitoringMessage& m, std::int64_t now_ns = 0) {
+  const Bytes bytes = encoded(m);
+  return s.on_datagram(bytes.data(), bytes.size(), now_ns);
+}
+
+IiwaJointArray ipo_array() {
+  IiwaJointArray q{};
+  for (std::size_t k = 0; k < kIiwaJointCount; ++k) q[k] = ipo_at(k);
+  return q;
+}
+
+JointCommand<kIiwaJoints> position_command(double q) {
+  JointCommand<kIiwaJoints> c;
+  c.mode = CommandMode::kPosition;
+  c.position.fill(q);
+  return c;
+}
+
+JointCommand<kIiwaJoints> position_command(const IiwaJointArray& q) {
+  JointCommand<kIiwaJoints> c;
+  c.mode = CommandMode::kPosition;
+  c.position = q;
+  return c;
+}
+
+// The reply as the controller receives it: encoded, then decoded by the codec.
+CommandMessage on_the_wire(const CommandMessage& reply) {
+  const Bytes bytes = encoded(reply);
+  CommandMessage back;
+  EXPECT_EQ(decode_command(bytes.data(), bytes.size(), back), DecodeStatus::kOk);
+  return back;
+}
+
+void expect_positions(const IiwaJointArray& actual, double (*expected)(std::size_t), const std::string& what) {
+  for (std::size_t k = 0; k < kIiwaJointCount; ++k) EXPECT_EQ(actual[k], expected(k)) << what << " joint " << k;
+}
+
+// ---- The SDK's replies to its controller, reproduced --------------------------------------
+
+// The golden file holds the controller's messages at sequence 1000 (MONITORING_WAIT) and
+// 1025 (COMMANDING_ACTIVE) and the SDK's replies 0 (to 1000), 25 (to 1025) and 30 (to
+// 1030, the joint sine overlay having moved joint 2). A session fed the same messages
+// (the ones in between made from the golden ones) and the overlay's positions writes the
+// same bytes.
+TEST(IiwaSessionGolden, RepliesAsTheSdkReplied) {
+  CONCERTO_REQUIRE_SHARED_FILE(path, test::kFriGoldenFile);
+  const std::vector<test::GoldenDatagram> all = test::read_golden(path);
+  const std::vector<test::GoldenDatagram> monitors = test::golden_of_kind(all, true);
+  const std::vector<test::GoldenDatagram> replies = test::golden_of_kind(all, false);
+  ASSERT_EQ(monitors.size(), 2u);
+  ASSERT_EQ(replies.size(), 3u);
+  MonitoringMessage waiting;
+  MonitoringMessage active;
+  ASSERT_EQ(decode_monitoring(monitors[0].bytes.data(), monitors[0].bytes.size(), waiting), DecodeStatus::kOk);
+  ASSERT_EQ(decode_monitoring(monitors[1].bytes.data(), monitors[1].bytes.size(), active), DecodeStatus::kOk);
+  ASSERT_EQ(waiting.header.sequence_counter, 1000u);
+  ASSERT_EQ(active.header.sequence_counter, 1025u);
+  CommandMessage golden_last;
+  ASSERT_EQ(decode_command(replies[2].bytes.data(), replies[2].bytes.size(), golden_last), DecodeStatus::kOk);
+  ASSERT_EQ(golden_last.header.reflected_sequence_counter, 1030u);
+
+  IiwaSessionConfig c = config();
+  c.max_step = 1e-3;  // the overlay moves joint 2 by ~1e-8 rad: well inside
+  IiwaSession s(c);
+  CommandMessage reply;
+  const JointCommand<kIiwaJoints> hold = position_command(active.ipo_data.joint_position);
+  // The same bytes in, the first reply out.
+  ASSERT_EQ(s.on_datagram(monitors[0].bytes.data(), monitors[0].bytes.size(), 0), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(hold, reply), IiwaReplyNote::kMirrored);
+  EXPECT_EQ(encoded(reply), replies[0].bytes);
+
+  // 1001..1024: monitoring, then commanding wait; 1025 is the golden active message.
+  for (std::uint32_t sequence = 1001; sequence <= 1030; ++sequence) {
+    MonitoringMessage m = sequence < 1020 ? waiting : active;
+    m.header.sequence_counter = sequence;
+    if (sequence >= 1010 && sequence < 1020) m.connection_info.session_state = SessionState::kMonitoringReady;
+    if (sequence >= 1020 && sequence < 1025) m.connection_info.session_state = SessionState::kCommandingWait;
+    SCOPED_TRACE(sequence);
+    const IiwaMessageNote note =
+        sequence == 1025 ? s.on_datagram(monitors[1].bytes.data(), monitors[1].bytes.size(), sequence)
+                         : feed(s, m, sequence);
+    ASSERT_EQ(note, IiwaMessageNote::kReplyDue);
+    const JointCommand<kIiwaJoints> desired =
+        sequence == 1030 ? position_command(golden_last.command_data.joint_position) : hold;
+    const IiwaReplyNote reply_note = s.make_reply(desired, reply);
+    if (sequence == 1025) {
+      EXPECT_EQ(reply_note, IiwaReplyNote::kAsCommanded);
+      EXPECT_EQ(encoded(reply), replies[1].bytes);
+    }
+    if (sequence == 1030) {
+      EXPECT_EQ(reply_note, IiwaReplyNote::kAsCommanded);
+      EXPECT_EQ(encoded(reply), replies[2].bytes);
+    }
+  }
+  EXPECT_EQ(s.faults(), 0u);
+  EXPECT_EQ(s.replies(), 31u);
+}
+
+// ---- Counters and when to reply -------------------------------------------------------------
+
+TEST(IiwaSession, CountersStartAtZeroAdvanceByOneAndReflectTheController) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  const std::uint32_t first = 0xFFFFFF00u;  // the controller's counter wraps on the way
+  for (std::uint32_t i = 0; i < 600; ++i) {
+    const std::uint32_t sequence = first + i;
+    ASSERT_EQ(feed(s, monitoring(sequence, SessionState::kMonitoringReady), i * kMs), IiwaMessageNote::kReplyDue)
+        << i;
+    ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+    const CommandMessage wire = on_the_wire(reply);
+    ASSERT_EQ(wire.header.message_identifier, kCommandMessageId);
+    ASSERT_EQ(wire.header.sequence_counter, i);
+    ASSERT_EQ(wire.header.reflected_sequence_counter, sequence);
+  }
+  EXPECT_EQ(s.replies(), 600u);
+  EXPECT_EQ(s.stale_messages(), 0u);
+  EXPECT_EQ(s.resynchronizations(), 0u);
+}
+
+TEST(IiwaSession, AnswersEveryReceiveMultiplierthMessage) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  std::vector<std::uint32_t> reflected;
+  for (std::uint32_t sequence = 1; sequence <= 12; ++sequence) {
+    const IiwaMessageNote note = feed(s, monitoring(sequence, SessionState::kMonitoringWait,
+                                                    ClientCommandMode::kPosition, 3));
+    EXPECT_EQ(note, sequence % 3 == 0 ? IiwaMessageNote::kReplyDue : IiwaMessageNote::kNoReplyDue) << sequence;
+    if (s.make_reply(JointCommand<kIiwaJoints>{}, reply) != IiwaReplyNote::kNotDue) {
+      reflected.push_back(reply.header.reflected_sequence_counter);
+      EXPECT_EQ(reply.header.sequence_counter, reflected.size() - 1);
+    }
+  }
+  EXPECT_EQ(reflected, (std::vector<std::uint32_t>{3, 6, 9, 12}));
+  EXPECT_EQ(s.receive_multiplier(), 3u);
+  // A multiplier of 0 (or none) would mean never replying: the last valid one is kept.
+  MonitoringMessage zero = monitoring(13, SessionState::kMonitoringWait, ClientCommandMode::kPosition, 0);
+  EXPECT_EQ(feed(s, zero), IiwaMessageNote::kNoReplyDue);
+  EXPECT_EQ(s.receive_multiplier(), 3u);
+  IiwaSession fresh(config());
+  zero.connection_info.has_receive_multiplier = false;
+  EXPECT_EQ(feed(fresh, zero), IiwaMessageNote::kReplyDue);  // default 1
+}
+
+TEST(IiwaSession, SendsNothingInIdle) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  reply.header.sequence_counter = 0xABCD;  // a canary: make_reply must not touch it
+  for (std::uint32_t sequence = 1; sequence <= 5; ++sequence) {
+    EXPECT_EQ(feed(s, monitoring(sequence, SessionState::kIdle)), IiwaMessageNote::kNoReplyDue);
+    EXPECT_EQ(s.make_reply(position_command(0.0), reply), IiwaReplyNote::kNotDue);
+    EXPECT_EQ(reply.header.sequence_counter, 0xABCDu);
+    EXPECT_EQ(s.session_state(), SessionState::kIdle);
+  }
+  EXPECT_EQ(s.replies(), 0u);
+  EXPECT_TRUE(s.joint_state().valid);  // measured values still reach the controller
+  // Out of IDLE the first reply carries sequence counter 0: IDLE used none.
+  EXPECT_EQ(feed(s, monitoring(6, SessionState::kMonitoringWait)), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(0.0), reply), IiwaReplyNote::kMirrored);
+  EXPECT_EQ(reply.header.sequence_counter, 0u);
+  EXPECT_EQ(reply.header.reflected_sequence_counter, 6u);
+  // A second make_reply for the same message is refused: one reply per message.
+  EXPECT_EQ(s.make_reply(position_command(0.0), reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(s.replies(), 1u);
+}
+
+// ---- What each session state sends ----------------------------------------------------------
+
+TEST(IiwaSession, MonitoringMirrorsTheCommandedPositionNotTheMeasuredOne) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  for (const SessionState state : {SessionState::kMonitoringWait, SessionState::kMonitoringReady}) {
+    ASSERT_EQ(feed(s, monitoring(static_cast<std::uint32_t>(state), state)), IiwaMessageNote::kReplyDue);
+    EXPECT_EQ(s.make_reply(position_command(1.5), reply), IiwaReplyNote::kMirrored);  // the command is ignored
+    const CommandMessage wire = on_the_wire(reply);
+    ASSERT_TRUE(wire.has_command_data && wire.command_data.has_joint_position);
+    expect_positions(wire.command_data.joint_position, commanded_at, "mirror");
+    EXPECT_FALSE(wire.command_data.has_joint_torque);
+    EXPECT_FALSE(wire.command_data.has_cartesian_wrench_feed_forward);
+    EXPECT_FALSE(s.commanding());
+  }
+}
+
+TEST(IiwaSession, CommandingWaitSendsExactlyTheIpoPosition) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  for (std::uint32_t sequence = 1000; sequence < 1020; ++sequence) {
+    ASSERT_EQ(feed(s, monitoring(sequence, SessionState::kCommandingWait)), IiwaMessageNote::kReplyDue);
+    EXPECT_EQ(s.make_reply(position_command(0.7), reply), IiwaReplyNote::kIpoPosition);
+    const CommandMessage wire = on_the_wire(reply);
+    expect_positions(wire.command_data.joint_position, ipo_at, "COMMANDING_WAIT");
+    EXPECT_EQ(encoded(reply).size(), 78u) << "position only";  // WIRE.md: 78 bytes (2-byte varints below)
+  }
+  EXPECT_EQ(s.faults(), 0u);
+  EXPECT_TRUE(s.has_ipo_position());
+  expect_positions(s.ipo_position(), ipo_at, "ipo_position()");
+}
+
+TEST(IiwaSession, CommandingActiveStartsFromTheIpoPositionAndNeverJumps) {
+  IiwaSession s(config());  // max_step 0.01 rad
+  CommandMessage reply;
+  std::uint32_t sequence = 200;
+  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingWait)), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(position_command(0.5), reply), IiwaReplyNote::kIpoPosition);
+  // The controller asks for 0.5 rad on every joint at once; the first active reply starts
+  // at the IPO position and each later one moves 0.01 rad until the target is reached.
+  IiwaJointArray previous = s.last_sent_position();
+  expect_positions(previous, ipo_at, "last WAIT reply");
+  int clamped = 0;
+  int expected_clamped = 0;  // replies where some joint is still more than a step away
+  for (int i = 0; i < 120; ++i) {
+    ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
+    const IiwaReplyNote note = s.make_reply(position_command(0.5), reply);
+    const CommandMessage wire = on_the_wire(reply);
+    for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
+      const double step = wire.command_data.joint_position[k] - previous[k];
+      ASSERT_LE(std::abs(step), 0.01) << "reply " << i << " joint " << k;
+      const double expected = std::abs(0.5 - previous[k]) > 0.01 ? previous[k] + std::copysign(0.01, 0.5 - previous[k])
+                                                                  : 0.5;
+      ASSERT_NEAR(wire.command_data.joint_position[k], expected, 1e-15) << "reply " << i << " joint " << k;
+    }
+    if (note == IiwaReplyNote::kStepClamped) ++clamped;
+    bool far = false;
+    for (double q : previous) far = far || std::abs(0.5 - q) > 0.01;
+    expected_clamped += far ? 1 : 0;
+    previous = wire.command_data.joint_position;
+    EXPECT_TRUE(s.commanding());
+  }
+  // Joint 0 starts farthest away: 0.52 rad, 52 steps of 0.01 (51 clamped and an exact
+  // last one, or 52 clamped and a rounding-sized last one).
+  EXPECT_EQ(clamped, expected_clamped);
+  EXPECT_GE(clamped, 51);
+  EXPECT_LE(clamped, 52);
+  const auto faults = static_cast<std::uint32_t>(clamped);
+  EXPECT_EQ(s.faults(), faults);
+  for (double q : previous) EXPECT_EQ(q, 0.5);  // the last step lands on the target exactly
+  // Within the step, the command passes unchanged.
+  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(0.505), reply), IiwaReplyNote::kAsCommanded);
+  EXPECT_EQ(reply.command_data.joint_position[6], 0.505);
+  // No position command (the controller in kNone): the last position is held, no fault.
+  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kHeld);
+  EXPECT_EQ(reply.command_data.joint_position[3], 0.505);
+  EXPECT_EQ(s.faults(), faults);
+}
+
+TEST(IiwaSession, LeavingCommandingRestartsFromTheNewIpoPosition) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  ASSERT_EQ(feed(s, monitoring(1, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(position_command(0.3), reply), IiwaReplyNote::kStepClamped);
+  ASSERT_EQ(feed(s, monitoring(2, SessionState::kMonitoringReady)), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(0.3), reply), IiwaReplyNote::kMirrored);
+  EXPECT_FALSE(s.commanding());
+  MonitoringMessage moved = monitoring(3, SessionState::kCommandingActive);
+  moved.ipo_data.joint_position.fill(1.0);
+  ASSERT_EQ(feed(s, moved), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(0.3), reply), IiwaReplyNote::kStepClamped);
+  for (double q : reply.command_data.joint_position) {
+    EXPECT_NEAR(q, 0.99, 1e-15);  // from 1.0, not from 0.3
+    EXPECT_LE(1.0 - q, 0.01);     // the step as the robot computes it, rounding included
+  }
+}
+
+TEST(IiwaSession, JointLimitGuardClampsAndNeverPushesFurtherOut) {
+  IiwaSessionConfig c = config();
+  c.max_step = 10.0;  // only the limit guard here
+  IiwaSession s(c);
+  CommandMessage reply;
+  ASSERT_EQ(feed(s, monitoring(1, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(3.0), reply), IiwaReplyNote::kLimitClamped);
+  for (double q : reply.command_data.joint_position) EXPECT_EQ(q, 2.0);
+  ASSERT_EQ(feed(s, monitoring(2, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(-7.0), reply), IiwaReplyNote::kLimitClamped);
+  for (double q : reply.command_data.joint_position) EXPECT_EQ(q, -2.0);
+  EXPECT_EQ(s.faults(), 2u);
+
+  // The robot's own IPO position beyond the upper limit: commanding starts there (no jump
+  // onto the limit), may not go further out, may come back.
+  IiwaSessionConfig tight = config();  // max_step 0.01
+  tight.upper_limit.fill(0.25);
+  IiwaSession t(tight);
+  MonitoringMessage beyond = monitoring(1, SessionState::kCommandingActive);
+  beyond.ipo_data.joint_position.fill(0.3);
+  ASSERT_EQ(feed(t, beyond), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(t.make_reply(position_command(0.4), reply), IiwaReplyNote::kLimitClamped);
+  for (double q : reply.command_data.joint_position) EXPECT_EQ(q, 0.3);
+  beyond.header.sequence_counter = 2;
+  ASSERT_EQ(feed(t, beyond), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(t.make_reply(position_command(0.295), reply), IiwaReplyNote::kAsCommanded);
+  for (double q : reply.command_data.joint_position) EXPECT_EQ(q, 0.295);
+  // The same below the lower limit.
+  IiwaSessionConfig low = config();
+  low.lower_limit.fill(-0.25);
+  IiwaSession u(low);
+  beyond.ipo_data.joint_position.fill(-0.3);
+  ASSERT_EQ(feed(u, beyond), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(u.make_reply(position_command(-0.4), reply), IiwaReplyNote::kLimitClamped);
+  for (double q : reply.command_data.joint_position) EXPECT_EQ(q, -0.3);
+}
+
+TEST(IiwaSession, NoNanOrInfinityEverReachesTheWire) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  ASSERT_EQ(feed(s, monitoring(1, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(position_command(ipo_array()), reply), IiwaReplyNote::kAsCommanded);
+  const IiwaJointArray held = s.last_sent_position();
+  for (const double bad : {kNaN, kInf, -kInf}) {
+    JointCommand<kIiwaJoints> c = position_command(held);
+    c.position[4] = bad;
+    ASSERT_EQ(feed(s, monitoring(s.replies() + 1, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
+    EXPECT_EQ(s.make_reply(c, reply), IiwaReplyNote::kNotFinite);
+    const CommandMessage wire = on_the_wire(reply);
+    EXPECT_EQ(wire.command_data.joint_position, held);  // every joint held, not only joint 4
+  }
+  EXPECT_EQ(s.faults(), 3u);
+  // A NaN where the reply would come from (the IPO position, the mirror) is no reply at all.
+  const std::uint32_t replies = s.replies();
+  MonitoringMessage nan_ipo = monitoring(100, SessionState::kCommandingActive);
+  nan_ipo.ipo_data.joint_position[2] = kNaN;
+  EXPECT_EQ(feed(s, nan_ipo), IiwaMessageNote::kIncomplete);
+  EXPECT_EQ(s.make_reply(position_command(held), reply), IiwaReplyNote::kNotDue);
+  MonitoringMessage inf_mirror = monitoring(101, SessionState::kMonitoringReady);
+  inf_mirror.monitor_data.commanded_joint_position[0] = kInf;
+  EXPECT_EQ(feed(s, inf_mirror), IiwaMessageNote::kIncomplete);
+  EXPECT_EQ(s.make_reply(position_command(held), reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(s.replies(), replies);
+  EXPECT_EQ(s.incomplete_messages(), 2u);
+}
+
+TEST(IiwaSession, MessagesLackingWhatTheStateNeedsGetNoReply) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  MonitoringMessage no_ipo = monitoring(1, SessionState::kCommandingWait);
+  no_ipo.has_ipo_data = false;
+  EXPECT_EQ(feed(s, no_ipo), IiwaMessageNote::kIncomplete);
+  MonitoringMessage no_mirror = monitoring(2, SessionState::kMonitoringWait);
+  no_mirror.monitor_data.has_commanded_joint_position = false;
+  EXPECT_EQ(feed(s, no_mirror), IiwaMessageNote::kIncomplete);
+  MonitoringMessage no_connection = monitoring(3, SessionState::kMonitoringWait);
+  no_connection.has_connection_info = false;
+  EXPECT_EQ(feed(s, no_connection), IiwaMessageNote::kIncomplete);
+  MonitoringMessage unknown_state = monitoring(4, static_cast<SessionState>(9));
+  EXPECT_EQ(feed(s, unknown_state), IiwaMessageNote::kIncomplete);
+  EXPECT_EQ(s.make_reply(position_command(0.0), reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(s.incomplete_messages(), 4u);
+  EXPECT_EQ(s.replies(), 0u);
+}
+
+// ---- Client command modes: every field the mode needs ------------------------------------
+
+TEST(IiwaSession, TorqueAndWrenchModesCarryTheirFields) {
+  CommandMessage reply;
+  {  // TORQUE: zero torque while waiting, the controller's (clamped) torque when active.
+    IiwaSession s(config());  // max_torque 50 Nm
+    ASSERT_EQ(feed(s, monitoring(1000, SessionState::kCommandingWait, ClientCommandMode::kTorque)),
+              IiwaMessageNote::kReplyDue);
+    JointCommand<kIiwaJoints> c = position_command(s.ipo_position());
+    c.torque = {1.0, -2.0, 3.0, -4.0, 5.0, -6.0, 7.0};
+    ASSERT_EQ(s.make_reply(c, reply), IiwaReplyNote::kIpoPosition);
+    CommandMessage wire = on_the_wire(reply);
+    ASSERT_TRUE(wire.command_data.has_joint_position && wire.command_data.has_joint_torque);
+    for (double t : wire.command_data.joint_torque) EXPECT_EQ(t, 0.0);
+    EXPECT_EQ(encoded(reply).size(), 144u);  // WIRE.md: position + torque
+    ASSERT_EQ(feed(s, monitoring(1001, SessionState::kCommandingActive, ClientCommandMode::kTorque)),
+              IiwaMessageNote::kReplyDue);
+    ASSERT_EQ(s.make_reply(c, reply), IiwaReplyNote::kAsCommanded);
+    wire = on_the_wire(reply);
+    EXPECT_EQ(wire.command_data.joint_torque, c.torque);
+    expect_positions(wire.command_data.joint_position, ipo_at, "TORQUE position");
+    c.torque[5] = 80.0;
+    ASSERT_EQ(feed(s, monitoring(1002, SessionState::kCommandingActive, ClientCommandMode::kTorque)),
+              IiwaMessageNote::kReplyDue);
+    ASSERT_EQ(s.make_reply(c, reply), IiwaReplyNote::kTorqueClamped);
+    EXPECT_EQ(reply.command_data.joint_torque[5], 50.0);
+    EXPECT_EQ(reply.command_data.joint_torque[6], 7.0);
+    // A torque set point (CommandMode kTorque): the position is held, the torque sent.
+    JointCommand<kIiwaJoints> torque_only;
+    torque_only.mode = CommandMode::kTorque;
+    torque_only.torque.fill(-3.0);
+    ASSERT_EQ(feed(s, monitoring(1003, SessionState::kCommandingActive, ClientCommandMode::kTorque)),
+              IiwaMessageNote::kReplyDue);
+    ASSERT_EQ(s.make_reply(torque_only, reply), IiwaReplyNote::kHeld);
+    for (double t : reply.command_data.joint_torque) EXPECT_EQ(t, -3.0);
+    expect_positions(reply.command_data.joint_position, ipo_at, "held under a torque set point");
+    // A NaN torque: zero torque, position held.
+    torque_only.torque[1] = kNaN;
+    ASSERT_EQ(feed(s, monitoring(1004, SessionState::kCommandingActive, ClientCommandMode::kTorque)),
+              IiwaMessageNote::kReplyDue);
+    ASSERT_EQ(s.make_reply(torque_only, reply), IiwaReplyNote::kNotFinite);
+    ASSERT_TRUE(reply.command_data.has_joint_torque);
+    for (double t : reply.command_data.joint_torque) EXPECT_EQ(t, 0.0);
+  }
+  {  // WRENCH: a six-element wrench in every commanding reply.
+    IiwaSession s(config());
+    for (const SessionState state : {SessionState::kCommandingWait, SessionState::kCommandingActive}) {
+      ASSERT_EQ(feed(s, monitoring(1000 + static_cast<std::uint32_t>(state), state, ClientCommandMode::kWrench)),
+                IiwaMessageNote::kReplyDue);
+      (void)s.make_reply(position_command(s.ipo_position()), reply);
+      const CommandMessage wire = on_the_wire(reply);
+      ASSERT_TRUE(wire.command_data.has_joint_position);
+      ASSERT_TRUE(wire.command_data.has_cartesian_wrench_feed_forward);
+      EXPECT_EQ(wire.command_data.cartesian_wrench_feed_forward.element_count, 6u);
+      EXPECT_FALSE(wire.command_data.has_joint_torque);
+      EXPECT_EQ(encoded(reply).size(), 130u);  // WIRE.md: position + wrench
+    }
+  }
+  {  // POSITION: the joint position alone.
+    IiwaSession s(config());
+    ASSERT_EQ(feed(s, monitoring(1000, SessionState::kCommandingActive, ClientCommandMode::kPosition)),
+              IiwaMessageNote::kReplyDue);
+    JointCommand<kIiwaJoints> c = position_command(s.ipo_position());
+    c.torque.fill(5.0);  // feed-forward the POSITION mode has no field for
+    (void)s.make_reply(c, reply);
+    EXPECT_FALSE(reply.command_data.has_joint_torque);
+    EXPECT_FALSE(reply.command_data.has_cartesian_wrench_feed_forward);
+    EXPECT_EQ(encoded(reply).size(), 78u);
+  }
+}
+
+// ---- What reaches the controller ----------------------------------------------------------
+
+TEST(IiwaSession, ExposesTheMeasuredStateToTheController) {
+  IiwaSession s(config());
+  EXPECT_FALSE(s.joint_state().valid);
+  EXPECT_EQ(s.joint_state().check(0, kMs), SampleStatus::kInvalid);
+  ASSERT_EQ(feed(s, monitoring(4321, SessionState::kCommandingActive, ClientCommandMode::kTorque, 2, 5), 77 * kMs),
+            IiwaMessageNote::kNoReplyDue);  // the first of two
+  const JointState<kIiwaJoints>& q = s.joint_state();
+  EXPECT_TRUE(q.valid);
+  EXPECT_EQ(q.stamp_ns, 77 * kMs);
+  EXPECT_TRUE(q.has(kJointPosition) && q.has(kJointTorque) && q.has(kJointExternalTorque));
+  EXPECT_FALSE(q.has(kJointVelocity));  // FRI sends none
+  for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
+    EXPECT_EQ(q.position[k], measured_at(k));
+    EXPECT_EQ(q.torque[k], 10.0 + static_cast<double>(k));
+    EXPECT_EQ(q.external_torque[k], -1.0 - static_cast<double>(k));
+  }
+  EXPECT_EQ(q.check(78 * kMs, 5 * kMs), SampleStatus::kOk);
+  EXPECT_EQ(s.session_state(), SessionState::kCommandingActive);
+  EXPECT_EQ(s.quality(), ConnectionQuality::kExcellent);
+  EXPECT_EQ(s.client_command_mode(), ClientCommandMode::kTorque);
+  EXPECT_EQ(s.send_period_ms(), 5u);
+  EXPECT_EQ(s.receive_multiplier(), 2u);
+  ASSERT_TRUE(s.has_controller_time());
+  EXPECT_EQ(s.controller_time().sec, 1004u);
+  EXPECT_EQ(s.controller_time().nanosec, 321'000'000u);
+
+  // Without torques the fields say so; without measured positions the sample is invalid.
+  MonitoringMessage partial = monitoring(4322, SessionState::kMonitoringReady);
+  partial.monitor_data.has_measured_torque = false;
+  partial.monitor_data.has_external_torque = false;
+  partial.monitor_data.measured_joint_position[0] = kNaN;
+  (void)feed(s, partial, 80 * kMs);
+  EXPECT_FALSE(s.joint_state().has(kJointTorque));
+  EXPECT_FALSE(s.joint_state().has(kJointExternalTorque));
+  EXPECT_EQ(s.joint_state().check(80 * kMs, kMs), SampleStatus::kNotFinite);  // the controller's own check
+  partial.header.sequence_counter = 4323;
+  partial.monitor_data.has_measured_joint_position = false;
+  (void)feed(s, partial, 81 * kMs);
+  EXPECT_EQ(s.joint_state().check(81 * kMs, kMs), SampleStatus::kInvalid);
+}
+
+// ---- The network's faults ------------------------------------------------------------------
+
+TEST(IiwaSession, DuplicatesAndReorderedMessagesAreIgnored) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  ASSERT_EQ(feed(s, monitoring(500, SessionState::kMonitoringReady), 1), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  MonitoringMessage old = monitoring(500, SessionState::kMonitoringReady);
+  old.monitor_data.measured_joint_position.fill(9.0);
+  EXPECT_EQ(feed(s, old, 2), IiwaMessageNote::kStale);  // a duplicate
+  old.header.sequence_counter = 499;
+  EXPECT_EQ(feed(s, old, 3), IiwaMessageNote::kStale);  // arrived after its successor
+  old.header.sequence_counter = 500 - IiwaSession::kReorderWindow;
+  EXPECT_EQ(feed(s, old, 4), IiwaMessageNote::kStale);
+  EXPECT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(s.stale_messages(), 3u);
+  EXPECT_EQ(s.joint_state().position[0], measured_at(0));  // nothing of them used
+  EXPECT_EQ(s.joint_state().stamp_ns, 1);
+  // A gap (lost messages) is normal; far behind is a controller that restarted its count.
+  EXPECT_EQ(feed(s, monitoring(510, SessionState::kMonitoringReady), 5), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(feed(s, monitoring(3, SessionState::kMonitoringReady), 6), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.resynchronizations(), 1u);
+  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  EXPECT_EQ(reply.header.reflected_sequence_counter, 3u);
+  EXPECT_EQ(reply.header.sequence_counter, 1u);  // the own counter goes on
+}
+
+TEST(IiwaSession, MalformedDatagramsAreCountedAndChangeNothing) {
+  IiwaSession s(config());
+  ASSERT_EQ(feed(s, monitoring(7, SessionState::kMonitoringReady), 1), IiwaMessageNote::kReplyDue);
+  Bytes bytes = encoded(monitoring(8, SessionState::kCommandingActive));
+  bytes.resize(bytes.size() - 3);  // truncated
+  EXPECT_EQ(s.on_datagram(bytes.data(), bytes.size(), 2), IiwaMessageNote::kMalformed);
+  EXPECT_EQ(s.last_decode_status(), DecodeStatus::kOverlongLength);  // ipoData's length runs past the end
+  CommandMessage command;
+  command.header = {kCommandMessageId, 1, 2};
+  const Bytes wrong_kind = encoded(command);
+  EXPECT_EQ(s.on_datagram(wrong_kind.data(), wrong_kind.size(), 3), IiwaMessageNote::kMalformed);
+  EXPECT_EQ(s.last_decode_status(), DecodeStatus::kWrongMessageId);
+  EXPECT_EQ(s.malformed_datagrams(), 2u);
+  EXPECT_EQ(s.session_state(), SessionState::kMonitoringReady);
+  EXPECT_EQ(s.joint_state().stamp_ns, 1);
+  // The reply due to message 7 is still due, and still answers 7.
+  CommandMessage reply;
+  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  EXPECT_EQ(reply.header.reflected_sequence_counter, 7u);
+}
+
+TEST(IiwaSession, ConnectionLossAfterTheConfiguredSendPeriods) {
+  IiwaSession s(config());  // lost after 3 periods
+  EXPECT_TRUE(s.connection_lost(0));  // nothing received yet
+  ASSERT_EQ(feed(s, monitoring(1, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 1, 5), 100 * kMs),
+            IiwaMessageNote::kReplyDue);
+  EXPECT_FALSE(s.connection_lost(100 * kMs));
+  EXPECT_FALSE(s.connection_lost(115 * kMs));  // 3 periods of 5 ms: not yet
+  EXPECT_TRUE(s.connection_lost(115 * kMs + 1));
+  // Stale or malformed datagrams do not count as the controller being there.
+  EXPECT_EQ(feed(s, monitoring(1, SessionState::kMonitoringReady), 114 * kMs), IiwaMessageNote::kStale);
+  EXPECT_TRUE(s.connection_lost(116 * kMs));
+  // A fresh message restores it.
+  ASSERT_EQ(feed(s, monitoring(2, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 1, 5), 130 * kMs),
+            IiwaMessageNote::kReplyDue);
+  EXPECT_FALSE(s.connection_lost(131 * kMs));
+}
+
+// ---- Seeded random sessions: the invariants hold whatever the controller does --------------
+
+TEST(IiwaSession, RandomSessionsKeepEveryInvariant) {
+  std::mt19937_64 rng(20240606);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> pick(0, 99);
+  const IiwaSessionConfig c = config();
+  int active_replies = 0;
+  for (int run = 0; run < 20; ++run) {
+    IiwaSession s(c);
+    CommandMessage reply;
+    std::uint32_t sequence = static_cast<std::uint32_t>(rng());
+    SessionState state = SessionState::kMonitoringWait;
+    IiwaJointArray ipo{};
+    for (auto& q : ipo) q = 2.5 * unit(rng);  // sometimes beyond the +-2 rad limits
+    IiwaJointArray previous{};
+    bool was_active = false;
+    std::uint32_t own = 0;
+    for (int i = 0; i < 500; ++i) {
+      if (pick(rng) < 5) state = static_cast<SessionState>(pick(rng) % 5);
+      if (state != SessionState::kCommandingActive && pick(rng) < 10) {
+        for (auto& q : ipo) q = std::clamp(q + 0.1 * unit(rng), -2.5, 2.5);  // the robot moved on its own
+      }
+      MonitoringMessage m = monitoring(sequence, state);
+      m.ipo_data.joint_position = ipo;
+      m.monitor_data.commanded_joint_position = ipo;
+      sequence += pick(rng) < 10 ? 3u : 1u;  // some lost
+      const IiwaMessageNote note = feed(s, m, i * kMs);
+      ASSERT_EQ(note, state == SessionState::kIdle ? IiwaMessageNote::kNoReplyDue : IiwaMessageNote::kReplyDue);
+      JointCommand<kIiwaJoints> desired = position_command(0.0);
+      for (auto& q : desired.position) q = pick(rng) < 50 ? 3.0 * unit(rng) : s.last_sent_position()[0];
+      if (pick(rng) < 3) desired.position[static_cast<std::size_t>(pick(rng) % 7)] = kNaN;
+      if (pick(rng) < 3) desired.mode = CommandMode::kNone;
+      const IiwaReplyNote reply_note = s.make_reply(desired, reply);
+      if (state == SessionState::kIdle) {
+        ASSERT_EQ(reply_note, IiwaReplyNote::kNotDue);
+        was_active = false;
+        continue;
+      }
+      const CommandMessage wire = on_the_wire(reply);
+      ASSERT_EQ(wire.header.sequence_counter, own++);
+      ASSERT_EQ(wire.header.reflected_sequence_counter, m.header.sequence_counter);
+      const IiwaJointArray& sent = wire.command_data.joint_position;
+      for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
+        ASSERT_TRUE(std::isfinite(sent[k]));
+        if (state != SessionState::kCommandingActive) {
+          ASSERT_EQ(sent[k], ipo[k]) << "run " << run << " message " << i;
+        } else {
+          const double from = was_active ? previous[k] : ipo[k];
+          ASSERT_LE(std::abs(sent[k] - from), c.max_step) << "run " << run << " message " << i;
+          // Inside the limits, or no further out than where it already was.
+          ASSERT_LE(sent[k], std::max(c.upper_limit[k], from));
+          ASSERT_GE(sent[k], std::min(c.lower_limit[k], from));
+        }
+      }
+      if (state == SessionState::kCommandingActive) ++active_replies;
+      was_active = state == SessionState::kCommandingActive;
+      previous = sent;
+    }
+  }
+  EXPECT_GT(active_replies, 1000);  // the walk spent real time commanding
+}
+
+TEST(IiwaSessionConfig, ValidatesEveryField) {
+  EXPECT_EQ(validate(config()), IiwaConfigStatus::kOk);
+  IiwaSessionConfig c = config();
+  c.lower_limit[3] = 2.5;
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadLimits);
+  c = config();
+  c.upper_limit[0] = kNaN;
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadLimits);
+  c = config();
+  c.max_step = 0.0;
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadStep);
+  c.max_step = kInf;
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadStep);
+  c = config();
+  c.max_torque[6] = -1.0;
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadTorque);
+  c = config();
+  c.lost_after_periods = 0;
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadLossPeriods);
+  EXPECT_STREQ(to_string(IiwaConfigStatus::kBadStep), "max_step not finite or not positive");
+}
+
+// ---- No heap ------------------------------------------------------------------------------
+
+TEST(IiwaSession, FullCyclesNeverAllocate) {
+  {  // positive control: the counter sees an allocation
+    test::CountingScope scope;
+    auto* p = new std::vector<int>(100);
+    test::escape(p);
+    delete p;
+    ASSERT_GT(scope.allocations(), 0u);
+  }
+  std::vector<Bytes> datagrams;
+  const SessionState states[] = {SessionState::kMonitoringWait, SessionState::kMonitoringReady,
+                                 SessionState::kCommandingWait, SessionState::kCommandingActive, SessionState::kIdle};
+  for (std::uint32_t i = 0; i < 1000; ++i) {
+    datagrams.push_back(encoded(monitoring(i, states[(i / 200) % 5], ClientCommandMode::kTorque)));
+  }
+  static IiwaSession s(config());  // static: a few kB, kept off the test's stack
+  static CommandMessage reply;
+  std::array<std::uint8_t, kMaxDatagramSize> out{};
+  JointCommand<kIiwaJoints> desired = position_command(0.2);
+  std::size_t sent = 0;
+  test::CountingScope scope;
+  for (int round = 0; round < 10; ++round) {
+    for (std::size_t i = 0; i < datagrams.size(); ++i) {
+      (void)s.on_datagram(datagrams[i].data(), datagrams[i].size(), static_cast<std::int64_t>(i) * kMs);
+      if (s.make_reply(desired, reply) == IiwaReplyNote::kNotDue) continue;
+      const EncodeResult r = encode_command(reply, out.data(), out.size());
+      sent += r.ok() ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_EQ(sent, 8000u);  // 4 of the 5 states reply
+  EXPECT_EQ(s.resynchronizations(), 9u);  // each round starts the controller's counter again
+}
+
+}  // namespace
+}  // namespace concerto::fri

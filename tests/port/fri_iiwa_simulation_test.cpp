@@ -1,0 +1,362 @@
+// Full Sunrise FRI sessions over loopback UDP: the simulated controller (SimulatedSunrise)
+// walks MONITORING_WAIT, MONITORING_READY, COMMANDING_WAIT, COMMANDING_ACTIVE and IDLE and
+// checks every reply; the client is UdpEndpoint + IiwaSession in its own thread, clocked by
+// the controller's packets, commanding a 0.3 rad step the session must turn into steps of
+// at most 2 mrad. With loss, bursts of 5 lost, duplicates, reordering, garbled datagrams
+// and a stranger: no contract violation, no jump, every burst detected as a lost
+// connection before the packets return, and recovery after it. The simulator's own checks
+// are shown to catch a broken client.
+#include <atomic>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdint>
+#include <ctime>
+#include <limits>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "fri/iiwa_codec.hpp"
+#include "fri/iiwa_session.hpp"
+#include "fri/simulated_sunrise.hpp"
+#include "fri/udp_endpoint.hpp"
+
+namespace concerto::fri {
+namespace {
+
+constexpr double kMaxStep = 0.002;    // rad per reply: the session's guard and the controller's jump check
+constexpr double kTargetStep = 0.3;   // rad on joint 0, asked for at once
+
+std::int64_t monotonic_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+IiwaJointArray start_position() { return {0.1, -0.4, 0.2, 1.2, -0.3, 0.5, 0.0}; }
+
+struct ClientOptions {
+  int nan_every = 0;        // every n-th commanding reply asks for a NaN (0: never)
+  int reverse_after = 0;    // after this many commanding replies the target steps back (0: never)
+};
+
+// What the client saw: its loss events (when it declared the connection lost, and when it
+// last heard the controller before) and its recoveries.
+struct ClientLog {
+  std::vector<std::int64_t> lost_at_ns;
+  std::vector<std::int64_t> last_heard_ns;
+  int recoveries = 0;
+  int replies = 0;
+  int reply_failures = 0;  // encode or send failed
+};
+
+// The client loop a board runner would run: wait for the next datagram (at most until the
+// loss deadline), feed the session, answer when a reply is due.
+class Client {
+ public:
+  explicit Client(const ClientOptions& options) : options_(options) {
+    IiwaSessionConfig c;
+    c.lower_limit.fill(-2.9);
+    c.upper_limit.fill(2.9);
+    c.max_step = kMaxStep;
+    c.max_torque.fill(20.0);
+    c.lost_after_periods = 3;
+    session_ = std::make_unique<IiwaSession>(c);
+  }
+
+  // On an ephemeral port; the controller's port follows once the simulator has one.
+  UdpStatus open() {
+    UdpConfig u;
+    u.bind_address = "127.0.0.1";
+    u.bind_port = 0;
+    u.controller_address = "127.0.0.1";
+    return endpoint_.open(u);
+  }
+  void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
+  [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
+  [[nodiscard]] const IiwaSession& session() const { return *session_; }
+  [[nodiscard]] const UdpEndpoint& endpoint() const { return endpoint_; }
+  [[nodiscard]] const ClientLog& log() const { return log_; }
+
+  void run(const std::atomic<bool>& stop) {
+    IiwaSession& s = *session_;
+    std::array<std::uint8_t, kMaxDatagramSize> in{};
+    std::array<std::uint8_t, kMaxDatagramSize> out{};
+    CommandMessage reply;
+    bool lost = false;
+    bool started = false;
+    IiwaJointArray start{};
+    int commanding_replies = 0;
+    while (!stop.load()) {
+      const std::int64_t period_ns = static_cast<std::int64_t>(s.send_period_ms()) * 1'000'000;
+      std::int64_t timeout_ns = period_ns;
+      if (s.received() && !lost) {
+        const std::int64_t deadline = s.joint_state().stamp_ns + 3 * period_ns;
+        timeout_ns = std::min(period_ns, deadline - monotonic_ns());
+      }
+      const int timeout_ms = static_cast<int>(std::max<std::int64_t>(1, (timeout_ns + 999'999) / 1'000'000));
+      std::size_t size = 0;
+      const UdpStatus status = endpoint_.receive(in.data(), in.size(), size, timeout_ms);
+      const std::int64_t now = monotonic_ns();
+      if (status == UdpStatus::kOk) {
+        const IiwaMessageNote note = s.on_datagram(in.data(), size, now);
+        if (lost && !s.connection_lost(now)) {
+          lost = false;
+          ++log_.recoveries;
+        }
+        if (note == IiwaMessageNote::kReplyDue) {
+          if (s.session_state() != SessionState::kCommandingActive) started = false;
+          if (s.session_state() == SessionState::kCommandingActive && !started) {
+            start = s.ipo_position();  // the controller's command starts where the robot is
+            started = true;
+          }
+          JointCommand<kIiwaJoints> desired;
+          desired.mode = CommandMode::kPosition;
+          desired.position = start;
+          const bool back = options_.reverse_after > 0 && commanding_replies >= options_.reverse_after;
+          desired.position[0] += back ? -kTargetStep : kTargetStep;
+          desired.torque.fill(1.5);
+          if (s.session_state() == SessionState::kCommandingActive) ++commanding_replies;
+          if (options_.nan_every > 0 && commanding_replies % options_.nan_every == 0) {
+            desired.position[3] = std::numeric_limits<double>::quiet_NaN();
+          }
+          (void)s.make_reply(desired, reply);
+          const EncodeResult encoded = encode_command(reply, out.data(), out.size());
+          if (encoded.ok() && endpoint_.reply(out.data(), encoded.size) == UdpStatus::kOk) {
+            ++log_.replies;
+          } else {
+            ++log_.reply_failures;
+          }
+        }
+      }
+      if (!lost && s.received() && s.connection_lost(now)) {
+        lost = true;
+        log_.lost_at_ns.push_back(now);
+        log_.last_heard_ns.push_back(s.joint_state().stamp_ns);
+      }
+    }
+  }
+
+ private:
+  ClientOptions options_;
+  std::unique_ptr<IiwaSession> session_;  // a few kB: off the stack
+  UdpEndpoint endpoint_;
+  ClientLog log_;
+};
+
+SimulatedSunriseConfig sim_config(std::uint32_t period_ms, std::array<int, 5> per_state) {
+  SimulatedSunriseConfig c;
+  c.send_period_ms = period_ms;
+  c.messages_per_state = per_state;
+  c.start_position = start_position();
+  c.max_axis_delta = kMaxStep;
+  c.first_sequence = 4000;
+  return c;
+}
+
+// Opens both ends, each told the other's port.
+void connect(Client& client, SimulatedSunrise& sim, SimulatedSunriseConfig config) {
+  ASSERT_EQ(client.open(), UdpStatus::kOk);
+  config.client_port = client.port();
+  ASSERT_EQ(sim.open(config), UdpStatus::kOk);
+  client.accept_controller_port(sim.port());
+}
+
+// Runs one session: the client in its own thread, the simulator here; the client keeps
+// listening a little after the walk so the last datagrams are read.
+SimulatedSunriseReport run_session(Client& client, SimulatedSunrise& sim, std::int64_t* walk_end_ns = nullptr) {
+  std::atomic<bool> stop{false};
+  std::thread client_thread([&] { client.run(stop); });
+  const SimulatedSunriseReport report = sim.run();
+  if (walk_end_ns != nullptr) *walk_end_ns = monotonic_ns();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  stop.store(true);
+  client_thread.join();
+  return report;
+}
+
+void expect_no_violation(const SimulatedSunriseReport& r) {
+  EXPECT_EQ(r.violations(), 0u) << "first: " << r.first_violation.data();
+  EXPECT_EQ(r.undecodable_replies, 0u);
+  EXPECT_EQ(r.counter_violations, 0u);
+  EXPECT_EQ(r.reflect_violations, 0u);
+  EXPECT_EQ(r.idle_replies, 0u);
+  EXPECT_EQ(r.field_violations, 0u);
+  EXPECT_EQ(r.position_violations, 0u);
+  EXPECT_EQ(r.jump_violations, 0u);
+  EXPECT_LE(r.max_active_delta, kMaxStep);
+}
+
+TEST(IiwaSimulation, ACleanSessionWalksEveryStateAndReachesTheTarget) {
+  Client client(ClientOptions{});
+  SimulatedSunrise sim;
+  // 10 ms: three periods (the loss threshold) are 30 ms, far above a busy machine's jitter.
+  connect(client, sim, sim_config(10, {10, 10, 10, 170, 10}));
+  std::int64_t walk_end_ns = 0;
+  const SimulatedSunriseReport r = run_session(client, sim, &walk_end_ns);
+  expect_no_violation(r);
+  EXPECT_EQ(r.messages, 210u);
+  EXPECT_EQ(r.sent, 210u);
+  EXPECT_EQ(r.replies, 200u);  // every message but the 10 in IDLE
+  EXPECT_EQ(r.active_replies, 170u);
+  EXPECT_EQ(r.missing_replies, 0u);
+  EXPECT_EQ(client.log().replies, 200);
+  EXPECT_EQ(client.log().reply_failures, 0);
+  // 0.3 rad at 2 mrad per reply: 150 replies; the robot ends at the target, the other
+  // joints where they started.
+  const IiwaJointArray start = start_position();
+  EXPECT_NEAR(r.final_position[0], start[0] + kTargetStep, 1e-12);
+  for (std::size_t k = 1; k < kIiwaJointCount; ++k) EXPECT_EQ(r.final_position[k], start[k]) << k;
+  EXPECT_GT(r.max_active_delta, 0.999 * kMaxStep);  // it did move at the limit
+  // No loss while the controller was sending (after the walk the client may declare one).
+  for (const std::int64_t lost_at : client.log().lost_at_ns) EXPECT_GT(lost_at, walk_end_ns);
+  EXPECT_EQ(client.session().stale_messages(), 0u);
+  EXPECT_EQ(client.session().malformed_datagrams(), 0u);
+  EXPECT_EQ(client.endpoint().foreign_datagrams(), 0u);
+  EXPECT_EQ(client.session().session_state(), SessionState::kIdle);
+  EXPECT_TRUE(client.session().joint_state().valid);
+  EXPECT_NEAR(client.session().joint_state().position[0], start[0] + kTargetStep + 1e-4, 1e-12);
+}
+
+TEST(IiwaSimulation, SurvivesLossBurstsDuplicatesReorderingGarbageAndAStranger) {
+  ClientOptions options;
+  options.nan_every = 37;       // the controller's command is NaN now and then
+  options.reverse_after = 250;  // and then jumps 0.6 rad back at once
+  Client client(options);
+  SimulatedSunrise sim;
+  SimulatedSunriseConfig c = sim_config(5, {20, 20, 20, 560, 20});
+  c.faults.loss = 0.10;
+  c.faults.burst_every = 110;
+  c.faults.burst_length = 5;
+  c.faults.duplicate = 0.05;
+  c.faults.reorder = 0.05;
+  c.faults.corrupt = 0.03;
+  c.faults.foreign = 0.03;
+  c.faults.seed = 20240606;
+  connect(client, sim, c);
+  const SimulatedSunriseReport r = run_session(client, sim);
+  expect_no_violation(r);
+  // The faults happened.
+  EXPECT_EQ(r.messages, 640u);
+  EXPECT_EQ(r.bursts, 5u);
+  EXPECT_GT(r.lost, 64u);  // 10 % random + 25 in bursts
+  EXPECT_GT(r.duplicated, 10u);
+  EXPECT_GT(r.reordered, 10u);
+  EXPECT_GT(r.corrupted, 5u);
+  EXPECT_GT(r.foreign, 5u);
+  // The client dropped every stranger's datagram at the socket, every garbled one at the
+  // decoder, and ignored duplicates and late arrivals as stale.
+  EXPECT_EQ(client.endpoint().foreign_datagrams(), r.foreign);
+  EXPECT_GE(client.session().malformed_datagrams(), r.corrupted);
+  EXPECT_GT(client.session().stale_messages(), 0u);
+  EXPECT_EQ(client.session().resynchronizations(), 0u);
+  // It kept commanding, without a jump: the controller accepted every active reply.
+  EXPECT_GT(r.active_replies, 350u);
+  EXPECT_EQ(static_cast<int>(r.replies), client.log().replies);
+  // Every burst of 5 lost (6 periods of silence) was declared a lost connection before the
+  // packets came back, and the session recovered when they did.
+  const ClientLog& log = client.log();
+  double worst_ms = 0.0;
+  for (std::uint32_t b = 0; b < r.bursts; ++b) {
+    bool detected = false;
+    for (std::size_t e = 0; e < log.lost_at_ns.size(); ++e) {
+      if (log.lost_at_ns[e] > r.burst_begin_ns[b] && log.lost_at_ns[e] <= r.burst_end_ns[b]) {
+        detected = true;
+        worst_ms = std::max(worst_ms, static_cast<double>(log.lost_at_ns[e] - log.last_heard_ns[e]) * 1e-6);
+      }
+    }
+    EXPECT_TRUE(detected) << "burst " << b;
+  }
+  EXPECT_GE(log.recoveries, static_cast<int>(r.bursts));
+  // The threshold is 3 periods (15 ms) after the last message heard; what the loop took:
+  std::printf("%u messages: %u lost (%u bursts), %u duplicated, %u reordered, %u garbled, %u stranger's; "
+              "%u replies, %u active, %u late; loss detected at most %.1f ms after the last message heard "
+              "(threshold 15 ms)\n",
+              r.messages, r.lost, r.bursts, r.duplicated, r.reordered, r.corrupted, r.foreign, r.replies,
+              r.active_replies, r.late_replies, worst_ms);
+  EXPECT_GT(worst_ms, 15.0);
+}
+
+TEST(IiwaSimulation, TorqueAndWrenchModesCarryTheirFieldsOverTheWire) {
+  for (const ClientCommandMode mode : {ClientCommandMode::kTorque, ClientCommandMode::kWrench}) {
+    SCOPED_TRACE(static_cast<int>(mode));
+    Client client(ClientOptions{});
+    SimulatedSunrise sim;
+    SimulatedSunriseConfig c = sim_config(5, {5, 5, 10, 40, 5});
+    c.command_mode = mode;
+    connect(client, sim, c);
+    const SimulatedSunriseReport r = run_session(client, sim);
+    expect_no_violation(r);
+    EXPECT_EQ(r.replies, 60u);
+    EXPECT_EQ(r.active_replies, 40u);
+  }
+}
+
+TEST(IiwaSimulation, AnswersEveryReceiveMultiplierthMessage) {
+  Client client(ClientOptions{});
+  SimulatedSunrise sim;
+  SimulatedSunriseConfig c = sim_config(5, {10, 10, 10, 60, 10});
+  c.receive_multiplier = 3;
+  connect(client, sim, c);
+  const SimulatedSunriseReport r = run_session(client, sim);
+  expect_no_violation(r);
+  EXPECT_EQ(r.replies, 30u);  // 90 messages outside IDLE, every third
+  EXPECT_EQ(r.active_replies, 20u);
+}
+
+// The simulator's checks can fail: a client that answers without the session (replying in
+// IDLE, echoing the measured position, jumping to its target, counting from 1) is caught.
+TEST(IiwaSimulation, TheSimulatorCatchesABrokenClient) {
+  UdpEndpoint endpoint;
+  UdpConfig u;
+  u.bind_address = "127.0.0.1";
+  u.controller_address = "127.0.0.1";
+  ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
+  SimulatedSunrise sim;
+  SimulatedSunriseConfig c = sim_config(5, {5, 5, 5, 10, 5});
+  c.client_port = endpoint.bound_port();
+  ASSERT_EQ(sim.open(c), UdpStatus::kOk);
+  endpoint.set_controller_port(sim.port());
+  std::atomic<bool> stop{false};
+  std::thread broken([&] {
+    std::array<std::uint8_t, kMaxDatagramSize> in{};
+    std::array<std::uint8_t, kMaxDatagramSize> out{};
+    MonitoringMessage m;
+    CommandMessage reply;
+    std::uint32_t counter = 1;
+    while (!stop.load()) {
+      std::size_t size = 0;
+      if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+      if (decode_monitoring(in.data(), size, m) != DecodeStatus::kOk) continue;
+      reply = CommandMessage{};
+      reply.header = {kCommandMessageId, counter++, m.header.sequence_counter};
+      reply.has_command_data = true;
+      reply.command_data.has_joint_position = true;
+      reply.command_data.joint_position = m.monitor_data.measured_joint_position;
+      if (m.connection_info.session_state == SessionState::kCommandingActive) {
+        reply.command_data.joint_position[0] += kTargetStep;
+      }
+      const EncodeResult e = encode_command(reply, out.data(), out.size());
+      (void)endpoint.reply(out.data(), e.size);
+    }
+  });
+  const SimulatedSunriseReport r = sim.run();
+  stop.store(true);
+  broken.join();
+  EXPECT_EQ(r.replies, 30u);
+  EXPECT_EQ(r.counter_violations, 1u);    // the first reply counts from 1; later ones +1 from it
+  EXPECT_EQ(r.idle_replies, 5u);
+  EXPECT_EQ(r.position_violations, 15u);  // 10 monitoring replies echo the measured, 5 waiting too
+  EXPECT_EQ(r.jump_violations, 10u);
+  EXPECT_EQ(r.active_replies, 0u);
+  EXPECT_NE(std::string(r.first_violation.data()).find("sequenceCounter"), std::string::npos)
+      << r.first_violation.data();
+}
+
+}  // namespace
+}  // namespace concerto::fri
