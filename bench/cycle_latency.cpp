@@ -146,8 +146,10 @@ int main(int argc, char** argv) {
   //    compute time. The warm start hides this bound on the solve: the most iterations a
   //    cold solve needed, the cap a controller must allow, and the cycle time at them. The
   //    run itself is not disturbed (a failed solve would be a fault event and stop the cell).
+  //    The solver's cap (QpSettings::max_iterations) applies to each priority level; no
+  //    cold solve of this cell comes near the default (1000): the most iterations seen,
+  //    and the cycle time at them, are the bound a cap for this cell would be set from.
   std::vector<double> forced_us;
-  std::vector<double> capped_us;  // the cold solves that ran into a cap of the most warm iterations
   int most_cold_iterations = 0;
   double slowest_at_most = 0.0;  // us, the slowest cycle among those at the most cold iterations
   long failed = 0;
@@ -169,15 +171,6 @@ int main(int argc, char** argv) {
       const auto t1 = concerto::board::monotonic_ns();
       const auto& report = sim.controller().report();
       const double us = 1e-3 * (report.compute_ns - report.solve_ns + static_cast<double>(t1 - t0));
-      // The same QP, cold, with the cap at the most iterations a warm cycle needed: where a
-      // cold solve needs more, the solver is forced to its cap (the controller's fallback).
-      cold->reset();
-      concerto::qp::QpSettings capped;
-      capped.max_iterations = most_iterations;
-      const auto t2 = concerto::board::monotonic_ns();
-      if (cold->solve(*problem, capped) == concerto::qp::QpStatus::kIterationLimit)
-        capped_us.push_back(1e-3 * (report.compute_ns - report.solve_ns +
-                                    static_cast<double>(concerto::board::monotonic_ns() - t2)));
       forced_us.push_back(us);
       failed += status == concerto::qp::QpStatus::kOptimal ? 0 : 1;
       if (cold->iterations() > most_cold_iterations) {
@@ -192,7 +185,6 @@ int main(int argc, char** argv) {
   const Stats warm = stats_of(compute_us, o.budget_us);
   const Stats cold = stats_of(forced_us, o.budget_us);
   const Stats wake = stats_of(wake_late_us, 1e9);
-  const Stats at_cap = stats_of(capped_us, o.budget_us);
   std::printf("busiest state (iiwa pre-pick: weight scaling with admittance, collision avoidance, both arms), %zu cycles%s\n",
               compute_us.size(), o.paced ? ", paced at 1 kHz" : ", unpaced");
   std::printf("  compute us: median %.2f  p99 %.2f  p99.9 %.2f  max %.2f  over %.0f us: %ld\n", warm.median, warm.p99,
@@ -202,8 +194,6 @@ int main(int argc, char** argv) {
               forced_us.size(), failed, cold.median, cold.p99, cold.max);
   std::printf("  most iterations of a cold solve: %d, the slowest cycle at them %.2f us\n", most_cold_iterations,
               slowest_at_most);
-  std::printf("  cold solve forced to a cap of %d iterations (%zu cycles reached it): median %.2f  p99 %.2f  max %.2f us\n",
-              most_iterations, capped_us.size(), at_cap.median, at_cap.p99, at_cap.max);
   if (o.paced)
     std::printf("  wake-up lateness us: median %.2f  p99 %.2f  max %.2f; missed periods %llu; memory locked %s, SCHED_FIFO %s, pinned %s\n",
                 wake.median, wake.p99, wake.max, static_cast<unsigned long long>(clock.missed()),
@@ -216,9 +206,7 @@ int main(int argc, char** argv) {
       << "},\n  \"most_iterations\": " << most_iterations << ",\n  \"cold\": {\"cycles\": " << forced_us.size()
       << ", \"not_optimal\": " << failed << ", \"median\": " << cold.median << ", \"p99\": " << cold.p99
       << ", \"max\": " << cold.max << ", \"most_iterations\": " << most_cold_iterations
-      << ", \"slowest_at_most_iterations\": " << slowest_at_most << "},\n  \"forced_to_cap\": {\"cap\": "
-      << most_iterations << ", \"cycles\": " << capped_us.size() << ", \"median\": " << at_cap.median
-      << ", \"p99\": " << at_cap.p99 << ", \"max\": " << at_cap.max << "}";
+      << ", \"slowest_at_most_iterations\": " << slowest_at_most << "}";
     if (o.paced)
       j << ",\n  \"wake_late_us\": {\"median\": " << wake.median << ", \"p99\": " << wake.p99 << ", \"max\": " << wake.max
         << "}, \"missed_periods\": " << clock.missed() << ", \"memory_locked\": " << (rt.memory_locked ? "true" : "false")
