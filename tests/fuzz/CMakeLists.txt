@@ -1,7 +1,8 @@
 # libFuzzer targets for the datagram decoders and the iiwa client session, built in the
 # clang sanitizer configuration (ASan+UBSan, no recover) and run by CTest for a bounded
 # time each: a crash, a sanitizer report or a failed invariant (__builtin_trap) fails the test.
-set(CONCERTO_FUZZ_SECONDS 60 CACHE STRING "how long CTest runs each fuzzer, in seconds")
+# Four fuzzers at 45 s each: the 3 minutes the CI budget gives fuzzing.
+set(CONCERTO_FUZZ_SECONDS 45 CACHE STRING "how long CTest runs each fuzzer, in seconds")
 
 # The seed corpora are generated, not committed: fri_fuzz_seeds writes the golden Sunrise
 # FRI datagrams (from CONCERTO_SHARED_DIR, when present), codec-made messages of every field
