@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
   std::vector<double> compute_us, wake_late_us;
   compute_us.reserve(static_cast<std::size_t>(o.cycles));
   int most_iterations = 0;
+  int most_level_iterations = 0;  // of one priority level: what QpSettings::max_iterations caps
   std::uint64_t seed = 1;
   concerto::board::PeriodicClock clock(1'000'000);
   AssemblyOptions options;
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
       if (in_busiest_state(sim)) {
         compute_us.push_back(1e-3 * sim.controller().report().compute_ns);
         most_iterations = std::max(most_iterations, sim.controller().report().qp_iterations);
+        most_level_iterations = std::max(most_level_iterations, sim.controller().solver().most_level_iterations());
       }
       if (!sim.controller().machine().region<cell::kIiwaArm>().is_active<cell::PrePick>() &&
           sim.controller().machine().region<cell::kIiwaArm>().entries() > 2)
@@ -146,11 +148,12 @@ int main(int argc, char** argv) {
   //    compute time. The warm start hides this bound on the solve: the most iterations a
   //    cold solve needed, the cap a controller must allow, and the cycle time at them. The
   //    run itself is not disturbed (a failed solve would be a fault event and stop the cell).
-  //    The solver's cap (QpSettings::max_iterations) applies to each priority level; no
-  //    cold solve of this cell comes near the default (1000): the most iterations seen,
-  //    and the cycle time at them, are the bound a cap for this cell would be set from.
+  //    The solver's cap (QpSettings::max_iterations) applies to each priority level; the
+  //    most iterations one level took, warm or cold, is the cap this cell could run with,
+  //    and the slowest cycle at the most iterations the time such a cap bounds.
   std::vector<double> forced_us;
   int most_cold_iterations = 0;
+  int most_cold_level_iterations = 0;
   double slowest_at_most = 0.0;  // us, the slowest cycle among those at the most cold iterations
   long failed = 0;
   {
@@ -172,6 +175,7 @@ int main(int argc, char** argv) {
       const auto& report = sim.controller().report();
       const double us = 1e-3 * (report.compute_ns - report.solve_ns + static_cast<double>(t1 - t0));
       forced_us.push_back(us);
+      most_cold_level_iterations = std::max(most_cold_level_iterations, cold->most_level_iterations());
       failed += status == concerto::qp::QpStatus::kOptimal ? 0 : 1;
       if (cold->iterations() > most_cold_iterations) {
         most_cold_iterations = cold->iterations();
@@ -194,6 +198,8 @@ int main(int argc, char** argv) {
               forced_us.size(), failed, cold.median, cold.p99, cold.max);
   std::printf("  most iterations of a cold solve: %d, the slowest cycle at them %.2f us\n", most_cold_iterations,
               slowest_at_most);
+  std::printf("  most iterations of one priority level (what the solver's cap bounds): %d warm, %d in all cold solves\n",
+              most_level_iterations, most_cold_level_iterations);
   if (o.paced)
     std::printf("  wake-up lateness us: median %.2f  p99 %.2f  max %.2f; missed periods %llu; memory locked %s, SCHED_FIFO %s, pinned %s\n",
                 wake.median, wake.p99, wake.max, static_cast<unsigned long long>(clock.missed()),
@@ -206,7 +212,8 @@ int main(int argc, char** argv) {
       << "},\n  \"most_iterations\": " << most_iterations << ",\n  \"cold\": {\"cycles\": " << forced_us.size()
       << ", \"not_optimal\": " << failed << ", \"median\": " << cold.median << ", \"p99\": " << cold.p99
       << ", \"max\": " << cold.max << ", \"most_iterations\": " << most_cold_iterations
-      << ", \"slowest_at_most_iterations\": " << slowest_at_most << "}";
+      << ", \"slowest_at_most_iterations\": " << slowest_at_most << "},\n  \"most_level_iterations\": {\"warm\": "
+      << most_level_iterations << ", \"cold\": " << most_cold_level_iterations << "}";
     if (o.paced)
       j << ",\n  \"wake_late_us\": {\"median\": " << wake.median << ", \"p99\": " << wake.p99 << ", \"max\": " << wake.max
         << "}, \"missed_periods\": " << clock.missed() << ", \"memory_locked\": " << (rt.memory_locked ? "true" : "false")

@@ -34,7 +34,13 @@ TEST(ParameterHandoff, ReaderNeverSeesATornOrOlderSet) {
   control::ParameterHandoff<Stamped> h;
   constexpr std::uint64_t kSets = 200000;
   std::atomic<bool> done{false};
+  std::atomic<bool> started{false};
+  std::atomic<bool> go{false};
+  // The counting scope is process-wide: the writer thread is up (its start-up allocations
+  // done) before it opens, and publishes only once it is open.
   std::thread writer([&] {
+    started.store(true, std::memory_order_release);
+    while (!go.load(std::memory_order_acquire)) std::this_thread::yield();
     for (std::uint64_t k = 1; k <= kSets; ++k) h.publish({k, static_cast<double>(k), k});
     done.store(true, std::memory_order_release);
   });
@@ -47,8 +53,10 @@ TEST(ParameterHandoff, ReaderNeverSeesATornOrOlderSet) {
     if (s.a <= last) ++backwards;
     last = s.a;
   };
+  while (!started.load(std::memory_order_acquire)) std::this_thread::yield();
   {
     CountingScope scope;
+    go.store(true, std::memory_order_release);
     while (!done.load(std::memory_order_acquire)) read();
     read();
     EXPECT_EQ(scope.allocations(), 0u);

@@ -51,6 +51,7 @@ class HierarchicalSolver {
     const int levels = problem.level_count();
     iterations_ = 0;
     levels_solved_ = 0;
+    most_level_iterations_ = 0;
     if (levels < 1 || levels > kMaxLevels || problem.J.rows() != t || problem.J.cols() != n ||
         problem.hi.size() != t || problem.weight.size() != t || !(problem.regularization >= 0.0))
       return status_ = QpStatus::kInvalidInput;
@@ -72,6 +73,7 @@ class HierarchicalSolver {
       LevelSolver& solver = solvers_[static_cast<std::size_t>(l - 1)];
       status_ = solver.solve(level_qp_, settings);
       iterations_ += solver.iterations();
+      most_level_iterations_ = std::max(most_level_iterations_, solver.iterations());
       if (status_ != QpStatus::kOptimal) {
         solver.reset();  // the next solve of this level starts cold
         return status_;
@@ -108,6 +110,9 @@ class HierarchicalSolver {
   [[nodiscard]] double achieved(int level) const noexcept { return achieved_[static_cast<std::size_t>(level - 1)]; }
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   [[nodiscard]] int levels_solved() const noexcept { return levels_solved_; }
+  // The most iterations one level took in the last solve (QpSettings::max_iterations caps
+  // each level's).
+  [[nodiscard]] int most_level_iterations() const noexcept { return most_level_iterations_; }
   // The QP of level l (1-based) as the last solve() built it: the hard rows, the rows of
   // the levels above held to what they achieved, level l's inequality rows soft (weight
   // 2 w_i) and its equalities folded into H and f. For diagnostics (a dump of one cycle);
@@ -178,6 +183,7 @@ class HierarchicalSolver {
   VariableVector x_;
   QpStatus status_ = QpStatus::kInvalidInput;
   int iterations_ = 0;
+  int most_level_iterations_ = 0;
   int levels_solved_ = 0;
 };
 
