@@ -160,8 +160,11 @@ void print_summary(const AssemblySummary& s) {
     std::printf("  %s phases:", a == 0 ? "iiwa" : "lwr4");
     for (int k = 0; k < s.phase_count[static_cast<std::size_t>(a)]; ++k) {
       const auto& p = s.phases[static_cast<std::size_t>(a)][static_cast<std::size_t>(k)];
-      const double end = p.end < 0.0 ? s.finish_time[static_cast<std::size_t>(a)] : p.end;
-      std::printf(" %s %.2f s%s", state_name(a, p.state), end - p.start, k + 1 < s.phase_count[static_cast<std::size_t>(a)] ? "," : "");
+      const char* separator = k + 1 < s.phase_count[static_cast<std::size_t>(a)] ? "," : "";
+      if (p.end < 0.0)
+        std::printf(" %s at %.2f s%s", state_name(a, p.state), p.start, separator);  // still active at the end
+      else
+        std::printf(" %s %.2f s%s", state_name(a, p.state), p.end - p.start, separator);
     }
     std::printf("\n  %s: %s at %.2f s, rotor %s (depth %.1f mm), peak contact force %.1f N\n", a == 0 ? "iiwa" : "lwr4",
                 s.finished[static_cast<std::size_t>(a)] ? "finished" : "NOT finished", s.finish_time[static_cast<std::size_t>(a)],
@@ -232,8 +235,9 @@ int main(int argc, char** argv) {
     const std::uint64_t changed = sim.transitions();
     for (int a = 0; a < 2; ++a)
       if ((changed >> a) & 1u)
-        std::printf("%8.3f s  %-4s -> %s\n", sim.time(), a == 0 ? "iiwa" : "lwr4",
-                    state_name(a, sim.record().state[static_cast<std::size_t>(a)]));
+        std::printf("%8.3f s  %-4s -> %-16s (on %s)\n", sim.time(), a == 0 ? "iiwa" : "lwr4",
+                    state_name(a, sim.record().state[static_cast<std::size_t>(a)]),
+                    sim.controller().report().event[static_cast<std::size_t>(a)]);
     if (args.dump_qp >= 0 && sim.cycle() == static_cast<std::uint64_t>(args.dump_qp) + 1)
       concerto::board::dump_cycle_qp(sim.controller(), args.out, args.dump_qp);
   }

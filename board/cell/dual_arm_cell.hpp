@@ -128,6 +128,7 @@ struct OpenGripper {
 };
 template <int kArm>
 struct GripperDone {
+  static constexpr const char* kName = "gripper done";
   template <class Skill, class Source>
   [[nodiscard]] static bool occurred(const Skill&, const Source& src) noexcept {
     return src.io.grippers[kArm].done;

@@ -136,6 +136,7 @@ TEST(Controller, RunsTheMotionThenHoldsWithItsReport) {
   EXPECT_NEAR(k * 1e-3, 2.44, 0.01);
   EXPECT_STREQ(cell.controller->report().state_name[0], "stay");
   EXPECT_EQ(cell.controller->report().transitions, 1u);
+  EXPECT_STREQ(cell.controller->report().event[0], "done");
   const Frame& flange = cell.controller->context().kinematics<Arm>().flange();
   const Frame& target = cell.controller->machine().region<0>().skill<Move>().parameters.target;
   EXPECT_LT((flange.origin - target.origin).norm(), 1e-3);

@@ -97,6 +97,7 @@ struct Harness {
   double t = 0.0;
   std::uint32_t faults = 0;
   std::vector<std::pair<double, std::string>> changes;  // (time, "region:state"), test only
+  std::vector<std::string> events;                      // the event of each change
 
   Harness() {
     layout.place<ChiA>(0);
@@ -124,7 +125,10 @@ struct Harness {
     machine.step(ctx, kDt);
     const std::uint64_t changed = machine.dispatch(ctx, io, faults);
     for (int r = 0; r < 2; ++r)
-      if (changed & (1u << r)) changes.emplace_back(t, std::to_string(r) + ":" + machine.active_name(r));
+      if (changed & (1u << r)) {
+        changes.emplace_back(t, std::to_string(r) + ":" + machine.active_name(r));
+        events.emplace_back(machine.fired_event(r));
+      }
     return true;
   }
 };
@@ -147,6 +151,11 @@ TEST(StateMachine, SequencesOnDoneAfterAndAnotherRegionsState) {
   EXPECT_EQ(run.changes[3].second, "1:safe");
   EXPECT_NEAR(run.changes[3].first - run.changes[2].first, 0.5, 1.5 * kDt);
   EXPECT_EQ(run.io.entries_into_second, 1);
+  ASSERT_EQ(run.events.size(), run.changes.size());
+  EXPECT_EQ(run.events[0], "done");
+  EXPECT_EQ(run.events[1], "after");
+  EXPECT_EQ(run.events[2], "in state");
+  EXPECT_EQ(run.events[3], "done");
   EXPECT_EQ(run.machine.region<0>().entries(), 3u);  // first, pause, second
 }
 
@@ -170,6 +179,8 @@ TEST(StateMachine, AFaultLeadsEveryRegionToItsSafeState) {
   ASSERT_TRUE(run.cycle());
   EXPECT_STREQ(run.machine.active_name(0), "safe");
   EXPECT_STREQ(run.machine.active_name(1), "safe");
+  EXPECT_STREQ(run.machine.fired_event(0), "fault");
+  EXPECT_EQ(run.machine.region<0>().fired_row(), 0) << "the wildcard row, first in the table";
   const std::uint32_t entries = run.machine.region<0>().entries();
   for (int k = 0; k < 10; ++k) ASSERT_TRUE(run.cycle());
   EXPECT_EQ(run.machine.region<0>().entries(), entries) << "a wildcard transition never re-enters its own target";

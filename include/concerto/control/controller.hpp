@@ -414,6 +414,7 @@ class Controller {
     for (int r = 0; r < Machine::kRegions; ++r) {
       report_.state[static_cast<std::size_t>(r)] = machine_.active_state(r);
       report_.state_name[static_cast<std::size_t>(r)] = machine_.active_name(r);
+      report_.event[static_cast<std::size_t>(r)] = started_ ? machine_.fired_event(r) : "";
     }
     ctx_.set_time(ctx_.time() + parameters_.cycle_time);
     report_.compute_ns = std::chrono::duration<double, std::nano>(Clock::now() - started_at).count();

@@ -33,6 +33,7 @@ struct CycleReport {
   std::array<int, kRegions> state{};               // active state index per region
   std::array<const char*, kRegions> state_name{};  // its name
   std::uint64_t transitions = 0;                   // bit r: region r changed state at the end of this cycle
+  std::array<const char*, kRegions> event{};       // the event that changed it ("" where none did)
   double compute_ns = 0.0;                         // the cycle's own time, steady clock
   double solve_ns = 0.0;                           // of which the QP solve (0 when none ran)
   bool overrun = false;                            // compute_ns above the configured budget

@@ -24,6 +24,7 @@ struct EventSource {
 // rounding of the profile's last step). A state without progress (Type III) never is done:
 // a compile error, not an event that never fires.
 struct Done {
+  static constexpr const char* kName = "done";
   template <class Skill, class Source>
   [[nodiscard]] static bool occurred(const Skill& s, const Source&) noexcept {
     if constexpr (requires { s.done(); }) {
@@ -38,6 +39,7 @@ struct Done {
 
 // A guarded motion's contact monitor fired in the last cycle.
 struct Contact {
+  static constexpr const char* kName = "contact";
   template <class Skill, class Source>
   [[nodiscard]] static bool occurred(const Skill& s, const Source&) noexcept {
     static_assert(requires { s.contact_event(); }, "concerto: Contact needs a state whose skill has contact_event()");
@@ -47,6 +49,7 @@ struct Contact {
 
 // The controller reported a fault this cycle (input validation, a failed solve, overruns).
 struct Fault {
+  static constexpr const char* kName = "fault";
   template <class Skill, class Source>
   [[nodiscard]] static bool occurred(const Skill&, const Source& src) noexcept {
     return src.faults != 0;
@@ -57,6 +60,7 @@ struct Fault {
 // another's (a robot waits until the other one has started its insertion).
 template <int kRegion, class Tag>
 struct InState {
+  static constexpr const char* kName = "in state";
   template <class Skill, class Source>
   [[nodiscard]] static bool occurred(const Skill&, const Source& src) noexcept {
     return src.machine.template region<kRegion>().template is_active<Tag>();
@@ -68,6 +72,7 @@ struct InState {
 // will lead (integer permille: no floating-point template parameters).
 template <int kRegion, class Tag, int kPermille>
 struct Reached {
+  static constexpr const char* kName = "reached";
   static_assert(kPermille >= 0 && kPermille <= 1000, "concerto: Reached takes a progress in permille, 0 to 1000");
   template <class Skill, class Source>
   [[nodiscard]] static bool occurred(const Skill&, const Source& src) noexcept {
@@ -80,6 +85,7 @@ struct Reached {
 // template parameters, DESIGN.md section 3).
 template <int kMilliseconds>
 struct After {
+  static constexpr const char* kName = "after";
   static_assert(kMilliseconds >= 0, "concerto: After needs a duration >= 0 ms");
   template <class Skill, class Source>
   [[nodiscard]] static bool occurred(const Skill&, const Source& src) noexcept {

@@ -97,6 +97,14 @@ class Machine<Regions<R...>, Couplings<C...>, Always<A...>> {
     });
     return state;
   }
+  // The name of the event that changed region r's state in the last dispatch ("" if none).
+  [[nodiscard]] const char* fired_event(int r) const noexcept {
+    const char* name = "";
+    for_each_region([&]<int I>(const auto& region) {
+      if (I == r) name = region.fired_event();
+    });
+    return name;
+  }
   // Coupling c is active (both of its states are).
   [[nodiscard]] bool coupling_active(int c) const noexcept {
     bool result = false;

@@ -84,6 +84,12 @@ class Region<Initial, StateList<S...>, TransitionTable<T...>> {
   // States entered since start() (the first counts): changes exactly when the state does.
   [[nodiscard]] std::uint32_t entries() const noexcept { return entries_; }
   [[nodiscard]] double time_in_state() const noexcept { return time_in_state_; }
+  // The table row that fired in the last dispatch (-1 when none did) and its event's name
+  // (the event type's kName, "event" for an event without one; "" when none fired).
+  [[nodiscard]] int fired_row() const noexcept { return last_row_; }
+  [[nodiscard]] const char* fired_event() const noexcept {
+    return last_row_ < 0 ? "" : kEventNames[static_cast<std::size_t>(last_row_)];
+  }
 
   // Enters the initial state.
   template <class Context, class Io>
@@ -118,7 +124,9 @@ class Region<Initial, StateList<S...>, TransitionTable<T...>> {
   bool dispatch(const Machine& machine, Context& ctx, Io& io, std::uint32_t faults) noexcept {
     const EventSource<Machine, Io> source{machine, io, faults, time_in_state_};
     int next = -1;
-    (void)dispatch_from(source, next, std::index_sequence_for<S...>{});
+    int row = -1;
+    (void)dispatch_from(source, next, row, std::index_sequence_for<S...>{});
+    last_row_ = row;
     if (next < 0) return false;
     enter(next, ctx, io);
     return true;
@@ -126,6 +134,14 @@ class Region<Initial, StateList<S...>, TransitionTable<T...>> {
 
  private:
   static constexpr std::array<const char*, sizeof...(S)> kNames{S::tag::kName...};
+  template <class Event>
+  static constexpr const char* event_name() noexcept {
+    if constexpr (requires { Event::kName; })
+      return Event::kName;
+    else
+      return "event";
+  }
+  static constexpr std::array<const char*, (sizeof...(T) > 0 ? sizeof...(T) : 1)> kEventNames{event_name<typename T::event>()...};
 
   template <class F, std::size_t... I>
   bool visit(F& f, std::index_sequence<I...>) noexcept {
@@ -141,16 +157,20 @@ class Region<Initial, StateList<S...>, TransitionTable<T...>> {
   }
 
   template <class Source, std::size_t... I>
-  bool dispatch_from(const Source& source, int& next, std::index_sequence<I...>) noexcept {
-    return ((active_ == static_cast<int>(I) ? (next = first_firing<static_cast<int>(I)>(std::get<I>(skills_), source), true)
-                                            : false) ||
+  bool dispatch_from(const Source& source, int& next, int& row, std::index_sequence<I...>) noexcept {
+    return ((active_ == static_cast<int>(I)
+                 ? (next = first_firing<static_cast<int>(I)>(std::get<I>(skills_), source, row), true)
+                 : false) ||
             ...);
   }
-  // The target of the first row leaving state I whose event occurred, or -1.
+  // The target of the first row leaving state I whose event occurred, or -1; `row` its
+  // index in the table.
   template <int I, class Skill, class Source>
-  static int first_firing(const Skill& s, const Source& source) noexcept {
+  static int first_firing(const Skill& s, const Source& source, int& row) noexcept {
     int next = -1;
-    ((next = next >= 0 ? next : try_row<T, I>(s, source)), ...);
+    [&]<std::size_t... K>(std::index_sequence<K...>) {
+      ((next < 0 ? (next = try_row<T, I>(s, source), row = next >= 0 ? static_cast<int>(K) : -1, 0) : 0), ...);
+    }(std::index_sequence_for<T...>{});
     return next;
   }
   template <class Row, int I, class Skill, class Source>
@@ -186,6 +206,7 @@ class Region<Initial, StateList<S...>, TransitionTable<T...>> {
   std::tuple<typename S::skill_type...> skills_{};
   int active_ = index_of<Initial>;
   std::uint32_t entries_ = 0;
+  int last_row_ = -1;
   double time_in_state_ = 0.0;  // s
 };
 
