@@ -29,6 +29,12 @@ add_executable(skill_cycle_bench skill_cycle_bench.cpp)
 target_include_directories(skill_cycle_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(skill_cycle_bench PRIVATE concerto concerto_robots concerto_warnings)
 
+# CANopen master (port/socketcan): one cycle of a 7-joint arm's masters on 3 buses (3+2+2
+# drives: drain, TPDO decode, heartbeats, CiA 402 state machines, SYNC and RPDO encode),
+# with the bus replayed and, separately, with the simulated drives in the loop.
+add_executable(canopen_master_bench canopen_master_bench.cpp)
+target_link_libraries(canopen_master_bench PRIVATE benchmark::benchmark concerto_socketcan concerto_warnings)
+
 # concerto-latency: the dual-arm controller cycle in its busiest state, optionally paced at
 # 1 kHz on a real-time thread, and with every sampled solve cold (the bound the warm start hides).
 add_executable(concerto-latency cycle_latency.cpp)

@@ -10,6 +10,11 @@ add_library(concerto_board_assembly STATIC cell/dual_arm_cell.cpp apps/assembly_
 target_include_directories(concerto_board_assembly PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(concerto_board_assembly PUBLIC concerto concerto_robots PRIVATE concerto_warnings)
 
+# A 7-joint arm on CiA 402 drives over three CAN buses (issue 7's board), in simulation.
+add_library(concerto_board_can_arm STATIC apps/can_arm_simulation.cpp)
+target_include_directories(concerto_board_can_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(concerto_board_can_arm PUBLIC concerto concerto_robots concerto_socketcan PRIVATE concerto_warnings)
+
 # Real-time set-up and pacing (Linux): the latency tool and the hardware runners.
 add_library(concerto_board_rt STATIC rt/realtime_setup.cpp)
 target_include_directories(concerto_board_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -17,6 +22,6 @@ target_link_libraries(concerto_board_rt PUBLIC Threads::Threads PRIVATE concerto
 
 # concerto-demo: the main job (./scripts/demo).
 add_executable(concerto-demo apps/dual_arm_demo.cpp)
-target_link_libraries(concerto-demo PRIVATE concerto_board_assembly concerto_warnings Threads::Threads)
+target_link_libraries(concerto-demo PRIVATE concerto_board_assembly concerto_board_can_arm concerto_warnings Threads::Threads)
 
 add_subdirectory(tools)

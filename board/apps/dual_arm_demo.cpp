@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "apps/assembly_simulation.hpp"
+#include "apps/can_arm_simulation.hpp"
 #include "apps/qp_dump.hpp"
 #include "concerto/control/spsc_ring.hpp"
 
@@ -35,11 +36,14 @@ constexpr const char* kUsage =
     "  --seed N          seed of the sensor noise (default 1)\n"
     "  --out DIR         where the traces and plots go (default out/demo)\n"
     "  --dump-qp N       write the QP levels of cycle N in the solver's text format into DIR\n"
+    "  --port can        instead: a 7-joint arm on CiA 402 drives over three simulated CAN buses\n"
+    "                    (3 + 2 + 2 drives at 1 kHz) running a joint motion, then holding\n"
     "  --help            this text\n"
     "Files: trace.csv (one row per cycle), fig7_pre_pick.png, fig8_synchronization.png (when gnuplot is installed).\n";
 
 struct Arguments {
   AssemblyOptions options;
+  bool can = false;
   std::filesystem::path out = "out/demo";
   long dump_qp = -1;
 };
@@ -74,6 +78,14 @@ int parse(int argc, char** argv, Arguments& a) {
     } else if (arg == "--seed" && has_value) {
       if (!parse_integer(argv[++i], a.options.seed)) {
         std::cerr << "concerto-demo: --seed needs a non-negative integer, got '" << argv[i] << "'\n";
+        return 2;
+      }
+    } else if (arg == "--port" && has_value) {
+      const std::string_view port = argv[++i];
+      if (port == "can") {
+        a.can = true;
+      } else if (port != "sim") {
+        std::cerr << "concerto-demo: --port takes sim or can, got '" << port << "'\n";
         return 2;
       }
     } else if (arg == "--out" && has_value) {
@@ -194,9 +206,48 @@ void print_summary(const AssemblySummary& s) {
 
 }  // namespace
 
+// --port can: the CAN-driven arm of the SocketCAN port's board configuration.
+int run_can_arm() {
+  std::printf("concerto demo: a 7-joint arm on CiA 402 drives, three CAN buses at 1 Mbit/s (3 + 2 + 2 drives), 1 kHz\n");
+  // Why three buses: the configuration check on all seven drives on one bus.
+  concerto::socketcan::MasterConfig<7> one_bus;
+  for (std::size_t i = 0; i < 7; ++i) {
+    auto& d = one_bus.drives[i];
+    d.node_id = static_cast<std::uint8_t>(1 + i);
+    d.counts_per_radian = concerto::board::can_arm::kCountsPerRadian;
+    d.velocity_units_per_radian_per_second = d.counts_per_radian;
+    d.torque_units_per_newton_metre = 1000.0 / 176.0;
+    d.rpdo = concerto::socketcan::default_rpdo(d.mode);
+    d.tpdo = concerto::socketcan::default_tpdo(d.mode);
+  }
+  const auto rejected = concerto::socketcan::check_config(one_bus);
+  char why[512];
+  (void)concerto::socketcan::describe(rejected, one_bus.drives, why, sizeof why);
+  std::printf("  seven drives on one bus: %s\n", rejected.ok() ? "accepted" : why);
+  concerto::board::CanArmSimulation sim;
+  const concerto::board::CanArmSummary s = sim.run(0.5);
+  if (!s.enabled) {
+    std::printf("  bring-up failed: %s\n", concerto::socketcan::to_string(s.master_fault));
+    return 1;
+  }
+  std::printf("  bus loads (worst case): %.0f %%, %.0f %%, %.0f %% of the cycle\n", 100 * s.bus_load[0],
+              100 * s.bus_load[1], 100 * s.bus_load[2]);
+  std::printf("  boot, SDO configuration (PDO remapping), NMT start and enable: %.3f s\n", s.bring_up_s);
+  std::printf("  joint motion: %s in %.3f s (profile %.3f s), largest |q_cmd - q| %.2f mrad\n",
+              s.reached ? "done" : "NOT done", s.motion_s, s.motion_nominal_s, 1e3 * s.max_tracking_error);
+  std::printf("  after 0.5 s of hold: %.3f mrad from the held position, %.2f mrad from the goal\n",
+              1e3 * s.final_hold_error, 1e3 * s.final_error);
+  std::printf("  malformed frames %llu, failed sends %llu, master fault: %s, controller faults: %s\n",
+              static_cast<unsigned long long>(s.malformed_frames), static_cast<unsigned long long>(s.send_failures),
+              concerto::socketcan::to_string(s.master_fault),
+              s.controller_faults ? concerto::control::fault_name(s.controller_faults) : "none");
+  return s.reached && s.master_fault == concerto::socketcan::MasterFault::kNone ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
   Arguments args;
   if (const int r = parse(argc, argv, args); r != 0) return r == 1 ? 0 : 2;
+  if (args.can) return run_can_arm();
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
   std::ofstream csv(args.out / "trace.csv");

@@ -34,3 +34,6 @@ target_link_libraries(can_master_test PRIVATE concerto_socketcan concerto_alloca
 concerto_add_test(can_standard_id_test can_standard_id_test.cpp)
 target_link_libraries(can_standard_id_test PRIVATE concerto_socketcan)
 
+# The real-kernel test: a QEMU (TCG) guest with Debian's kernel and vcan0, the master and a
+# simulated drive across it, candump's trace checked on the host (label qemu; see qemu/).
+add_subdirectory(qemu)

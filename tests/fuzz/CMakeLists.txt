@@ -36,3 +36,19 @@ concerto_add_fuzzer(fri_lwr4_fuzzer fri_lwr4_fuzzer.cpp ${PROJECT_SOURCE_DIR}/po
 concerto_add_fuzzer(fri_iiwa_session_fuzzer fri_iiwa_session_fuzzer.cpp ${PROJECT_SOURCE_DIR}/port/fri/iiwa_session.cpp
                     ${PROJECT_SOURCE_DIR}/port/fri/iiwa_codec.cpp)
 
+# The CAN frame decoders of port/socketcan (error frames, EMCY, SDO responses, heartbeats,
+# PDOs) on their own and through the CANopen master's receive path; the harness brings the
+# master up against simulated drives itself, so it needs no seed corpus (and no fixture).
+# Bounded like the others by CONCERTO_FUZZ_SECONDS (45 s by default).
+add_executable(can_frame_fuzzer can_frame_fuzzer.cpp ${PROJECT_SOURCE_DIR}/port/socketcan/error_frame.cpp
+               ${PROJECT_SOURCE_DIR}/port/socketcan/frame_transport.cpp ${PROJECT_SOURCE_DIR}/port/socketcan/master_config.cpp
+               ${PROJECT_SOURCE_DIR}/port/socketcan/sdo_client.cpp ${PROJECT_SOURCE_DIR}/port/socketcan/simulated_drive.cpp)
+target_compile_options(can_frame_fuzzer PRIVATE -fsanitize=fuzzer)
+target_link_options(can_frame_fuzzer PRIVATE -fsanitize=fuzzer)
+target_compile_definitions(can_frame_fuzzer PRIVATE _GLIBCXX_ASSERTIONS)  # std::array bounds inside a frame
+target_include_directories(can_frame_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/port)
+target_link_libraries(can_frame_fuzzer PRIVATE concerto_core concerto_warnings)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus/can_frame_fuzzer)
+add_test(NAME fuzz.can_frame_fuzzer COMMAND can_frame_fuzzer -max_total_time=${CONCERTO_FUZZ_SECONDS} -rss_limit_mb=2048
+                                           -print_final_stats=1 ${CMAKE_CURRENT_BINARY_DIR}/corpus/can_frame_fuzzer)
+set_tests_properties(fuzz.can_frame_fuzzer PROPERTIES LABELS fuzz TIMEOUT 600)
