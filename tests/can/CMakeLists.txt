@@ -37,3 +37,7 @@ target_link_libraries(can_standard_id_test PRIVATE concerto_socketcan)
 # The real-kernel test: a QEMU (TCG) guest with Debian's kernel and vcan0, the master and a
 # simulated drive across it, candump's trace checked on the host (label qemu; see qemu/).
 add_subdirectory(qemu)
+
+# Cyclic synchronous velocity (mode 9) and torque (mode 10) end to end with simulated drives.
+concerto_add_test(can_cyclic_modes_test can_cyclic_modes_test.cpp)
+target_link_libraries(can_cyclic_modes_test PRIVATE concerto_socketcan)
