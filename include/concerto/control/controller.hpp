@@ -52,7 +52,7 @@ namespace concerto::control {
 //  7. the skills' step, the machine's transitions (faults as events), the report.
 // While a fault is latched: the commands ramp to standstill and hold (never a NaN, never a
 // jump), the machine is still stepped and dispatched (so it enters its safe states), until
-// a new fault_reset value arrives through the hand-off.
+// a fault_reset value different from the last one arrives through the hand-off.
 // Memory: the QP (kTaskRows x columns), one solver per level, the machine; all inside the
 // object (allocate it once at configuration, e.g. static or make_unique).
 template <class Machine, class Context, int kTaskRows, int kLevels, class... Robots>

@@ -19,7 +19,7 @@ struct ControllerParameters {
   int max_overruns_in_row = 3;          // that many overruns in a row latch a fault
   int max_fallbacks_in_row = 20;        // that many failed solves in a row latch a fault (20 ms at 1 kHz)
   double feature_rate_limit = 100.0;    // 1/s (feature units/s), hard bound on every feature variable's rate
-  std::uint32_t fault_reset = 0;        // a new value clears the latched faults (an operator's reset)
+  std::uint32_t fault_reset = 0;        // a changed value clears the latched faults (an operator's reset)
 
   [[nodiscard]] ParametersCheck check() const noexcept {
     const bool ok = cycle_time > 0.0 && std::isfinite(cycle_time) && flange_speed_limit > 0.0 &&

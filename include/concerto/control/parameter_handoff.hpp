@@ -1,6 +1,6 @@
 // Lock-free hand-off of a parameter set from one non-real-time writer to the control cycle:
-// the cycle takes the latest complete set when there is a new one, never waits, never
-// sees a half-written one.
+// the cycle takes the latest complete set published since it last looked, never waits,
+// never sees a half-written one.
 #pragma once
 
 #include <array>
@@ -30,7 +30,7 @@ class ParameterHandoff {
     back_ = previous & kIndexMask;
   }
 
-  // Reader side (the cycle): true and `current()` updated when a new set was published
+  // Reader side (the cycle): true and `current()` updated when a set was published
   // since the last call.
   [[nodiscard]] bool take() noexcept {
     if ((middle_.load(std::memory_order_relaxed) & kFresh) == 0) return false;
