@@ -35,3 +35,14 @@ else()
            COMMAND ${CMAKE_COMMAND} -E echo "arm-none-eabi-g++ not found: install gcc-arm-none-eabi and libstdc++-arm-none-eabi-newlib (scripts/setup does)")
   set_tests_properties(firmware.cortex_m7_compile PROPERTIES SKIP_REGULAR_EXPRESSION "not found")
 endif()
+
+# The Cortex-M7 firmware's scenario (board/firmware/arm_application.cpp) built for the host,
+# with the firmware's floating-point settings (no FMA contraction): its own checks here, and
+# the reference printout board/firmware's QEMU test compares the image's with
+# (scripts/firmware).
+add_executable(concerto_firmware_scenario_host ${PROJECT_SOURCE_DIR}/board/firmware/arm_application.cpp
+                                               ${PROJECT_SOURCE_DIR}/board/firmware/host/host_main.cpp)
+target_compile_options(concerto_firmware_scenario_host PRIVATE ${concerto_firmware_flags} -ffp-contract=off)
+target_link_libraries(concerto_firmware_scenario_host PRIVATE concerto_core concerto_robots concerto_warnings)
+add_test(NAME firmware.scenario_host COMMAND concerto_firmware_scenario_host)
+set_tests_properties(firmware.scenario_host PROPERTIES PASS_REGULAR_EXPRESSION "scenario PASSED")
