@@ -11,6 +11,12 @@ target_link_libraries(concerto_fri PUBLIC concerto_core PRIVATE concerto_warning
 # Sunrise FRI (LBR iiwa): the hand-written protobuf codec and the client session.
 target_sources(concerto_fri PRIVATE fri/iiwa_codec.cpp fri/iiwa_session.cpp)
 
+# The faulty UDP link both simulated controllers send through, for tests and the demo (not RT).
+target_sources(concerto_fri PRIVATE fri/faulty_link.cpp)
+
 # A simulated Sunrise controller over UDP for tests and the demo (not RT).
 target_sources(concerto_fri PRIVATE fri/simulated_sunrise.cpp)
+
+# A simulated KRC (LWR4, FRI 1.0) over UDP for tests and the demo (not RT).
+target_sources(concerto_fri PRIVATE fri/simulated_krc.cpp)
 add_subdirectory(socketcan)

@@ -13,3 +13,10 @@ target_link_libraries(concerto-qp PRIVATE concerto::concerto concerto_warnings)
 # normals) and problem (0.52 MB of A) are on the heap, so the limit is raised to 1 MiB.
 target_compile_definitions(concerto-qp PRIVATE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
 install(TARGETS concerto-qp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# concerto-fri decode|roundtrip HEX|FILE, concerto-fri sim iiwa|lwr4 [--port P] [--period-ms T]
+# [--seconds S]: prints every field of a KUKA FRI datagram (iiwa or LWR4), re-encodes it, or
+# runs a simulated robot controller over UDP for manual tests.
+add_executable(concerto-fri concerto_fri.cpp)
+target_link_libraries(concerto-fri PRIVATE concerto_fri concerto_warnings)
+install(TARGETS concerto-fri RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

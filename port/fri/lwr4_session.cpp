@@ -6,6 +6,15 @@
 namespace concerto::fri::lwr4 {
 
 void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept {
+  if (received_) {
+    const auto ahead = static_cast<std::int16_t>(m.header.send_sequence - reflected_sequence_);
+    if (ahead <= 0 && -static_cast<int>(ahead) <= kReorderWindow) {
+      ++stale_;  // a duplicate or an older datagram arriving late: the joint state must not go back in time
+      reply_due_ = false;
+      return;
+    }
+  }
+  reply_due_ = true;
   for (int j = 0; j < kJoints; ++j) {
     const auto k = static_cast<std::size_t>(j);
     joint_state_.position[k] = m.measured_joint_position[k];
@@ -25,6 +34,7 @@ void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept
 
 ReplyNote Session::make_reply(const JointCommand<kJoints>& desired, Command& out) noexcept {
   out = Command{};
+  reply_due_ = false;
   own_sequence_ = static_cast<std::uint16_t>(own_sequence_ + 1);  // wraps at 2^16
   out.header.send_sequence = own_sequence_;
   out.header.reflected_sequence = reflected_sequence_;

@@ -32,8 +32,18 @@ class Session {
  public:
   explicit Session(const SessionConfig& config) noexcept : config_(config) {}
 
-  // A decoded measurement received at now_ns (monotonic clock).
+  // A decoded measurement received at now_ns (monotonic clock). One whose sendSeqCount is
+  // not newer than the last accepted one (16-bit serial arithmetic) by at most
+  // kReorderWindow behind is a duplicate or a reordered datagram: it is ignored (nothing of
+  // it is used, no reply is due) and counted; further behind is a KRC that restarted its
+  // counter, and the session follows it.
   void on_measurement(const Measurement& m, std::int64_t now_ns) noexcept;
+
+  // The last measurement was accepted and not yet answered: make_reply() and send it. A
+  // reply to a stale measurement would reflect a counter already answered.
+  [[nodiscard]] bool reply_due() const noexcept { return reply_due_; }
+  [[nodiscard]] std::uint32_t stale_measurements() const noexcept { return stale_; }
+  static constexpr std::uint16_t kReorderWindow = 64;
 
   // The reply to the last measurement. In command mode with every drive powered, the
   // controller's position command, limited in step and range, starting from the position
@@ -56,6 +66,8 @@ class Session {
   std::array<double, kJoints> commanded_{};  // the last position sent
   bool commanding_ = false;                  // the last reply carried the controller's command
   bool received_ = false;
+  bool reply_due_ = false;
+  std::uint32_t stale_ = 0;
   State state_ = State::kOff;
   Quality quality_ = Quality::kUnacceptable;
   std::uint16_t power_ = 0;

@@ -1,20 +1,12 @@
 #include "fri/simulated_sunrise.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <ctime>
 #include <iterator>
 
 #include "fri/iiwa_codec.hpp"
 
 namespace concerto::fri {
 namespace {
-
-std::int64_t monotonic_ns() noexcept {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
 
 constexpr SessionState kWalk[] = {SessionState::kMonitoringWait, SessionState::kMonitoringReady,
                                   SessionState::kCommandingWait, SessionState::kCommandingActive,
@@ -44,30 +36,11 @@ constexpr double kStrangerPositionOffset = 0.5;  // rad
 
 UdpStatus SimulatedSunrise::open(const SimulatedSunriseConfig& config) noexcept {
   config_ = config;
-  UdpConfig udp;
-  udp.bind_address = "127.0.0.1";
-  udp.bind_port = 0;
-  udp.controller_address = config.client_address;  // replies are accepted from the client only
-  udp.controller_port = config.client_port;
-  if (const UdpStatus status = endpoint_.open(udp); status != UdpStatus::kOk) return status;
-  return stranger_.open(udp);
-}
-
-double SimulatedSunrise::uniform() noexcept {
-  // splitmix64: small, seedable, the same sequence on every platform.
-  std::uint64_t z = (rng_state_ += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-53;
+  return link_.open(config.client_address, config.client_port, kMaxDatagramSize);
 }
 
 void SimulatedSunrise::violation(std::uint32_t& counter, const char* what, std::uint32_t sequence) noexcept {
-  ++counter;
-  if (report_.first_violation[0] == '\0') {
-    std::snprintf(report_.first_violation.data(), report_.first_violation.size(),
-                  "reply to monitoring message %u: %s", sequence, what);
-  }
+  record_violation(counter, report_.first_violation, "monitoring message", sequence, what);
 }
 
 void SimulatedSunrise::build(std::uint32_t sequence, SessionState state) noexcept {
@@ -90,7 +63,7 @@ void SimulatedSunrise::build(std::uint32_t sequence, SessionState state) noexcep
     data.measured_joint_position[k] = commanded_[k] + kTrackingOffset;
     data.commanded_joint_position[k] = commanded_[k];
   }
-  const std::int64_t now = monotonic_ns();
+  const std::int64_t now = FaultyLink::now_ns();
   data.timestamp = {static_cast<std::uint32_t>(now / 1'000'000'000), static_cast<std::uint32_t>(now % 1'000'000'000)};
   message_.has_connection_info = true;
   ConnectionInfo& info = message_.connection_info;
@@ -115,67 +88,36 @@ void SimulatedSunrise::build(std::uint32_t sequence, SessionState state) noexcep
   }
 }
 
-void SimulatedSunrise::send_datagram(const std::uint8_t* data, std::size_t size) noexcept {
-  if (endpoint_.send_to_controller(data, size) == UdpStatus::kOk) ++report_.sent;
-}
-
-// Encodes message_ for `record`, then applies the faults that change or multiply it.
+// Encodes message_ for `record` and sends it through the link's faults; garbled, it is
+// changed until it no longer decodes.
 void SimulatedSunrise::send_message(Sent& record) noexcept {
   const EncodeResult encoded = encode_monitoring(message_, bytes_.data(), bytes_.size());
   if (!encoded.ok()) return;
   std::size_t size = encoded.size;
-  record.delivered = true;
-  if (uniform() < config_.faults.corrupt) {
+  record.delivered = !link_.corrupts();
+  if (!record.delivered) {
     // Garbled until it no longer decodes: Sunrise FRI carries no checksum (UDP's catches
     // damage on a real link), so a change that still decodes would be another valid
     // message, not corruption a client can see.
-    ++report_.corrupted;
-    record.delivered = false;
     for (int attempt = 0; attempt < 8; ++attempt) {
-      const auto at = static_cast<std::size_t>(uniform() * static_cast<double>(size));
-      bytes_[at] = static_cast<std::uint8_t>(bytes_[at] ^ (1u + static_cast<unsigned>(uniform() * 255.0)));
+      const auto at = static_cast<std::size_t>(link_.uniform() * static_cast<double>(size));
+      bytes_[at] = static_cast<std::uint8_t>(bytes_[at] ^ (1u + static_cast<unsigned>(link_.uniform() * 255.0)));
       if (decode_monitoring(bytes_.data(), size, message_) != DecodeStatus::kOk) break;
       if (attempt == 7) size = 1;  // a lone tag: truncated
     }
   }
-  const bool had_held = held_size_ > 0;
-  if (!had_held && uniform() < config_.faults.reorder) {
-    ++report_.reordered;
-    held_ = bytes_;
-    held_size_ = size;
-  } else {
-    send_datagram(bytes_.data(), size);
-    if (uniform() < config_.faults.duplicate) {
-      ++report_.duplicated;
-      send_datagram(bytes_.data(), size);
-    }
-  }
-  if (had_held) {
-    send_datagram(held_.data(), held_size_);
-    held_size_ = 0;
-  }
+  link_.send(bytes_.data(), size);
 }
 
 void SimulatedSunrise::drain_replies(std::int64_t until_ns) noexcept {
-  for (;;) {
-    const std::int64_t now = monotonic_ns();
-    if (now >= until_ns) return;
-    const auto timeout_ms = static_cast<int>((until_ns - now + 999'999) / 1'000'000);
-    std::size_t size = 0;
-    const UdpStatus status = endpoint_.receive(received_.data(), received_.size(), size, timeout_ms);
-    if (status == UdpStatus::kOk) {
-      check_reply(received_.data(), size, monotonic_ns());
-    } else if (status == UdpStatus::kTruncated) {
-      ++report_.replies;
-      violation(report_.undecodable_replies, "larger than a datagram", 0);
-    } else if (status != UdpStatus::kTimeout) {
-      return;
-    }
-  }
+  link_.drain(until_ns, [this](const std::uint8_t* data, std::size_t size, std::int64_t now_ns) {
+    check_reply(data, size, now_ns);
+  });
 }
 
 void SimulatedSunrise::check_reply(const std::uint8_t* data, std::size_t size, std::int64_t now_ns) noexcept {
   ++report_.replies;
+  if (data == nullptr) return violation(report_.undecodable_replies, "larger than a datagram", 0);
   if (decode_command(data, size, reply_) != DecodeStatus::kOk) {
     return violation(report_.undecodable_replies, "not a command message", 0);
   }
@@ -256,21 +198,17 @@ void SimulatedSunrise::check_reply(const std::uint8_t* data, std::size_t size, s
 SimulatedSunriseReport SimulatedSunrise::run() noexcept {
   report_ = SimulatedSunriseReport{};
   history_ = {};
-  rng_state_ = config_.faults.seed;
   commanded_ = config_.start_position;
   ipo_ = config_.start_position;
   has_reply_ = false;
   last_client_sequence_ = 0;
   last_reflected_ = 0;
   consecutive_missing_ = 0;
-  held_size_ = 0;
 
   const std::int64_t period_ns = static_cast<std::int64_t>(config_.send_period_ms) * 1'000'000;
-  const std::int64_t start_ns = monotonic_ns();
+  const std::int64_t start_ns = FaultyLink::now_ns();
+  link_.reset(config_.faults, start_ns);
   std::uint32_t sequence = config_.first_sequence;
-  int burst_left = 0;
-  bool burst_end_pending = false;
-  std::int64_t last_sent_ns = start_ns;
   std::int64_t index = 0;
   SessionState previous_state = kWalk[0];
   for (std::size_t phase = 0; phase < std::size(kWalk); ++phase) {
@@ -305,43 +243,23 @@ SimulatedSunriseReport SimulatedSunrise::run() noexcept {
       record.state = state;
       record.mirror = message_.monitor_data.commanded_joint_position;
       record.ipo = ipo_;
-      record.sent_ns = monotonic_ns();
+      record.sent_ns = FaultyLink::now_ns();
 
-      const SimulatedFaults& faults = config_.faults;
-      if (faults.burst_every > 0 && index > 0 && index % faults.burst_every == 0 && faults.burst_length > 0) {
-        burst_left = faults.burst_length;
-        if (report_.bursts < SimulatedSunriseReport::kMaxBursts) report_.burst_begin_ns[report_.bursts] = last_sent_ns;
-        ++report_.bursts;
-        burst_end_pending = true;
-      }
-      if (burst_left > 0 || uniform() < faults.loss) {
-        if (burst_left > 0) --burst_left;
-        ++report_.lost;
-      } else {
+      if (!link_.lose(index)) {
         send_message(record);
-        last_sent_ns = record.sent_ns;
-        if (burst_end_pending && burst_left == 0) {
-          if (report_.bursts <= SimulatedSunriseReport::kMaxBursts) {
-            report_.burst_end_ns[report_.bursts - 1] = last_sent_ns;
-          }
-          burst_end_pending = false;
-        }
+        link_.mark_sent(record.sent_ns);
       }
-      if (uniform() < faults.foreign) {
+      if (link_.chance(config_.faults.foreign)) {
         build(sequence + kStrangerSequenceOffset, SessionState::kCommandingWait);
         for (double& q : message_.ipo_data.joint_position) q += kStrangerPositionOffset;
         const EncodeResult encoded = encode_monitoring(message_, bytes_.data(), bytes_.size());
-        if (encoded.ok() && stranger_.send_to_controller(bytes_.data(), encoded.size) == UdpStatus::kOk) {
-          ++report_.foreign;
-        }
+        if (encoded.ok()) link_.send_foreign(bytes_.data(), encoded.size);
       }
     }
   }
-  if (held_size_ > 0) {
-    send_datagram(held_.data(), held_size_);
-    held_size_ = 0;
-  }
+  link_.flush();
   drain_replies(start_ns + (index + 1) * period_ns);
+  static_cast<NetworkCounters&>(report_) = link_.counters();
   report_.final_position = commanded_;
   return report_;
 }

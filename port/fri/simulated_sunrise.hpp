@@ -10,23 +10,14 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "fri/faulty_link.hpp"
 #include "fri/iiwa_messages.hpp"
 #include "fri/udp_endpoint.hpp"
 
 namespace concerto::fri {
 
-// Faults on the controller -> client path; each datagram draws them in this order.
-struct SimulatedFaults {
-  double loss = 0.0;       // probability a monitoring message is not sent
-  int burst_every = 0;     // every this many messages (0: never) a burst of lost ones...
-  int burst_length = 0;    // ...this long, on top of the random loss
-  double duplicate = 0.0;  // probability it is sent twice
-  double reorder = 0.0;    // probability it is held back and sent after the next one
-  double corrupt = 0.0;    // probability its bytes are garbled so that it no longer decodes
-  double foreign = 0.0;    // probability a stranger (another socket) sends a valid-looking
-                           // monitoring message to the client as well
-  std::uint64_t seed = 1;
-};
+// The faults on the controller -> client path (see faulty_link.hpp).
+using SimulatedFaults = NetworkFaults;
 
 struct SimulatedSunriseConfig {
   const char* client_address = "127.0.0.1";
@@ -43,16 +34,10 @@ struct SimulatedSunriseConfig {
   SimulatedFaults faults;
 };
 
-// Contract violations seen in the replies, by kind, and what happened on the way.
-struct SimulatedSunriseReport {
+// Contract violations seen in the replies, by kind, and what happened on the way (the
+// network's faults: sent, lost, ..., burst_end_ns, from NetworkCounters).
+struct SimulatedSunriseReport : NetworkCounters {
   std::uint32_t messages = 0;   // monitoring messages the walk made (each sequence counter once)
-  std::uint32_t sent = 0;       // datagrams put on the wire, duplicates included
-  std::uint32_t lost = 0;       // messages not sent (random loss and bursts)
-  std::uint32_t duplicated = 0;
-  std::uint32_t reordered = 0;
-  std::uint32_t corrupted = 0;
-  std::uint32_t foreign = 0;    // stranger datagrams sent to the client
-  std::uint32_t bursts = 0;
   std::uint32_t replies = 0;    // datagrams received from the client
   std::uint32_t active_replies = 0;  // valid replies to COMMANDING_ACTIVE messages
   std::uint32_t late_replies = 0;    // arrived after the next message was due (quality, not contract)
@@ -68,10 +53,6 @@ struct SimulatedSunriseReport {
   double max_active_delta = 0.0;           // rad, the largest axis step seen in COMMANDING_ACTIVE
   std::array<double, kIiwaJointCount> final_position{};  // rad, the robot's commanded position at the end
   std::array<char, 200> first_violation{};  // a description of the first violation, NUL-terminated
-  // Monotonic clock (ns) of the last message sent before each burst and of the first after it.
-  static constexpr std::size_t kMaxBursts = 32;
-  std::array<std::int64_t, kMaxBursts> burst_begin_ns{};
-  std::array<std::int64_t, kMaxBursts> burst_end_ns{};
 
   [[nodiscard]] std::uint32_t violations() const noexcept {
     return undecodable_replies + counter_violations + reflect_violations + idle_replies + field_violations +
@@ -84,7 +65,7 @@ class SimulatedSunrise {
   // Binds a socket on 127.0.0.1 (an ephemeral port) for the controller and one for the
   // stranger; replies are accepted from the client's address and port only.
   [[nodiscard]] UdpStatus open(const SimulatedSunriseConfig& config) noexcept;
-  [[nodiscard]] std::uint16_t port() const noexcept { return endpoint_.bound_port(); }
+  [[nodiscard]] std::uint16_t port() const noexcept { return link_.port(); }
 
   // Walks every state once, at the send period; returns when the last IDLE message has
   // been sent and one more period has passed for late replies.
@@ -106,23 +87,18 @@ class SimulatedSunrise {
   };
 
   void build(std::uint32_t sequence, SessionState state) noexcept;
-  void send_datagram(const std::uint8_t* data, std::size_t size) noexcept;
   void send_message(Sent& record) noexcept;
   void drain_replies(std::int64_t until_ns) noexcept;
+  // data is nullptr for a datagram too large to receive.
   void check_reply(const std::uint8_t* data, std::size_t size, std::int64_t now_ns) noexcept;
   void violation(std::uint32_t& counter, const char* what, std::uint32_t sequence) noexcept;
-  double uniform() noexcept;
 
   SimulatedSunriseConfig config_;
-  UdpEndpoint endpoint_;
-  UdpEndpoint stranger_;
+  FaultyLink link_;
   SimulatedSunriseReport report_;
   MonitoringMessage message_;
   CommandMessage reply_;
   std::array<std::uint8_t, kMaxDatagramSize> bytes_{};
-  std::array<std::uint8_t, kMaxDatagramSize> held_{};  // a datagram held back for reordering
-  std::size_t held_size_ = 0;
-  std::array<std::uint8_t, kMaxDatagramSize> received_{};
   std::array<Sent, kHistory> history_{};
   std::array<double, kIiwaJointCount> commanded_{};  // the robot's commanded position, rad
   std::array<double, kIiwaJointCount> ipo_{};        // the interpolator's position, rad
@@ -132,7 +108,6 @@ class SimulatedSunrise {
   std::uint32_t last_client_sequence_ = 0;
   std::uint32_t last_reflected_ = 0;
   std::uint32_t consecutive_missing_ = 0;
-  std::uint64_t rng_state_ = 0;
 };
 
 }  // namespace concerto::fri
