@@ -152,7 +152,7 @@ void render_plots(const std::filesystem::path& out, const AssemblySummary& s) {
   gp << "set xrange [" << (sync_start - 1.0) << ":" << (sync_start + 12.0) << "]\nunset xlabel\n";
   gp << "set ylabel 'progress s'\nplot '' using 1:(strcol(3) eq \"pre-pick\" ? $5 : 1/0) with lines title 'master: LWR4 pre-pick', "
         "'' using 1:(strcol(2) eq \"pre-insert\" ? $4 : 1/0) with lines title 'slave: iiwa pre-insert'\n";
-  gp << "set ylabel '|s_slave - s_master|'\nset xlabel 'time (s)'\nplot '' using 1:($14 == 1 ? $15 : 1/0) with lines title 'progress error'\n";
+  gp << "set ylabel '|s_{slave} - s_{master}|'\nset xlabel 'time (s)'\nplot '' using 1:($14 == 1 ? $15 : 1/0) with lines title 'progress error'\n";
   gp << "unset multiplot\n";
   gp.close();
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
