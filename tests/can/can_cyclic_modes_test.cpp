@@ -14,6 +14,7 @@
 #include "socketcan/canopen_master.hpp"
 #include "socketcan/in_process_bus.hpp"
 #include "socketcan/simulated_drive.hpp"
+#include "bus_cycle.hpp"
 
 namespace concerto::socketcan {
 namespace {
@@ -47,19 +48,10 @@ class ModeRig {
     for (auto& d : drives_) d->power_on(0);
     config_ok_ = master_.configure(c).ok() && master_.start(now_);
   }
-  void tick() {
-    now_ += kMs;
-    bus_.set_time(now_);
-    master_.cycle(now_, command_);
-    for (auto& d : drives_) d->step(now_);
-  }
+  void tick() { bus_cycle(bus_, master_, drives_, command_, now_); }
   template <class Predicate>
   bool run_until(Predicate done, int max_cycles) {
-    for (int k = 0; k < max_cycles; ++k) {
-      if (done()) return true;
-      tick();
-    }
-    return done();
+    return run_cycles_until([&] { tick(); }, done, max_cycles);
   }
   bool bring_up_and_enable() {
     if (!config_ok_) return false;

@@ -16,6 +16,7 @@
 #include "socketcan/in_process_bus.hpp"
 #include "socketcan/sdo_abort.hpp"
 #include "socketcan/simulated_drive.hpp"
+#include "bus_cycle.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace concerto::socketcan {
@@ -51,19 +52,10 @@ class MasterRig : public ::testing::Test {
     }
     for (auto& d : drives_) d->power_on(0);
   }
-  void tick() {
-    now_ += kMs;
-    bus_.set_time(now_);
-    master_.cycle(now_, command_);
-    for (auto& d : drives_) d->step(now_);
-  }
+  void tick() { bus_cycle(bus_, master_, drives_, command_, now_); }
   template <class Predicate>
   bool run_until(Predicate done, int max_cycles) {
-    for (int k = 0; k < max_cycles; ++k) {
-      if (done()) return true;
-      tick();
-    }
-    return done();
+    return run_cycles_until([&] { tick(); }, done, max_cycles);
   }
   void bring_up() {
     ASSERT_TRUE(master_.configure(three_drives()).ok());
