@@ -24,6 +24,11 @@ target_link_libraries(hierarchy_bench PRIVATE concerto_core concerto_warnings)
 add_executable(fri_codec_bench fri_codec_bench.cpp)
 target_link_libraries(fri_codec_bench PRIVATE benchmark::benchmark concerto_fri concerto_warnings)
 
+# FRI client cycles: one iiwa (COMMANDING_ACTIVE) and one LWR4 (command mode) session cycle
+# from the received bytes to the reply's bytes, and one iiwa flange wrench estimate.
+add_executable(fri_session_bench fri_session_bench.cpp)
+target_link_libraries(fri_session_bench PRIVATE benchmark::benchmark concerto_fri concerto_robots concerto_warnings)
+
 # Whole cycles of the nested skill composition of the skill-model issue: assembly and solve.
 add_executable(skill_cycle_bench skill_cycle_bench.cpp)
 target_include_directories(skill_cycle_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -6,7 +6,8 @@ target_link_libraries(concerto_robots INTERFACE concerto_core)
 
 # The dual-arm compressor assembly cell (board/README.md) and its simulation: the library
 # the demo, its integration test and the latency tool share.
-add_library(concerto_board_assembly STATIC cell/dual_arm_cell.cpp apps/assembly_simulation.cpp apps/qp_dump.cpp)
+add_library(concerto_board_assembly STATIC cell/dual_arm_cell.cpp sim/assembly_arm.cpp apps/assembly_recorder.cpp
+            apps/assembly_simulation.cpp apps/qp_dump.cpp)
 target_include_directories(concerto_board_assembly PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(concerto_board_assembly PUBLIC concerto concerto_robots PRIVATE concerto_warnings)
 
@@ -15,6 +16,13 @@ add_library(concerto_board_can_arm STATIC apps/can_arm_simulation.cpp)
 target_include_directories(concerto_board_can_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(concerto_board_can_arm PUBLIC concerto concerto_robots concerto_socketcan PRIVATE concerto_warnings)
 
+# The same assembly over KUKA FRI: each arm behind a simulated controller on loopback UDP,
+# the cycle clocked by the iiwa's packets (concerto-demo --port fri).
+add_library(concerto_board_fri_assembly STATIC apps/fri_assembly.cpp)
+target_include_directories(concerto_board_fri_assembly PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(concerto_board_fri_assembly PUBLIC concerto_board_assembly concerto_fri Threads::Threads
+                      PRIVATE concerto_warnings)
+
 # Real-time set-up and pacing (Linux): the latency tool and the hardware runners.
 add_library(concerto_board_rt STATIC rt/realtime_setup.cpp)
 target_include_directories(concerto_board_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -22,6 +30,7 @@ target_link_libraries(concerto_board_rt PUBLIC Threads::Threads PRIVATE concerto
 
 # concerto-demo: the main job (./scripts/demo).
 add_executable(concerto-demo apps/dual_arm_demo.cpp)
-target_link_libraries(concerto-demo PRIVATE concerto_board_assembly concerto_board_can_arm concerto_warnings Threads::Threads)
+target_link_libraries(concerto-demo PRIVATE concerto_board_assembly concerto_board_fri_assembly concerto_board_can_arm
+                      concerto_board_rt concerto_warnings Threads::Threads)
 
 add_subdirectory(tools)

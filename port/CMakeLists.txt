@@ -19,4 +19,7 @@ target_sources(concerto_fri PRIVATE fri/simulated_sunrise.cpp)
 
 # A simulated KRC (LWR4, FRI 1.0) over UDP for tests and the demo (not RT).
 target_sources(concerto_fri PRIVATE fri/simulated_krc.cpp)
+
+# An iiwa and an LWR4 in one control cycle, clocked by the iiwa's packets or a local timer.
+target_sources(concerto_fri PRIVATE fri/dual_arm_link.cpp)
 add_subdirectory(socketcan)

@@ -16,8 +16,10 @@
 
 #include "apps/assembly_simulation.hpp"
 #include "apps/can_arm_simulation.hpp"
+#include "apps/fri_assembly.hpp"
 #include "apps/qp_dump.hpp"
 #include "concerto/control/spsc_ring.hpp"
+#include "rt/realtime_setup.hpp"
 
 namespace {
 
@@ -36,6 +38,17 @@ constexpr const char* kUsage =
     "  --seed N          seed of the sensor noise (default 1)\n"
     "  --out DIR         where the traces and plots go (default out/demo)\n"
     "  --dump-qp N       write the QP levels of cycle N in the solver's text format into DIR\n"
+    "  --port fri        the same assembly in real time over KUKA FRI: the iiwa behind a simulated\n"
+    "                    Sunrise controller, the LWR4 behind a simulated KRC, both on loopback UDP;\n"
+    "                    the cycle clocked by the iiwa's packets, the LWR4's latest sample age-checked\n"
+    "    --clock iiwa|timer   what clocks the cycle (default iiwa: its packets; timer: a local 1 kHz timer)\n"
+    "    --period-ms N        both controllers' send period (default 1)\n"
+    "    --max-sample-age-ms N  a sample older than this at a cycle is a fault (default 100: the simulated\n"
+    "                         controllers share this host's CPUs, and a shared host stalls threads for tens of\n"
+    "                         ms; on a real cell 3 periods)\n"
+    "    --rt-priority N      SCHED_FIFO priority of the control thread (default 80; 0: leave the scheduler)\n"
+    "    --cpu N              pin the control thread to CPU N (default: not pinned)\n"
+    "                    (memory locked, FIFO and pinning fall back with a warning where not permitted)\n"
     "  --port can        instead: a 7-joint arm on CiA 402 drives over three simulated CAN buses\n"
     "                    (3 + 2 + 2 drives at 1 kHz) running a joint motion, then holding\n"
     "  --help            this text\n"
@@ -44,6 +57,11 @@ constexpr const char* kUsage =
 struct Arguments {
   AssemblyOptions options;
   bool can = false;
+  bool fri = false;
+  concerto::fri::CycleClock clock = concerto::fri::CycleClock::kIiwaPackets;
+  std::uint32_t period_ms = 1;
+  std::uint32_t max_sample_age_ms = 100;
+  concerto::board::RealtimeRequest realtime;
   std::filesystem::path out = "out/demo";
   long dump_qp = -1;
 };
@@ -84,8 +102,38 @@ int parse(int argc, char** argv, Arguments& a) {
       const std::string_view port = argv[++i];
       if (port == "can") {
         a.can = true;
+      } else if (port == "fri") {
+        a.fri = true;
       } else if (port != "sim") {
-        std::cerr << "concerto-demo: --port takes sim or can, got '" << port << "'\n";
+        std::cerr << "concerto-demo: --port takes sim, fri or can, got '" << port << "'\n";
+        return 2;
+      }
+    } else if (arg == "--clock" && has_value) {
+      const std::string_view clock = argv[++i];
+      if (clock == "timer") {
+        a.clock = concerto::fri::CycleClock::kLocalTimer;
+      } else if (clock != "iiwa") {
+        std::cerr << "concerto-demo: --clock takes iiwa or timer, got '" << clock << "'\n";
+        return 2;
+      }
+    } else if (arg == "--period-ms" && has_value) {
+      if (!parse_integer(argv[++i], a.period_ms) || a.period_ms < 1 || a.period_ms > 100) {
+        std::cerr << "concerto-demo: --period-ms needs an integer from 1 to 100, got '" << argv[i] << "'\n";
+        return 2;
+      }
+    } else if (arg == "--max-sample-age-ms" && has_value) {
+      if (!parse_integer(argv[++i], a.max_sample_age_ms) || a.max_sample_age_ms < 1 || a.max_sample_age_ms > 10000) {
+        std::cerr << "concerto-demo: --max-sample-age-ms needs an integer from 1 to 10000, got '" << argv[i] << "'\n";
+        return 2;
+      }
+    } else if (arg == "--rt-priority" && has_value) {
+      if (!parse_integer(argv[++i], a.realtime.priority) || a.realtime.priority < 0 || a.realtime.priority > 99) {
+        std::cerr << "concerto-demo: --rt-priority needs an integer from 0 to 99, got '" << argv[i] << "'\n";
+        return 2;
+      }
+    } else if (arg == "--cpu" && has_value) {
+      if (!parse_integer(argv[++i], a.realtime.cpu) || a.realtime.cpu < 0) {
+        std::cerr << "concerto-demo: --cpu needs a CPU number >= 0, got '" << argv[i] << "'\n";
         return 2;
       }
     } else if (arg == "--out" && has_value) {
@@ -244,6 +292,79 @@ int run_can_arm() {
   return s.reached && s.master_fault == concerto::socketcan::MasterFault::kNone ? 0 : 1;
 }
 
+// FRI: what the link and the two simulated controllers saw.
+void print_fri_report(const concerto::board::FriAssembly& run) {
+  const auto& c = run.link().counters();
+  const auto& sunrise = run.sunrise_report();
+  const auto& krc = run.krc_report();
+  std::printf("  FRI link: %llu cycles (%llu driven by the fallback timer), largest gap between cycles %.2f ms, "
+              "LWR4 sample age at most %.2f ms\n",
+              static_cast<unsigned long long>(c.cycles), static_cast<unsigned long long>(c.timer_cycles),
+              1e-6 * static_cast<double>(c.max_cycle_gap_ns), 1e-6 * static_cast<double>(c.max_lwr_age_ns));
+  std::printf("  replies: iiwa %llu, LWR4 %llu; malformed LWR4 datagrams %llu, failed sends %llu, trace rows dropped %llu\n",
+              static_cast<unsigned long long>(c.iiwa_replies), static_cast<unsigned long long>(c.lwr_replies),
+              static_cast<unsigned long long>(c.lwr_malformed), static_cast<unsigned long long>(c.send_errors),
+              static_cast<unsigned long long>(run.trace_drops()));
+  std::printf("  simulated Sunrise: %u messages, %u replies in COMMANDING_ACTIVE, %u late, %u missing, %u contract "
+              "violations%s%s, largest step %.3f mrad\n",
+              sunrise.messages, sunrise.active_replies, sunrise.late_replies, sunrise.missing_replies,
+              sunrise.violations(), sunrise.violations() ? ": " : "", sunrise.first_violation.data(),
+              1e3 * sunrise.max_active_delta);
+  std::printf("  simulated KRC: %u measurements, %u command replies, %u late, %u missing, %u drops from command mode, "
+              "%u contract violations%s%s, largest step %.3f mrad\n",
+              krc.messages, krc.command_replies, krc.late_replies, krc.missing_replies, krc.command_drops, krc.violations(),
+              krc.violations() ? ": " : "", krc.first_violation.data(), 1e3 * krc.max_command_delta);
+}
+
+// The loop of both runs: state changes printed, the trace through the ring, the summary.
+// before_loop: called in this thread once the writer runs (the real-time set-up, so that
+// the writer does not inherit SCHED_FIFO).
+template <class Run, class BeforeLoop>
+AssemblySummary run_assembly(Run& run, const Arguments& args, std::ofstream& csv, BeforeLoop&& before_loop) {
+  // The trace leaves the loop through the ring; this thread writes it (not RT).
+  auto ring = std::make_unique<concerto::control::SpscRing<TraceRecord, 8192>>();
+  std::atomic<bool> running{true};
+  std::thread writer([&] {
+    TraceRecord r;
+    for (;;) {
+      if (ring->pop(r)) {
+        write_row(csv, r);
+      } else if (!running.load(std::memory_order_acquire)) {
+        if (!ring->pop(r)) break;
+        write_row(csv, r);
+      } else {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    }
+  });
+  before_loop();
+  bool going = true;
+  while (going) {
+    going = run.step();
+    // Simulated time waits for the writer; real time drops a row rather than wait (and
+    // records from the controller's start: before it, no cycle of the run's time passed).
+    if constexpr (requires { run.count_trace_drop(); }) {
+      if (run.controller().report().status != concerto::control::CycleStatus::kNotStarted && !ring->push(run.record()))
+        run.count_trace_drop();
+    } else {
+      while (!ring->push(run.record())) std::this_thread::yield();
+    }
+    const std::uint64_t changed = run.transitions();
+    for (int a = 0; a < 2; ++a)
+      if ((changed >> a) & 1u)
+        std::printf("%8.3f s  %-4s -> %-16s (on %s%s%s)\n", run.time(), a == 0 ? "iiwa" : "lwr4",
+                    state_name(a, run.record().state[static_cast<std::size_t>(a)]),
+                    run.controller().report().event[static_cast<std::size_t>(a)],
+                    run.controller().report().faults ? ": " : "",
+                    run.controller().report().faults ? concerto::control::fault_name(run.controller().report().faults) : "");
+    if (args.dump_qp >= 0 && run.cycle() == static_cast<std::uint64_t>(args.dump_qp) + 1)
+      concerto::board::dump_cycle_qp(run.controller(), args.out, args.dump_qp);
+  }
+  running.store(false, std::memory_order_release);
+  writer.join();
+  return run.summary();
+}
+
 int main(int argc, char** argv) {
   Arguments args;
   if (const int r = parse(argc, argv, args); r != 0) return r == 1 ? 0 : 2;
@@ -257,47 +378,49 @@ int main(int argc, char** argv) {
   }
   write_header(csv);
 
-  AssemblySimulation sim(args.options);
-  // The trace leaves the loop through the ring; this thread writes it (not RT).
-  auto ring = std::make_unique<concerto::control::SpscRing<TraceRecord, 8192>>();
-  std::atomic<bool> running{true};
-  std::thread writer([&] {
-    TraceRecord r;
-    for (;;) {
-      if (ring->pop(r)) {
-        write_row(csv, r);
-      } else if (!running.load(std::memory_order_acquire)) {
-        if (!ring->pop(r)) break;
-        write_row(csv, r);
-      } else {
-        std::this_thread::yield();
-      }
+  AssemblySummary s;
+  std::uint64_t rows = 0;
+  if (args.fri) {
+    concerto::board::FriAssemblyOptions options;
+    options.duration = args.options.duration;
+    options.disturbance = args.options.disturbance;
+    options.seed = args.options.seed;
+    options.period_ms = args.period_ms;
+    options.clock = args.clock;
+    options.max_sample_age_ns = 1'000'000LL * args.max_sample_age_ms;
+    concerto::board::FriAssembly run(options);
+    std::printf("concerto demo: dual-arm compressor assembly over KUKA FRI (loopback UDP, %u ms, clocked by %s), %s\n",
+                args.period_ms, args.clock == concerto::fri::CycleClock::kIiwaPackets ? "the iiwa's packets" : "a local timer",
+                args.options.disturbance ? "pushes on the iiwa" : "no disturbance");
+    const char* reason = "";
+    if (!run.start(reason)) {
+      std::cerr << "concerto-demo: " << reason << "\n";
+      return 1;
     }
-  });
-
-  std::printf("concerto demo: dual-arm compressor assembly, %s, seed %llu\n",
-              args.options.disturbance ? "pushes on the iiwa" : "no disturbance",
-              static_cast<unsigned long long>(args.options.seed));
-  bool running_sim = true;
-  while (running_sim) {
-    running_sim = sim.step();
-    // Simulated time, not real time: the loop waits for the writer rather than drop.
-    while (!ring->push(sim.record())) std::this_thread::yield();
-    const std::uint64_t changed = sim.transitions();
-    for (int a = 0; a < 2; ++a)
-      if ((changed >> a) & 1u)
-        std::printf("%8.3f s  %-4s -> %-16s (on %s)\n", sim.time(), a == 0 ? "iiwa" : "lwr4",
-                    state_name(a, sim.record().state[static_cast<std::size_t>(a)]),
-                    sim.controller().report().event[static_cast<std::size_t>(a)]);
-    if (args.dump_qp >= 0 && sim.cycle() == static_cast<std::uint64_t>(args.dump_qp) + 1)
-      concerto::board::dump_cycle_qp(sim.controller(), args.out, args.dump_qp);
+    // The simulated controllers' threads and the writer stay at the normal policy: only
+    // the control loop is real-time.
+    s = run_assembly(run, args, csv, [&] {
+      const concerto::board::RealtimeResult rt = concerto::board::configure_realtime(args.realtime);
+      if (!rt.warnings.empty()) std::printf("%s", rt.warnings.c_str());
+    });
+    run.finish();
+    if (run.link_status() != concerto::fri::DualArmLinkStatus::kOk)
+      std::printf("FRI link: %s\n", concerto::fri::to_string(run.link_status()));
+    csv.close();
+    print_summary(s);
+    print_fri_report(run);
+    rows = s.cycles;
+  } else {
+    std::printf("concerto demo: dual-arm compressor assembly, %s, seed %llu\n",
+                args.options.disturbance ? "pushes on the iiwa" : "no disturbance",
+                static_cast<unsigned long long>(args.options.seed));
+    AssemblySimulation sim(args.options);
+    s = run_assembly(sim, args, csv, [] {});
+    csv.close();
+    print_summary(s);
+    rows = sim.cycle();
   }
-  running.store(false, std::memory_order_release);
-  writer.join();
-  csv.close();
-  const AssemblySummary s = sim.summary();
-  print_summary(s);
-  std::printf("  trace: %s (%llu rows)\n", (args.out / "trace.csv").string().c_str(), static_cast<unsigned long long>(sim.cycle()));
+  std::printf("  trace: %s (%llu rows)\n", (args.out / "trace.csv").string().c_str(), static_cast<unsigned long long>(rows));
   render_plots(args.out, s);
   return s.finished[0] && s.finished[1] ? 0 : 1;
 }

@@ -97,9 +97,12 @@ class FaultyLink {
     for (;;) {
       const std::int64_t now = now_ns();
       if (now >= until_ns) return;
-      const auto timeout_ms = static_cast<int>((until_ns - now + 999'999) / 1'000'000);
+      // To the nanosecond: a millisecond poll would oversleep the next send by up to 1 ms.
+      const UdpStatus ready = endpoint_.wait_readable(until_ns - now);
+      if (ready == UdpStatus::kTimeout) continue;
+      if (ready != UdpStatus::kOk) return;
       std::size_t size = 0;
-      const UdpStatus status = endpoint_.receive(received_.data(), receive_capacity_, size, timeout_ms);
+      const UdpStatus status = endpoint_.receive(received_.data(), receive_capacity_, size, 0);
       if (status == UdpStatus::kOk) {
         on_datagram(static_cast<const std::uint8_t*>(received_.data()), size, now_ns());
       } else if (status == UdpStatus::kTruncated) {

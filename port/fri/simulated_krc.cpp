@@ -64,20 +64,25 @@ void SimulatedKrc::build(std::uint16_t sequence, State state, std::int64_t now_n
   message_.power = kAllDrives;
   message_.control = ControlStrategy::kPosition;
   message_.temperature.fill(30.0F);
+  const bool arm = config_.arm != nullptr;
   for (std::size_t k = 0; k < static_cast<std::size_t>(kJoints); ++k) {
-    message_.measured_joint_position[k] = static_cast<float>(commanded_[k] + kTrackingOffset);
+    message_.measured_joint_position[k] =
+        static_cast<float>(arm ? arm_sample_.measured_position[k] : commanded_[k] + kTrackingOffset);
     message_.commanded_joint_position[k] = static_cast<float>(krl_position_[k]);
     message_.commanded_joint_position_offset[k] = static_cast<float>(commanded_[k] - krl_position_[k]);
     message_.measured_joint_torque[k] = static_cast<float>(k);
-    message_.estimated_external_joint_torque[k] = 0.1F * static_cast<float>(k);
+    message_.estimated_external_joint_torque[k] =
+        arm ? static_cast<float>(arm_sample_.external_torque[k]) : 0.1F * static_cast<float>(k);
     message_.gravity[k] = -static_cast<float>(k);
     message_.mass_matrix[k * kJoints + k] = 1.0F;
   }
   // An upright flange 0.8 m above the base, rows [R p]; an external wrench in the wire's
-  // order Fx Fy Fz Tz Ty Tx (N, N m).
+  // order Fx Fy Fz Tz Ty Tx (N, N m): the arm's, or a fixed one.
   message_.measured_cartesian_pose = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0.8F};
   message_.commanded_cartesian_pose = message_.measured_cartesian_pose;
-  message_.estimated_external_tcp_wrench = {1.0F, 2.0F, 3.0F, 0.3F, 0.2F, 0.1F};
+  message_.estimated_external_tcp_wrench =
+      arm ? tcp_wrench_to_wire_order(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(arm_sample_.tcp_wrench.data()))
+          : std::array<float, 6>{1.0F, 2.0F, 3.0F, 0.3F, 0.2F, 0.1F};
 }
 
 // Encodes message_ for `record` and sends it through the link's faults; garbled, it breaks
@@ -245,6 +250,10 @@ SimulatedKrcReport SimulatedKrc::run() noexcept {
       }
     }
     jump_in_command_ = false;
+    if (!final_phase && stop_.load(std::memory_order_relaxed)) {
+      state_ = State::kMonitor;
+      final_phase = true;
+    }
     if (final_phase) {
       if (final_sent >= config_.final_monitor_messages) break;
       ++final_sent;
@@ -255,6 +264,7 @@ SimulatedKrcReport SimulatedKrc::run() noexcept {
     }
 
     ++report_.messages;
+    if (config_.arm) config_.arm->step(commanded_, static_cast<double>(config_.send_period_ms) * 1e-3, arm_sample_);
     build(sequence, state_, due_ns);
     Sent& record = history_[sequence % kHistory];
     record = Sent{};

@@ -8,11 +8,13 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 
 #include "fri/faulty_link.hpp"
 #include "fri/lwr4_messages.hpp"
+#include "fri/simulated_arm.hpp"
 #include "fri/simulated_sunrise.hpp"
 #include "fri/udp_endpoint.hpp"
 
@@ -59,6 +61,8 @@ struct SimulatedKrcConfig {
   // simulated arm is position controlled.
   std::uint32_t required_flags = command_flags::kJointPosition;
   SimulatedKrcFaults faults;
+  // The robot behind the KRC (not owned); nullptr: a perfect servo with fixed loads.
+  SimulatedArm* arm = nullptr;
 };
 
 // What happened, and the contract violations seen in the replies, by kind (the network's
@@ -106,6 +110,10 @@ class SimulatedKrc {
   // period for late replies.
   [[nodiscard]] SimulatedKrcReport run() noexcept;
 
+  // From any thread: command mode ends at the next measurement and the walk goes on with
+  // its final monitor-mode stretch (a KRL program's friStop).
+  void request_stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
+
   // Records kept per sent sequence counter (the last kHistory), to check replies against.
   static constexpr std::size_t kHistory = 256;
 
@@ -148,6 +156,8 @@ class SimulatedKrc {
   bool has_reflected_ = false;
   std::uint32_t monitor_flags_ = 0;  // cmdFlags of the last monitor-mode reply
   bool has_monitor_flags_ = false;
+  SimulatedArmSample arm_sample_;
+  std::atomic<bool> stop_{false};
 };
 
 }  // namespace concerto::fri::lwr4

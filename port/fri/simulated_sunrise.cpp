@@ -60,8 +60,9 @@ void SimulatedSunrise::build(std::uint32_t sequence, SessionState state) noexcep
   data.has_measured_joint_position = data.has_measured_torque = data.has_commanded_joint_position = true;
   data.has_commanded_torque = data.has_external_torque = data.has_timestamp = true;
   for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
-    data.measured_joint_position[k] = commanded_[k] + kTrackingOffset;
+    data.measured_joint_position[k] = config_.arm ? arm_sample_.measured_position[k] : commanded_[k] + kTrackingOffset;
     data.commanded_joint_position[k] = commanded_[k];
+    data.external_torque[k] = config_.arm ? arm_sample_.external_torque[k] : 0.0;
   }
   const std::int64_t now = FaultyLink::now_ns();
   data.timestamp = {static_cast<std::uint32_t>(now / 1'000'000'000), static_cast<std::uint32_t>(now % 1'000'000'000)};
@@ -214,6 +215,7 @@ SimulatedSunriseReport SimulatedSunrise::run() noexcept {
   for (std::size_t phase = 0; phase < std::size(kWalk); ++phase) {
     const SessionState state = kWalk[phase];
     for (int n = 0; n < config_.messages_per_state[phase]; ++n, ++index, ++sequence) {
+      if (state != SessionState::kIdle && stop_.load(std::memory_order_relaxed)) break;
       drain_replies(start_ns + index * period_ns);
       // Leaving commanding, the robot holds where it was commanded: that is the
       // interpolator's position from now on.
@@ -235,6 +237,7 @@ SimulatedSunriseReport SimulatedSunrise::run() noexcept {
         }
       }
       ++report_.messages;
+      if (config_.arm) config_.arm->step(commanded_, static_cast<double>(config_.send_period_ms) * 1e-3, arm_sample_);
       build(sequence, state);
       Sent& record = history_[sequence % kHistory];
       record = Sent{};

@@ -7,11 +7,13 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 
 #include "fri/faulty_link.hpp"
 #include "fri/iiwa_messages.hpp"
+#include "fri/simulated_arm.hpp"
 #include "fri/udp_endpoint.hpp"
 
 namespace concerto::fri {
@@ -32,6 +34,8 @@ struct SimulatedSunriseConfig {
   double max_axis_delta = 0.002;  // rad between two commands, the controller's jump check
   std::uint32_t first_sequence = 0;
   SimulatedFaults faults;
+  // The robot behind the controller (not owned); nullptr: a perfect servo with no load.
+  SimulatedArm* arm = nullptr;
 };
 
 // Contract violations seen in the replies, by kind, and what happened on the way (the
@@ -71,6 +75,10 @@ class SimulatedSunrise {
   // been sent and one more period has passed for late replies.
   [[nodiscard]] SimulatedSunriseReport run() noexcept;
 
+  // From any thread: the walk leaves the state it is in at the next message and goes on
+  // with IDLE (the end of an application that commands for as long as the client runs).
+  void request_stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
+
   // Records kept per sent sequence counter (the last kHistory), to check replies against.
   static constexpr std::size_t kHistory = 256;
 
@@ -102,12 +110,12 @@ class SimulatedSunrise {
   std::array<Sent, kHistory> history_{};
   std::array<double, kIiwaJointCount> commanded_{};  // the robot's commanded position, rad
   std::array<double, kIiwaJointCount> ipo_{};        // the interpolator's position, rad
-  std::array<double, kIiwaJointCount> last_command_{};  // the last position accepted in COMMANDING_ACTIVE
-  bool commanding_ = false;
   bool has_reply_ = false;
   std::uint32_t last_client_sequence_ = 0;
   std::uint32_t last_reflected_ = 0;
   std::uint32_t consecutive_missing_ = 0;
+  SimulatedArmSample arm_sample_;
+  std::atomic<bool> stop_{false};
 };
 
 }  // namespace concerto::fri

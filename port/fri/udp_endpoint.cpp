@@ -103,6 +103,18 @@ UdpStatus UdpEndpoint::receive(std::uint8_t* buffer, std::size_t capacity, std::
   }
 }
 
+UdpStatus UdpEndpoint::wait_readable(std::int64_t timeout_ns) noexcept {
+  if (fd_ < 0) return UdpStatus::kNotOpen;
+  if (timeout_ns < 0) timeout_ns = 0;
+  pollfd p{fd_, POLLIN, 0};
+  const timespec timeout{static_cast<time_t>(timeout_ns / 1'000'000'000), static_cast<long>(timeout_ns % 1'000'000'000)};
+  const int ready = ::ppoll(&p, 1, &timeout, nullptr);
+  if (ready > 0) return UdpStatus::kOk;
+  if (ready == 0 || errno == EINTR) return UdpStatus::kTimeout;
+  errno_ = errno;
+  return UdpStatus::kSocketError;
+}
+
 UdpStatus UdpEndpoint::reply(const std::uint8_t* data, std::size_t size) noexcept {
   if (fd_ < 0) return UdpStatus::kNotOpen;
   if (!has_peer_) return UdpStatus::kNoPeer;

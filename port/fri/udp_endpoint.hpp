@@ -50,6 +50,10 @@ class UdpEndpoint {
   // Datagrams from anyone else are dropped and counted; the wait goes on until the timeout.
   [[nodiscard]] UdpStatus receive(std::uint8_t* buffer, std::size_t capacity, std::size_t& size,
                                   int timeout_ms) noexcept;
+  // Waits up to timeout_ns (ns precision, unlike receive()'s milliseconds) until a datagram
+  // from anyone is waiting: kOk, kTimeout, or kSocketError; receive() with a zero timeout
+  // then takes it.
+  [[nodiscard]] UdpStatus wait_readable(std::int64_t timeout_ns) noexcept;
   // Sends to the sender of the last accepted datagram.
   [[nodiscard]] UdpStatus reply(const std::uint8_t* data, std::size_t size) noexcept;
   // Sends to the configured controller address and port (kNoPeer when the port is 0): for
@@ -60,6 +64,9 @@ class UdpEndpoint {
   [[nodiscard]] std::uint32_t truncated_datagrams() const noexcept { return truncated_; }
   [[nodiscard]] int last_errno() const noexcept { return errno_; }
   [[nodiscard]] std::uint16_t bound_port() const noexcept { return bound_port_; }
+  // The socket, for a caller that waits on several endpoints at once (poll, then
+  // receive() with a zero timeout); -1 when not open.
+  [[nodiscard]] int native_handle() const noexcept { return fd_; }
 
  private:
   int fd_ = -1;

@@ -5,3 +5,11 @@ target_link_libraries(concerto_board_assembly_test PRIVATE concerto_board_assemb
 # The 7-joint arm on three CAN buses: bring-up, the joint motion through the drives, the hold.
 concerto_add_test(concerto_board_can_arm_test can_arm_test.cpp)
 target_link_libraries(concerto_board_can_arm_test PRIVATE concerto_board_can_arm concerto_allocation_counter)
+
+# The same assembly over KUKA FRI in real time (loopback UDP, simulated Sunrise and KRC):
+# about 20 s of wall time, run alone so the simulated controllers get their CPU.
+add_executable(concerto_board_fri_assembly_test fri_assembly_test.cpp)
+target_link_libraries(concerto_board_fri_assembly_test PRIVATE concerto_board_fri_assembly concerto_allocation_counter
+                      concerto_test_support GTest::gtest_main)
+gtest_discover_tests(concerto_board_fri_assembly_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                     PROPERTIES RUN_SERIAL TRUE LABELS realtime)

@@ -1,0 +1,173 @@
+#include "apps/assembly_recorder.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace concerto::board {
+namespace {
+
+using cell::kIiwaArm;
+using cell::kLwrArm;
+
+template <class Region>
+double active_progress(const Region& region) {
+  double s = 0.0;
+  (void)region.visit_active([&](const auto& skill) {
+    s = skill.progress();
+    return true;
+  });
+  return s;
+}
+
+// The profile duration of the active state when it is a Cartesian motion (directly or as
+// the primary of a weight scaling), else 0.
+template <class Region>
+double active_nominal_duration(const Region& region) {
+  double d = 0.0;
+  (void)region.visit_active([&](const auto& skill) {
+    if constexpr (requires { skill.profile().duration(); })
+      d = skill.profile().duration();
+    else if constexpr (requires { skill.first.profile().duration(); })
+      d = skill.first.profile().duration();
+    return true;
+  });
+  return d;
+}
+
+double percentile(std::vector<double> v, double p) {  // not RT
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(p * static_cast<double>(v.size()))));
+  return v[k];
+}
+
+}  // namespace
+
+AssemblyRecorder::AssemblyRecorder(const PushProfile<2>& push, std::size_t cycles, double dt)
+    : push_(push), dt_(dt) {
+  compute_us_.reserve(cycles);
+  iterations_.reserve(cycles);
+}
+
+void AssemblyRecorder::released(int arm, double depth) noexcept {
+  summary_.insertion_depth[static_cast<std::size_t>(arm)] = depth;
+  summary_.inserted[static_cast<std::size_t>(arm)] = depth > 0.0;
+}
+
+void AssemblyRecorder::contact(int arm, double force) noexcept {
+  double& peak = summary_.peak_insertion_force[static_cast<std::size_t>(arm)];
+  peak = std::max(peak, force);
+}
+
+void AssemblyRecorder::record(const cell::Controller& controller, double t, const std::array<double, 14>& q,
+                              const Eigen::Vector3d& push) noexcept {
+  const auto& report = controller.report();
+  const cell::Machine& m = controller.machine();
+  const auto& iiwa_region = m.region<kIiwaArm>();
+  const auto& lwr_region = m.region<kLwrArm>();
+  TraceRecord& r = record_;
+  r.t = t;
+  r.state = {static_cast<std::int8_t>(iiwa_region.active()), static_cast<std::int8_t>(lwr_region.active())};
+  r.progress = {active_progress(iiwa_region), active_progress(lwr_region)};
+  const cell::IiwaPrePick& pre_pick = iiwa_region.skill<cell::PrePick>();
+  const bool in_pre_pick = iiwa_region.is_active<cell::PrePick>();
+  r.scaling = in_pre_pick ? pre_pick.w : 0.0;
+  const double factor = iiwa_region.factors.task;
+  r.motion_task_weight = in_pre_pick ? (1.0 - pre_pick.w) * pre_pick.first.weights.task * factor : 0.0;
+  r.motion_progress_weight = in_pre_pick ? (1.0 - pre_pick.w) * pre_pick.first.weights.progress * factor : 0.0;
+  r.admittance_weight = in_pre_pick ? pre_pick.w * pre_pick.second.weights.task * factor : 0.0;
+  r.iiwa_force = controller.robot<kIiwaArm>().wrench.force.norm();
+  r.lwr_force = controller.robot<kLwrArm>().wrench.force.norm();
+  r.push = push.norm();
+  r.min_distance = m.always<0>().minimum_distance();
+  r.coupled = m.coupling_active(0);
+  const double master = lwr_region.skill<cell::PrePick>().progress();
+  const double slave = iiwa_region.skill<cell::PreInsert>().progress();
+  r.sync_error = r.coupled ? std::abs(slave - master) : 0.0;
+  r.q = q;
+  for (int j = 0; j < 7; ++j) {
+    r.q_cmd[static_cast<std::size_t>(j)] = controller.robot<kIiwaArm>().command.position[static_cast<std::size_t>(j)];
+    r.q_cmd[static_cast<std::size_t>(7 + j)] = controller.robot<kLwrArm>().command.position[static_cast<std::size_t>(j)];
+  }
+  r.qp_iterations = report.qp_iterations;
+  r.compute_us = report.compute_ns * 1e-3;
+  r.status = static_cast<std::uint8_t>(report.status);
+
+  AssemblySummary& s = summary_;
+  s.faults_seen |= report.faults;
+  if (report.status == control::CycleStatus::kNotStarted) return;
+  ++s.cycles;
+  s.fallbacks = report.fallbacks;
+  s.overruns = report.overruns;
+  if (report.status == control::CycleStatus::kSafeStop) ++s.safe_stop_cycles;
+  if (compute_us_.size() < compute_us_.capacity()) {
+    compute_us_.push_back(r.compute_us);
+    iterations_.push_back(r.qp_iterations);
+  }
+  s.min_distance = std::min(s.min_distance, r.min_distance);
+
+  // Phases: the first started cycle enters the initial states; then every transition.
+  const std::array<int, 2> states{iiwa_region.active(), lwr_region.active()};
+  const std::array<double, 2> nominal{active_nominal_duration(iiwa_region), active_nominal_duration(lwr_region)};
+  for (std::size_t a = 0; a < 2; ++a) {
+    int& count = s.phase_count[a];
+    const bool changed = (report.transitions >> a) & 1u;
+    if (count == 0 || changed) {
+      if (count > 0) s.phases[a][static_cast<std::size_t>(count - 1)].end = t;
+      if (count < AssemblySummary::kMaxPhases) s.phases[a][static_cast<std::size_t>(count++)] = {states[a], t, -1.0, nominal[a]};
+      if (states[a] == cell::IiwaRegion::index_of<cell::Finished> && !s.finished[a]) {
+        s.finished[a] = true;
+        s.finish_time[a] = t;
+      }
+    }
+  }
+  if (in_pre_pick && pre_pick_entered_ < 0.0) {
+    pre_pick_entered_ = t;
+    s.pre_pick_cruise_rate = pre_pick.first.profile().chidot_limit();
+  }
+  // The pushes: progress at each window's edges, and its rate 1.5 s after each one.
+  if (pre_pick_entered_ >= 0.0 && in_pre_pick) {
+    const double rel = t - pre_pick_entered_;
+    for (std::size_t w = 0; w < 2; ++w) {
+      const PushWindow& window = push_.windows[w];
+      if (std::abs(rel - window.start) < 0.5 * dt_) {
+        s.push_s_start[w] = pre_pick.progress();
+        s.push_s_nominal_start[w] = pre_pick.first.profile().chi(rel);
+      }
+      if (std::abs(rel - window.end) < 0.5 * dt_) {
+        s.push_s_end[w] = pre_pick.progress();
+        s.push_nominal_advance[w] = s.pre_pick_cruise_rate * (window.end - window.start);
+      }
+      if (std::abs(rel - window.end - 1.5) < 0.5 * dt_) s.resume_rate[w] = pre_pick.progress_rate();
+    }
+  }
+  // Synchronization.
+  if (r.coupled) {
+    if (s.sync_start < 0.0) s.sync_start = t;
+    s.max_sync_error = std::max(s.max_sync_error, r.sync_error);
+    if (t - s.sync_start >= 1.0) s.max_sync_error_after_1s = std::max(s.max_sync_error_after_1s, r.sync_error);
+    if (r.sync_error >= 0.02) s.sync_below_002 = t - s.sync_start;
+    else if (s.sync_below_002 < 0.0) s.sync_below_002 = 0.0;
+  }
+}
+
+AssemblySummary AssemblyRecorder::summary(const cell::Controller& controller) const {
+  AssemblySummary s = summary_;
+  s.compute_median_us = percentile(compute_us_, 0.5);
+  s.compute_p99_us = percentile(compute_us_, 0.99);
+  s.compute_max_us = compute_us_.empty() ? 0.0 : *std::max_element(compute_us_.begin(), compute_us_.end());
+  std::vector<double> iterations(iterations_.begin(), iterations_.end());
+  s.iterations_median = static_cast<int>(percentile(iterations, 0.5));
+  s.iterations_max = iterations_.empty() ? 0 : *std::max_element(iterations_.begin(), iterations_.end());
+  // The iiwa's nominal time: its motions' profiles, the two gripper strokes, the guarded
+  // approach's 5 cm at its speed and the insertion's depth at its nominal speed.
+  double nominal = 0.0;
+  for (int k = 0; k < s.phase_count[kIiwaArm]; ++k) nominal += s.phases[kIiwaArm][static_cast<std::size_t>(k)].nominal;
+  const auto& region = controller.machine().region<kIiwaArm>();
+  const auto& guarded = region.skill<cell::GuardedApproach>().parameters;
+  const auto& insert = region.skill<cell::Insert>().parameters;
+  s.iiwa_nominal_total = nominal + 2 * 0.3 + guarded.expected_distance / guarded.speed + insert.depth / insert.nominal_speed;
+  return s;
+}
+
+}  // namespace concerto::board

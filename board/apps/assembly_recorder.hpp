@@ -1,0 +1,124 @@
+// What a run of the dual-arm assembly measured, cycle by cycle and in summary: the state
+// changes, the pushes' effect on the iiwa's pre-pick, the synchronization error, the
+// distance between the arms, the controller's timing. Fed from the controller's report
+// after each cycle, whatever drives the cell (the in-process simulation or the FRI link).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "cell/dual_arm_cell.hpp"
+#include "sim/human_push.hpp"
+
+namespace concerto::board {
+
+// One cycle of the run, for the CSV trace (trivially copyable: it travels through a ring).
+struct TraceRecord {
+  double t = 0.0;                           // s
+  std::array<std::int8_t, 2> state{};       // active state index per arm (iiwa, LWR4)
+  std::array<double, 2> progress{};         // the active state's progress s per arm
+  double scaling = 0.0;                     // w of the iiwa's pre-pick weight scaling
+  double motion_task_weight = 0.0;          // the pre-pick motion's scaled task weight (1 - w) w_t
+  double motion_progress_weight = 0.0;      // its scaled progress weight (1 - w) w_p
+  double admittance_weight = 0.0;           // the admittance's scaled weight w w_t
+  double iiwa_force = 0.0;                  // |F| measured at the iiwa's flange after the tare, N
+  double lwr_force = 0.0;                   // the same at the LWR4's, N
+  double push = 0.0;                        // |F| of the person's push, N (truth)
+  double min_distance = 0.0;                // between the arms' capsules, m
+  double sync_error = 0.0;                  // |s_slave - s_master| while the coupling is active, else 0
+  bool coupled = false;
+  std::array<double, 14> q{};               // measured, rad (iiwa 0-6, LWR4 7-13)
+  std::array<double, 14> q_cmd{};           // commanded, rad
+  int qp_iterations = 0;
+  double compute_us = 0.0;
+  std::uint8_t status = 0;                  // control::CycleStatus
+};
+
+struct PhaseRecord {
+  int state = -1;
+  double start = 0.0;          // s
+  double end = -1.0;           // s, -1 while active
+  double nominal = 0.0;        // s: the motion's profile duration (Cartesian motions), else 0
+};
+
+// What the run measured.
+struct AssemblySummary {
+  static constexpr int kMaxPhases = 24;
+  std::array<std::array<PhaseRecord, kMaxPhases>, 2> phases{};
+  std::array<int, 2> phase_count{};
+  std::array<bool, 2> finished{};            // reached "finished"
+  std::array<double, 2> finish_time{};       // s
+  std::array<bool, 2> inserted{};            // the rotor released at the depth reached
+  std::array<double, 2> insertion_depth{};   // m below the bore's entry at the release
+  std::array<double, 2> peak_insertion_force{};  // N, contact force during guarded approach and insertion (truth)
+  double min_distance = 1e9;                 // m, over the run after the start
+  double max_sync_error = 0.0;               // while coupled
+  double max_sync_error_after_1s = 0.0;      // while coupled, from 1 s after the slave started
+  double sync_start = -1.0;                  // s, the coupling's first cycle
+  double sync_below_002 = -1.0;              // s after sync_start when the error was last >= 0.02 (0 if never)
+  // The iiwa's pre-pick under the pushes: its progress at each window's start and end, and
+  // the nominal advance over the window (cruise rate of its profile times the duration).
+  std::array<double, 2> push_s_start{};
+  std::array<double, 2> push_s_nominal_start{};  // the profile's s at each window's start (undisturbed)
+  std::array<double, 2> push_s_end{};
+  std::array<double, 2> push_nominal_advance{};
+  std::array<double, 2> resume_rate{};       // its progress rate 1.5 s after each push ended, 1/s
+  double pre_pick_cruise_rate = 0.0;          // 1/s
+  double iiwa_nominal_total = 0.0;            // s: profile durations + gripper times + guarded and insertion at nominal speed
+  std::uint64_t cycles = 0;
+  std::uint64_t fallbacks = 0;
+  std::uint64_t overruns = 0;
+  std::uint64_t safe_stop_cycles = 0;
+  std::uint32_t faults_seen = 0;              // FaultBit union over the run
+  int iterations_median = 0;
+  int iterations_max = 0;
+  double compute_median_us = 0.0;
+  double compute_p99_us = 0.0;
+  double compute_max_us = 0.0;
+};
+
+// The scenario's person: two 25 N pushes against the iiwa's pre-pick motion, 3.4-6.2 s and
+// 10.7-12.3 s after it began, ramped over 0.2 s.
+[[nodiscard]] inline PushProfile<2> pre_pick_pushes() noexcept {
+  PushProfile<2> push;
+  push.windows = {{{3.4, 6.2}, {10.7, 12.3}}};
+  push.magnitude = 25.0;
+  push.ramp = 0.2;
+  push.direction = (cell::iiwa_task().approach - cell::iiwa_task().grasp).normalized();
+  return push;
+}
+
+class AssemblyRecorder {
+ public:
+  // push: the person's schedule, relative to the iiwa's entry into its pre-pick (its
+  // windows are where the summary looks, pushed or not); cycles: how many cycles' timings
+  // to keep (reserved here: record() does not allocate); dt (s): the cycle.
+  AssemblyRecorder(const PushProfile<2>& push, std::size_t cycles, double dt);  // not RT
+
+  // After the controller's cycle at time t (s): q the measured positions (rad, iiwa 0-6,
+  // LWR4 7-13), push the person's force on the iiwa now (N, world).
+  void record(const cell::Controller& controller, double t, const std::array<double, 14>& q,
+              const Eigen::Vector3d& push) noexcept;
+  // The rotor of an arm was released at this depth (m below the bore's entry).
+  void released(int arm, double depth) noexcept;
+  // The largest contact force between a rotor and its bore so far (N, truth).
+  void contact(int arm, double force) noexcept;
+
+  [[nodiscard]] const TraceRecord& last() const noexcept { return record_; }
+  // s, when the iiwa entered its pre-pick; < 0 before.
+  [[nodiscard]] double pre_pick_entered() const noexcept { return pre_pick_entered_; }
+  [[nodiscard]] bool both_finished() const noexcept { return summary_.finished[0] && summary_.finished[1]; }
+  [[nodiscard]] AssemblySummary summary(const cell::Controller& controller) const;  // not RT: sorts copies
+
+ private:
+  PushProfile<2> push_;
+  double dt_;
+  double pre_pick_entered_ = -1.0;
+  TraceRecord record_;
+  AssemblySummary summary_;
+  std::vector<double> compute_us_;  // reserved at construction for the whole run
+  std::vector<int> iterations_;
+};
+
+}  // namespace concerto::board

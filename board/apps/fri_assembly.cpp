@@ -1,0 +1,278 @@
+#include "apps/fri_assembly.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace concerto::board {
+namespace {
+
+using cell::kIiwaArm;
+using cell::kLwrArm;
+
+// The joint-limit guard of both sessions: the chains' limits (rad).
+template <int kSegments, class Limits>
+void chain_limits(const SerialChain<kSegments>& chain, Limits& lower, Limits& upper) {
+  std::size_t k = 0;
+  for (int s = 0; s < chain.segment_count && k < lower.size(); ++s) {
+    const auto& segment = chain.segments[static_cast<std::size_t>(s)];
+    if (segment.type == JointType::kFixed) continue;
+    lower[k] = segment.lower;
+    upper[k] = segment.upper;
+    ++k;
+  }
+}
+
+template <std::size_t N>
+std::array<double, N> to_array(const cell::Vector7& v) {
+  std::array<double, N> a{};
+  for (std::size_t k = 0; k < N; ++k) a[k] = v[static_cast<Eigen::Index>(k)];
+  return a;
+}
+
+}  // namespace
+
+FriArmWorld::FriArmWorld(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max,
+                         const cell::ArmTask& task, Reports reports, std::uint64_t seed, GripperMailbox& gripper,
+                         ArmWorldTruth& truth)
+    : arm_(chain, home, velocity_max, task), reports_(reports), gripper_(gripper), truth_(truth),
+      rng_state_(seed * 0x9E3779B97F4A7C15ull + 1) {
+  torque_bias_ = {0.4, -0.3, 0.2, 0.5, -0.1, 0.05, 0.02};
+}
+
+// Box-Muller on splitmix64: allocation-free and the same on every platform.
+double FriArmWorld::gaussian() noexcept {
+  const auto next = [this] {
+    std::uint64_t z = (rng_state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  const double u1 = 1.0 - next();  // (0, 1]
+  const double u2 = next();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+}
+
+void FriArmWorld::step(const fri::SimulatedJointArray& commanded, double dt, fri::SimulatedArmSample& sample) noexcept {
+  // The gripper's mailbox: a new command number is a new command.
+  const std::uint32_t number = gripper_.command_number.load(std::memory_order_acquire);
+  if (number != seen_command_) {
+    seen_command_ = number;
+    port_.command = static_cast<GripperCommand>(gripper_.command.load(std::memory_order_relaxed));
+  }
+  cell::Vector7 target;
+  for (int j = 0; j < 7; ++j) target[j] = commanded[static_cast<std::size_t>(j)];
+  if (arm_.actuate(target, port_, dt)) {
+    truth_.release_depth.store(arm_.insertion_depth(), std::memory_order_relaxed);
+    truth_.releases.fetch_add(1, std::memory_order_release);
+  }
+  if (port_.done) gripper_.done_number.store(seen_command_, std::memory_order_release);
+  gripper_.closed.store(port_.closed, std::memory_order_release);
+
+  if (person_started_ != nullptr && push_origin_ < 0.0 && person_started_->load(std::memory_order_acquire))
+    push_origin_ = t_;
+  const Eigen::Vector3d push = push_origin_ >= 0.0 ? push_.force(t_ - push_origin_) : Eigen::Vector3d::Zero();
+  truth_.push.store(push.norm(), std::memory_order_relaxed);
+  const AssemblyArm::Vector6 w = arm_.load(push, dt);  // flange coordinates
+  if (arm_.contact().norm() > truth_.peak_contact.load(std::memory_order_relaxed))
+    truth_.peak_contact.store(arm_.contact().norm(), std::memory_order_relaxed);
+  t_ += dt;
+
+  // What the controller reports: the joint torques the wrench causes, tau = J' [R F; R T]
+  // (J at the flange origin, world coordinates), and for the KRC its own wrench estimate.
+  const Frame& flange = arm_.kinematics().flange();
+  Eigen::Matrix<double, 6, 1> w_world;
+  w_world << flange.rotation * w.head<3>(), flange.rotation * w.tail<3>();
+  const Eigen::Matrix<double, 7, 1> tau = arm_.kinematics().flange_jacobian().transpose() * w_world;
+  for (std::size_t k = 0; k < 7; ++k) {
+    sample.measured_position[k] = arm_.position()[static_cast<Eigen::Index>(k)];
+    sample.external_torque[k] = tau[static_cast<Eigen::Index>(k)];
+    if (reports_ == Reports::kExternalTorques) sample.external_torque[k] += torque_bias_[k] + torque_sigma_ * gaussian();
+  }
+  if (reports_ == Reports::kTcpWrench) {
+    for (std::size_t k = 0; k < 6; ++k)
+      sample.tcp_wrench[k] = w[static_cast<Eigen::Index>(k)] + (k < 3 ? force_sigma_ : moment_sigma_) * gaussian();
+  }
+}
+
+FriAssembly::FriAssembly(const FriAssemblyOptions& options)
+    : options_(options),
+      recorder_(pre_pick_pushes(), static_cast<std::size_t>(options.duration / (1e-3 * options.period_ms)) + 16,
+                1e-3 * options.period_ms) {
+  const double dt = 1e-3 * options.period_ms;
+  control::ControllerParameters parameters;
+  parameters.cycle_time = dt;
+  parameters.compute_budget_ns = 1e9 * dt;
+  parameters.max_sample_age_ns = options.max_sample_age_ns;
+  controller_ = std::make_unique<cell::Controller>(parameters, cell::make_machine());
+  cell::configure(*controller_);
+
+  iiwa_world_ = std::make_unique<FriArmWorld>(robots::kKukaIiwa14, cell::iiwa_home(), 1.4, cell::iiwa_task(),
+                                              FriArmWorld::Reports::kExternalTorques, options.seed * 2 + 1,
+                                              grippers_[kIiwaArm], truth_[kIiwaArm]);
+  if (options.disturbance) iiwa_world_->add_person(&pre_pick_started_);
+  lwr_world_ = std::make_unique<FriArmWorld>(cell::lwr4_in_world(), cell::lwr_home(), 1.9, cell::lwr_task(),
+                                             FriArmWorld::Reports::kTcpWrench, options.seed * 2 + 2, grippers_[kLwrArm],
+                                             truth_[kLwrArm]);
+  sunrise_ = std::make_unique<fri::SimulatedSunrise>();
+  krc_ = std::make_unique<fri::lwr4::SimulatedKrc>();
+
+  fri::DualArmLinkConfig link;
+  link.iiwa_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
+  link.lwr_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
+  chain_limits(robots::kKukaIiwa14, link.iiwa.lower_limit, link.iiwa.upper_limit);
+  chain_limits(robots::kKukaLwr4, link.lwr.lower_limit, link.lwr.upper_limit);
+  // The step guard: the fastest joint (1.9 rad/s) over one period, with room for the
+  // controller's own rounding; both controllers refuse 2 mrad per message.
+  link.iiwa.max_step = link.lwr.max_step = 0.002;
+  link.iiwa.max_torque.fill(100.0);
+  link.clock = options.clock;
+  link.timer_period_ns = static_cast<std::int64_t>(options.period_ms) * 1'000'000;
+  link_ = std::make_unique<fri::DualArmLink>(link);
+
+  (void)iiwa_model_.configure(robots::kKukaIiwa14);
+  FlangeWrenchEstimatorSettings estimator;
+  estimator.sample_period_s = dt;
+  estimator.tare_samples = 100;
+  estimator.cutoff_hz = 10.0;
+  (void)iiwa_estimator_.configure(estimator);
+}
+
+FriAssembly::~FriAssembly() {
+  if (sunrise_thread_.joinable() || krc_thread_.joinable()) finish();
+}
+
+bool FriAssembly::start(const char*& reason) {
+  link_status_ = link_->open();
+  if (link_status_ != fri::DualArmLinkStatus::kOk) {
+    reason = fri::to_string(link_status_);
+    return false;
+  }
+  fri::SimulatedSunriseConfig sunrise;
+  sunrise.client_port = link_->iiwa_endpoint().bound_port();
+  sunrise.send_period_ms = options_.period_ms;
+  sunrise.messages_per_state = {20, 20, 20, std::numeric_limits<int>::max(), 20};
+  sunrise.start_position = to_array<7>(cell::iiwa_home());
+  sunrise.faults = options_.iiwa_faults;
+  sunrise.arm = iiwa_world_.get();
+  if (sunrise_->open(sunrise) != fri::UdpStatus::kOk) {
+    reason = "the simulated Sunrise controller's socket did not open";
+    return false;
+  }
+  fri::lwr4::SimulatedKrcConfig krc;
+  krc.client_port = link_->lwr_endpoint().bound_port();
+  krc.send_period_ms = options_.period_ms;
+  krc.command_messages = std::numeric_limits<int>::max();
+  krc.max_messages = std::numeric_limits<int>::max();
+  krc.start_position = to_array<7>(cell::lwr_home());
+  krc.faults = options_.lwr_faults;
+  krc.arm = lwr_world_.get();
+  if (krc_->open(krc) != fri::UdpStatus::kOk) {
+    reason = "the simulated KRC's socket did not open";
+    return false;
+  }
+  link_->set_iiwa_controller_port(sunrise_->port());
+  link_->set_lwr_controller_port(krc_->port());
+  sunrise_thread_ = std::thread([this] {
+    sunrise_report_ = sunrise_->run();
+    sunrise_done_.store(true, std::memory_order_release);
+  });
+  krc_thread_ = std::thread([this] {
+    krc_report_ = krc_->run();
+    krc_done_.store(true, std::memory_order_release);
+  });
+  return true;
+}
+
+void FriAssembly::exchange_grippers_in() noexcept {
+  for (std::size_t a = 0; a < 2; ++a) {
+    GripperPort& port = io_.grippers[a];
+    port.done = gripper_sent_[a] > 0 && grippers_[a].done_number.load(std::memory_order_acquire) == gripper_sent_[a];
+    port.closed = grippers_[a].closed.load(std::memory_order_acquire);
+  }
+}
+
+void FriAssembly::exchange_grippers_out() noexcept {
+  for (std::size_t a = 0; a < 2; ++a) {
+    GripperPort& port = io_.grippers[a];
+    if (port.command == GripperCommand::kNone) continue;
+    grippers_[a].command.store(static_cast<std::uint8_t>(port.command), std::memory_order_relaxed);
+    grippers_[a].command_number.store(++gripper_sent_[a], std::memory_order_release);
+    port.command = GripperCommand::kNone;
+    port.done = false;
+  }
+}
+
+void FriAssembly::sense(std::int64_t now_ns) noexcept {
+  auto& iiwa = controller_->robot<kIiwaArm>();
+  auto& lwr = controller_->robot<kLwrArm>();
+  iiwa.measured = link_->iiwa().joint_state();
+  lwr.measured = link_->lwr().joint_state();
+  lwr.wrench = link_->lwr_wrench();
+  // Each new iiwa sample once through the estimator (its tare and filter count samples).
+  if (iiwa.measured.valid && iiwa.measured.stamp_ns != last_iiwa_stamp_) {
+    last_iiwa_stamp_ = iiwa.measured.stamp_ns;
+    iiwa_model_.update(iiwa.measured.position.data());
+    const FlangeWrenchEstimate estimate = iiwa_estimator_.update(
+        iiwa.measured.external_torque, iiwa_model_.flange_jacobian(), iiwa_model_.flange().rotation, iiwa.measured.stamp_ns);
+    iiwa_wrench_ = estimate.wrench;
+  }
+  iiwa.wrench = iiwa_wrench_;
+  (void)now_ns;
+}
+
+bool FriAssembly::step() noexcept {
+  fri::CycleTick tick;
+  link_status_ = link_->wait_cycle(tick);
+  if (link_status_ != fri::DualArmLinkStatus::kOk) return false;
+  last_cycle_ns_ = tick.now_ns;
+  sense(tick.now_ns);
+  exchange_grippers_in();
+  controller_->update(tick.now_ns, io_);
+  exchange_grippers_out();
+  link_->send(controller_->robot<kIiwaArm>().command, controller_->robot<kLwrArm>().command);
+
+  const auto& report = controller_->report();
+  if (report.status != control::CycleStatus::kNotStarted) {
+    std::array<double, 14> q{};
+    for (std::size_t j = 0; j < 7; ++j) {
+      q[j] = controller_->robot<kIiwaArm>().measured.position[j];
+      q[7 + j] = controller_->robot<kLwrArm>().measured.position[j];
+    }
+    for (int a = 0; a < 2; ++a) {
+      const auto k = static_cast<std::size_t>(a);
+      recorder_.contact(a, truth_[k].peak_contact.load(std::memory_order_relaxed));
+      const std::uint32_t releases = truth_[k].releases.load(std::memory_order_acquire);
+      if (releases != releases_seen_[k]) {
+        releases_seen_[k] = releases;
+        recorder_.released(a, truth_[k].release_depth.load(std::memory_order_relaxed));
+      }
+    }
+    recorder_.record(*controller_, t_, q, Eigen::Vector3d(push_truth(), 0.0, 0.0));
+    if (recorder_.pre_pick_entered() >= 0.0) pre_pick_started_.store(true, std::memory_order_release);
+    t_ += controller_->parameters().cycle_time;
+  }
+  ++cycle_;
+  if (report.status == control::CycleStatus::kSafeStop) {
+    if (fault_since_ < 0.0) fault_since_ = t_;
+  } else {
+    fault_since_ = -1.0;
+  }
+  const bool stuck = fault_since_ >= 0.0 && t_ - fault_since_ >= 1.0;
+  return !recorder_.both_finished() && !stuck && t_ < options_.duration;
+}
+
+void FriAssembly::finish() {
+  sunrise_->request_stop();
+  krc_->request_stop();
+  // Both walks end with messages that still want answers (the KRC's monitor mode): keep
+  // the link running, with the last commands, until both threads are done.
+  while (!sunrise_done_.load(std::memory_order_acquire) || !krc_done_.load(std::memory_order_acquire)) {
+    fri::CycleTick tick;
+    if (link_->wait_cycle(tick) != fri::DualArmLinkStatus::kOk) break;
+    link_->send(controller_->robot<kIiwaArm>().command, controller_->robot<kLwrArm>().command);
+  }
+  if (sunrise_thread_.joinable()) sunrise_thread_.join();
+  if (krc_thread_.joinable()) krc_thread_.join();
+}
+
+}  // namespace concerto::board

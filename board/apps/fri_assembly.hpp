@@ -1,0 +1,170 @@
+// The dual-arm compressor assembly over KUKA FRI (concerto-demo --port fri): the same cell
+// and controller as the in-process simulation, but each arm behind its own simulated robot
+// controller on loopback UDP (a Sunrise controller for the iiwa, a KRC for the LWR4), the
+// control cycle clocked by the iiwa's packets (or a local timer) through fri::DualArmLink,
+// in real time. The simulated world of each arm (servo, gripper, rotor, bore, the person's
+// pushes on the iiwa) runs in its controller's thread: what the arm feels reaches the
+// client only as the controller reports it, external joint torques for the iiwa (turned
+// into a flange wrench by FlangeWrenchEstimator) and the KRC's wrench estimate for the LWR4.
+// The grippers are not on FRI: a cell drives them over its own I/O, here a pair of atomic
+// mailboxes between the client and each arm's world.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <thread>
+
+#include "apps/assembly_recorder.hpp"
+#include "cell/dual_arm_cell.hpp"
+#include "concerto/kinematics/chain_kinematics.hpp"
+#include "concerto/kinematics/flange_wrench_estimator.hpp"
+#include "sim/assembly_arm.hpp"
+#include "fri/dual_arm_link.hpp"
+#include "fri/simulated_krc.hpp"
+#include "fri/simulated_sunrise.hpp"
+
+namespace concerto::board {
+
+struct FriAssemblyOptions {
+  double duration = 120.0;         // s of cycles at most (the run ends earlier when both arms finished)
+  bool disturbance = true;         // the person's two pushes on the iiwa during its pre-pick
+  std::uint64_t seed = 1;          // of the simulated torque and wrench noise
+  std::uint32_t period_ms = 1;     // both controllers' send period; the cycle's under kIiwaPackets
+  fri::CycleClock clock = fri::CycleClock::kIiwaPackets;
+  std::int64_t max_sample_age_ns = 3'000'000;  // the controller's age check (the LWR4's latest sample)
+  fri::NetworkFaults iiwa_faults;              // on the Sunrise -> client path
+  fri::lwr4::SimulatedKrcFaults lwr_faults;    // on the KRC -> client path
+};
+
+// A gripper over the cell's own I/O: the client posts numbered commands, the arm's world
+// reports the number of the last one it completed and whether the fingers are closed.
+struct GripperMailbox {
+  std::atomic<std::uint32_t> command_number{0};
+  std::atomic<std::uint8_t> command{0};  // GripperCommand
+  std::atomic<std::uint32_t> done_number{0};
+  std::atomic<bool> closed{false};
+};
+
+// What each arm's world publishes for the run's record (truth the client cannot measure).
+struct ArmWorldTruth {
+  std::atomic<double> peak_contact{0.0};     // N, rotor on bore
+  std::atomic<double> release_depth{0.0};    // m below the bore's entry at the last release
+  std::atomic<std::uint32_t> releases{0};
+  std::atomic<double> push{0.0};             // N, the person's force on the arm now
+};
+
+// One arm's world behind its simulated controller (runs in that controller's thread).
+class FriArmWorld final : public fri::SimulatedArm {
+ public:
+  enum class Reports : std::uint8_t { kExternalTorques, kTcpWrench };  // iiwa (Sunrise), LWR4 (KRC)
+
+  FriArmWorld(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max, const cell::ArmTask& task,
+              Reports reports, std::uint64_t seed, GripperMailbox& gripper, ArmWorldTruth& truth);
+
+  // The person pushes (pre_pick_pushes()) from when `started` is first seen set: the client
+  // raises it when the iiwa enters its pre-pick, as the person sees the arm move off.
+  void add_person(const std::atomic<bool>* started) noexcept { person_started_ = started; }
+
+  void step(const fri::SimulatedJointArray& commanded, double dt, fri::SimulatedArmSample& sample) noexcept override;
+
+ private:
+  AssemblyArm arm_;
+  Reports reports_;
+  GripperMailbox& gripper_;
+  ArmWorldTruth& truth_;
+  GripperPort port_;
+  std::uint32_t seen_command_ = 0;
+  const std::atomic<bool>* person_started_ = nullptr;
+  PushProfile<2> push_ = pre_pick_pushes();
+  double t_ = 0.0;               // s, the world's time (the controller's messages x period)
+  double push_origin_ = -1.0;    // s, when the person started
+  std::uint64_t rng_state_;
+  // The robot's own model error in its external torques (N m, removed by the client's
+  // tare) and the noise on them (N m) or on the KRC's wrench (N, N m).
+  std::array<double, 7> torque_bias_{};
+  double torque_sigma_ = 0.1;
+  double force_sigma_ = 0.5;
+  double moment_sigma_ = 0.02;
+  [[nodiscard]] double gaussian() noexcept;
+};
+
+class FriAssembly {
+ public:
+  explicit FriAssembly(const FriAssemblyOptions& options);  // not RT
+  ~FriAssembly();
+  FriAssembly(const FriAssembly&) = delete;
+  FriAssembly& operator=(const FriAssembly&) = delete;
+
+  // Opens the client's endpoints and both simulated controllers on 127.0.0.1 and starts
+  // their threads. False with a reason (a static string) when something would not open.
+  [[nodiscard]] bool start(const char*& reason);  // not RT
+
+  // One cycle: waits for the clock, senses both arms, runs the controller, sends both
+  // commands. False once the run is over (both arms finished, a latched fault for 1 s, the
+  // duration reached, or the link failed).
+  bool step() noexcept;
+
+  // Ends both controllers' walks (Sunrise to IDLE, the KRC to monitor mode), answers them
+  // until their threads end, and joins them (not RT).
+  void finish();
+
+  [[nodiscard]] const TraceRecord& record() const noexcept { return recorder_.last(); }
+  [[nodiscard]] const cell::Controller& controller() const noexcept { return *controller_; }
+  [[nodiscard]] double time() const noexcept { return t_; }
+  // CLOCK_MONOTONIC of the last cycle (ns).
+  [[nodiscard]] std::int64_t last_cycle_ns() const noexcept { return last_cycle_ns_; }
+  [[nodiscard]] std::uint64_t cycle() const noexcept { return cycle_; }
+  [[nodiscard]] std::uint64_t transitions() const noexcept { return controller_->report().transitions; }
+  [[nodiscard]] AssemblySummary summary() const { return recorder_.summary(*controller_); }  // not RT
+  [[nodiscard]] const fri::DualArmLink& link() const noexcept { return *link_; }
+  [[nodiscard]] fri::DualArmLinkStatus link_status() const noexcept { return link_status_; }
+  // Valid after finish().
+  [[nodiscard]] const fri::SimulatedSunriseReport& sunrise_report() const noexcept { return sunrise_report_; }
+  [[nodiscard]] const fri::lwr4::SimulatedKrcReport& krc_report() const noexcept { return krc_report_; }
+  // The iiwa's flange wrench estimate of the last cycle (flange coordinates).
+  [[nodiscard]] const Wrench& iiwa_wrench() const noexcept { return iiwa_wrench_; }
+  // The person's force on the iiwa (truth, N) at the last cycle.
+  [[nodiscard]] double push_truth() const noexcept { return truth_[cell::kIiwaArm].push.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t trace_drops() const noexcept { return trace_drops_; }
+  void count_trace_drop() noexcept { ++trace_drops_; }
+
+ private:
+  void sense(std::int64_t now_ns) noexcept;
+  void exchange_grippers_in() noexcept;
+  void exchange_grippers_out() noexcept;
+
+  FriAssemblyOptions options_;
+  std::unique_ptr<cell::Controller> controller_;
+  cell::CellIo io_;
+  std::array<GripperMailbox, 2> grippers_;
+  std::array<std::uint32_t, 2> gripper_sent_{};
+  std::array<ArmWorldTruth, 2> truth_;
+  std::atomic<bool> pre_pick_started_{false};
+  std::unique_ptr<FriArmWorld> iiwa_world_;
+  std::unique_ptr<FriArmWorld> lwr_world_;
+  std::unique_ptr<fri::SimulatedSunrise> sunrise_;
+  std::unique_ptr<fri::lwr4::SimulatedKrc> krc_;
+  std::unique_ptr<fri::DualArmLink> link_;
+  std::thread sunrise_thread_;
+  std::thread krc_thread_;
+  std::atomic<bool> sunrise_done_{false};
+  std::atomic<bool> krc_done_{false};
+  fri::SimulatedSunriseReport sunrise_report_;
+  fri::lwr4::SimulatedKrcReport krc_report_;
+  fri::DualArmLinkStatus link_status_ = fri::DualArmLinkStatus::kOk;
+  ChainKinematics<7> iiwa_model_;  // the client's model of the iiwa, for the wrench estimate
+  FlangeWrenchEstimator<7> iiwa_estimator_;
+  Wrench iiwa_wrench_;
+  std::int64_t last_iiwa_stamp_ = -1;
+  std::array<std::uint32_t, 2> releases_seen_{};
+  AssemblyRecorder recorder_;
+  double t_ = 0.0;
+  std::int64_t last_cycle_ns_ = 0;
+  std::uint64_t cycle_ = 0;
+  double fault_since_ = -1.0;
+  std::uint64_t trace_drops_ = 0;
+};
+
+}  // namespace concerto::board

@@ -1,0 +1,196 @@
+#include "fri/dual_arm_link.hpp"
+
+#include <poll.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+
+namespace concerto::fri {
+namespace {
+
+std::int64_t monotonic_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+constexpr std::int64_t kMinPeriodNs = 100'000;        // 10 kHz: faster than any FRI controller sends
+constexpr std::int64_t kMaxPeriodNs = 1'000'000'000;  // 1 Hz
+
+}  // namespace
+
+const char* to_string(DualArmLinkStatus status) noexcept {
+  switch (status) {
+    case DualArmLinkStatus::kOk: return "ok";
+    case DualArmLinkStatus::kBadIiwaConfig: return "the iiwa session's configuration is invalid";
+    case DualArmLinkStatus::kBadPeriod: return "the timer period is not within 100 us .. 1 s";
+    case DualArmLinkStatus::kIiwaSocket: return "the iiwa's UDP endpoint did not open";
+    case DualArmLinkStatus::kLwrSocket: return "the LWR4's UDP endpoint did not open";
+    case DualArmLinkStatus::kSocketError: return "a socket failed while waiting for the cycle";
+  }
+  return "?";
+}
+
+DualArmLink::DualArmLink(const DualArmLinkConfig& config) noexcept
+    : config_(config), iiwa_(config.iiwa), lwr_(config.lwr) {}
+
+DualArmLinkStatus DualArmLink::open() noexcept {
+  if (validate(config_.iiwa) != IiwaConfigStatus::kOk) return DualArmLinkStatus::kBadIiwaConfig;
+  if (config_.timer_period_ns < kMinPeriodNs || config_.timer_period_ns > kMaxPeriodNs) {
+    return DualArmLinkStatus::kBadPeriod;
+  }
+  if (iiwa_udp_.open(config_.iiwa_udp) != UdpStatus::kOk) return DualArmLinkStatus::kIiwaSocket;
+  if (lwr_udp_.open(config_.lwr_udp) != UdpStatus::kOk) return DualArmLinkStatus::kLwrSocket;
+  const std::int64_t now = monotonic_ns();
+  last_cycle_ns_ = now;
+  last_iiwa_ns_ = now;
+  const bool timer = config_.clock == CycleClock::kLocalTimer;
+  deadline_ns_ = now + (timer ? 1 : config_.iiwa.lost_after_periods) * config_.timer_period_ns;
+  return DualArmLinkStatus::kOk;
+}
+
+std::int64_t DualArmLink::cycle_period_ns() const noexcept {
+  if (config_.clock == CycleClock::kIiwaPackets && iiwa_.received()) {
+    return static_cast<std::int64_t>(iiwa_.send_period_ms()) * iiwa_.receive_multiplier() * 1'000'000;
+  }
+  return config_.timer_period_ns;
+}
+
+DualArmLinkStatus DualArmLink::wait_cycle(CycleTick& tick) noexcept {
+  const bool timer = config_.clock == CycleClock::kLocalTimer;
+  for (;;) {
+    std::int64_t now = monotonic_ns();
+    if (now >= deadline_ns_) {
+      // Whatever arrived while this thread was not running first: a loop that woke late
+      // (the host stalled it) finds the robots' messages waiting, and they, not the timer,
+      // make the cycle; the timer ticks only for a robot that really fell silent.
+      bool cycle_due = false;
+      if (!drain_lwr(now) || !drain_iiwa(now, cycle_due)) return DualArmLinkStatus::kSocketError;
+      if (cycle_due) {
+        begin_cycle(tick, now, false);
+        return DualArmLinkStatus::kOk;
+      }
+      if (now < deadline_ns_) continue;  // an iiwa message moved the fallback's deadline
+      const std::int64_t period = cycle_period_ns();
+      // A deadline more than a period behind restarts the schedule from now: no burst of
+      // catch-up cycles after a stall.
+      deadline_ns_ = now - deadline_ns_ > period ? now + period : deadline_ns_ + period;
+      begin_cycle(tick, now, !timer);
+      return DualArmLinkStatus::kOk;
+    }
+    pollfd fds[2] = {{iiwa_udp_.native_handle(), POLLIN, 0}, {lwr_udp_.native_handle(), POLLIN, 0}};
+    const std::int64_t wait = deadline_ns_ - now;
+    const timespec timeout{static_cast<time_t>(wait / 1'000'000'000), static_cast<long>(wait % 1'000'000'000)};
+    const int ready = ::ppoll(fds, 2, &timeout, nullptr);
+    if (ready < 0) {
+      if (errno == EINTR) continue;
+      return DualArmLinkStatus::kSocketError;
+    }
+    if (ready == 0) continue;
+    now = monotonic_ns();
+    if ((fds[1].revents & POLLIN) != 0 && !drain_lwr(now)) return DualArmLinkStatus::kSocketError;
+    if ((fds[0].revents & POLLIN) != 0) {
+      bool cycle_due = false;
+      if (!drain_iiwa(now, cycle_due)) return DualArmLinkStatus::kSocketError;
+      if (cycle_due) {
+        begin_cycle(tick, now, false);
+        return DualArmLinkStatus::kOk;
+      }
+    }
+  }
+}
+
+void DualArmLink::begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_driven) noexcept {
+  tick.now_ns = now_ns;
+  tick.timer_driven = timer_driven;
+  ++counters_.cycles;
+  if (timer_driven) ++counters_.timer_cycles;
+  if (counters_.cycles > 1 && now_ns - last_cycle_ns_ > counters_.max_cycle_gap_ns) {
+    counters_.max_cycle_gap_ns = now_ns - last_cycle_ns_;
+  }
+  last_cycle_ns_ = now_ns;
+  if (lwr_.received()) {
+    const std::int64_t age = now_ns - lwr_.joint_state().stamp_ns;
+    if (age > counters_.max_lwr_age_ns) counters_.max_lwr_age_ns = age;
+  }
+}
+
+// Every datagram queued: under kIiwaPackets the newest one due a reply clocks the cycle
+// (older ones, queued behind a stall, would only be answered late); under kLocalTimer each
+// one due a reply is answered at once with the last command.
+bool DualArmLink::drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept {
+  for (;;) {
+    std::size_t size = 0;
+    const UdpStatus status = iiwa_udp_.receive(buffer_, sizeof buffer_, size, 0);
+    if (status == UdpStatus::kTimeout) return true;
+    if (status == UdpStatus::kTruncated) continue;  // counted by the endpoint
+    if (status != UdpStatus::kOk) return false;
+    const IiwaMessageNote note = iiwa_.on_datagram(buffer_, size, now_ns);
+    if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kNoReplyDue) continue;
+    last_iiwa_ns_ = now_ns;
+    if (config_.clock == CycleClock::kLocalTimer) {
+      if (note == IiwaMessageNote::kReplyDue) reply_iiwa();
+      continue;
+    }
+    // The fallback timer waits for lost_after_periods of silence from here.
+    deadline_ns_ = now_ns + config_.iiwa.lost_after_periods * cycle_period_ns();
+    if (note == IiwaMessageNote::kReplyDue) {
+      cycle_due = true;
+      iiwa_reply_pending_ = true;
+    }
+  }
+}
+
+bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
+  for (;;) {
+    std::size_t size = 0;
+    const UdpStatus status = lwr_udp_.receive(buffer_, sizeof buffer_, size, 0);
+    if (status == UdpStatus::kTimeout) return true;
+    if (status == UdpStatus::kTruncated) {
+      ++counters_.lwr_malformed;
+      continue;
+    }
+    if (status != UdpStatus::kOk) return false;
+    if (lwr4::decode_measurement(buffer_, size, lwr_scratch_) != lwr4::CodecStatus::kOk) {
+      ++counters_.lwr_malformed;
+      continue;
+    }
+    lwr_.on_measurement(lwr_scratch_, now_ns);
+    if (!lwr_.reply_due()) continue;  // stale: nothing of it is used
+    lwr_message_ = lwr_scratch_;
+    const Eigen::Matrix<double, 6, 1> w = lwr4::tcp_wrench_in_xyz_order(lwr_message_.estimated_external_tcp_wrench);
+    lwr_wrench_.force = w.head<3>();
+    lwr_wrench_.torque = w.tail<3>();
+    lwr_wrench_.stamp_ns = now_ns;
+    lwr_wrench_.valid = w.allFinite();
+    (void)lwr_.make_reply(lwr_command_, lwr_reply_);  // its faults are counted by the session
+    if (lwr4::encode_command(lwr_reply_, buffer_, sizeof buffer_) != lwr4::CodecStatus::kOk ||
+        lwr_udp_.reply(buffer_, lwr4::kCommandSize) != UdpStatus::kOk) {
+      ++counters_.send_errors;
+    } else {
+      ++counters_.lwr_replies;
+    }
+  }
+}
+
+void DualArmLink::reply_iiwa() noexcept {
+  if (iiwa_.make_reply(iiwa_command_, iiwa_reply_) == IiwaReplyNote::kNotDue) return;
+  const EncodeResult encoded = encode_command(iiwa_reply_, buffer_, sizeof buffer_);
+  if (!encoded.ok() || iiwa_udp_.reply(buffer_, encoded.size) != UdpStatus::kOk) {
+    ++counters_.send_errors;
+  } else {
+    ++counters_.iiwa_replies;
+  }
+}
+
+void DualArmLink::send(const JointCommand<kIiwaJoints>& iiwa, const JointCommand<lwr4::kJoints>& lwr) noexcept {
+  iiwa_command_ = iiwa;
+  lwr_command_ = lwr;
+  if (iiwa_reply_pending_) {
+    iiwa_reply_pending_ = false;
+    reply_iiwa();
+  }
+}
+
+}  // namespace concerto::fri

@@ -1,0 +1,136 @@
+// Two FRI connections, one control cycle: an LBR iiwa over Sunrise FRI and an LWR4 over
+// FRI 1.0, each on its own UDP endpoint, driven by one clock.
+//
+// The clock (CycleClock):
+//  - kIiwaPackets: a cycle is due when a monitoring message of the iiwa arrives that is due
+//    a reply; the iiwa's reply leaves after the controller ran (send()), so its command is
+//    the cycle's. The cycle's period, and the controller's dt, is the iiwa's sendPeriod x
+//    receiveMultiplier. Should the iiwa fall silent for IiwaSessionConfig::lost_after_periods
+//    periods, a local timer at that period takes over (cycles flagged timer_driven) until
+//    its packets return: the controller keeps running, sees the iiwa's sample age and
+//    latches its fault, and brings the LWR4 to a standstill through its replies.
+//  - kLocalTimer: a cycle every timer_period_ns on CLOCK_MONOTONIC (absolute deadlines, as
+//    board/rt's PeriodicClock); both robots are answered as their messages arrive.
+// The robot that does not clock the cycle (the LWR4, or both under the timer) is answered
+// the moment its message arrives, with the last command the controller gave it, so a reply
+// never waits for the other robot's packets; the controller uses its latest sample, whose
+// age (now - arrival, one monotonic clock for both) it checks against max_sample_age_ns.
+//
+// No allocation, no exceptions; wait_cycle() blocks in ppoll (this is the transport, not
+// the controller's cycle).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "concerto/port/joint_command.hpp"
+#include "concerto/port/wrench.hpp"
+#include "fri/iiwa_session.hpp"
+#include "fri/lwr4_codec.hpp"
+#include "fri/lwr4_session.hpp"
+#include "fri/udp_endpoint.hpp"
+
+namespace concerto::fri {
+
+enum class CycleClock : std::uint8_t { kIiwaPackets, kLocalTimer };
+
+struct DualArmLinkConfig {
+  UdpConfig iiwa_udp;  // bind_port kIiwaDefaultPort on a real cell
+  UdpConfig lwr_udp;   // bind_port lwr4::kDefaultPort
+  IiwaSessionConfig iiwa;
+  lwr4::SessionConfig lwr;
+  CycleClock clock = CycleClock::kIiwaPackets;
+  // ns: the timer's period (kLocalTimer), and the cycle's period under kIiwaPackets until
+  // the iiwa's first message tells its own.
+  std::int64_t timer_period_ns = 1'000'000;
+};
+
+enum class DualArmLinkStatus : std::uint8_t {
+  kOk,
+  kBadIiwaConfig,  // validate(IiwaSessionConfig) failed
+  kBadPeriod,      // timer_period_ns < 100 us or above 1 s
+  kIiwaSocket,     // the iiwa's endpoint did not open (see iiwa_endpoint().last_errno())
+  kLwrSocket,      // the LWR4's
+  kSocketError,    // ppoll or a receive failed while waiting
+};
+
+[[nodiscard]] const char* to_string(DualArmLinkStatus status) noexcept;
+
+// What wait_cycle() found.
+struct CycleTick {
+  std::int64_t now_ns = 0;     // CLOCK_MONOTONIC of the cycle: the driving message's arrival, or the deadline's wake-up
+  bool timer_driven = false;   // kIiwaPackets only: the iiwa is silent and the fallback timer ticked
+};
+
+// Counts since open(), for the report and the tests.
+struct DualArmLinkCounters {
+  std::uint64_t cycles = 0;
+  std::uint64_t timer_cycles = 0;        // kIiwaPackets: cycles the fallback timer drove
+  std::uint64_t iiwa_replies = 0;
+  std::uint64_t lwr_replies = 0;
+  std::uint64_t lwr_malformed = 0;       // LWR4 datagrams that did not decode
+  std::uint64_t send_errors = 0;         // replies the socket refused
+  std::int64_t max_lwr_age_ns = 0;       // the LWR4 sample's largest age at a cycle
+  std::int64_t max_cycle_gap_ns = 0;     // the largest time between two cycles
+};
+
+class DualArmLink {
+ public:
+  explicit DualArmLink(const DualArmLinkConfig& config) noexcept;
+
+  // Checks the configuration and binds both endpoints (not in the cycle).
+  [[nodiscard]] DualArmLinkStatus open() noexcept;
+
+  // Waits for the next cycle, answering the non-driving robot's messages meanwhile.
+  [[nodiscard]] DualArmLinkStatus wait_cycle(CycleTick& tick) noexcept;
+
+  // The controller's commands of this cycle: the iiwa's reply, when its packet clocked the
+  // cycle, leaves now; both are kept for the replies until the next send().
+  void send(const JointCommand<kIiwaJoints>& iiwa, const JointCommand<lwr4::kJoints>& lwr) noexcept;
+
+  // The cycle's period (ns): the iiwa's sendPeriod x receiveMultiplier once known under
+  // kIiwaPackets, else timer_period_ns. The controller's dt.
+  [[nodiscard]] std::int64_t cycle_period_ns() const noexcept;
+
+  [[nodiscard]] const IiwaSession& iiwa() const noexcept { return iiwa_; }
+  [[nodiscard]] const lwr4::Session& lwr() const noexcept { return lwr_; }
+  // The LWR4's last accepted measurement and its KRC's wrench estimate at the flange (TCP at
+  // the flange, flange coordinates, N and N m, stamped with its arrival; invalid until one).
+  [[nodiscard]] const lwr4::Measurement& lwr_measurement() const noexcept { return lwr_message_; }
+  [[nodiscard]] const Wrench& lwr_wrench() const noexcept { return lwr_wrench_; }
+  [[nodiscard]] const UdpEndpoint& iiwa_endpoint() const noexcept { return iiwa_udp_; }
+  [[nodiscard]] const UdpEndpoint& lwr_endpoint() const noexcept { return lwr_udp_; }
+  // Accept datagrams from this source port only (0: any), for simulated controllers on
+  // ephemeral ports (not in the cycle).
+  void set_iiwa_controller_port(std::uint16_t port) noexcept { iiwa_udp_.set_controller_port(port); }
+  void set_lwr_controller_port(std::uint16_t port) noexcept { lwr_udp_.set_controller_port(port); }
+  [[nodiscard]] const DualArmLinkCounters& counters() const noexcept { return counters_; }
+
+ private:
+  // Each returns false on a socket error.
+  bool drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept;
+  bool drain_lwr(std::int64_t now_ns) noexcept;
+  void reply_iiwa() noexcept;
+  void begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_driven) noexcept;
+
+  DualArmLinkConfig config_;
+  UdpEndpoint iiwa_udp_;
+  UdpEndpoint lwr_udp_;
+  IiwaSession iiwa_;
+  lwr4::Session lwr_;
+  lwr4::Measurement lwr_message_;
+  lwr4::Measurement lwr_scratch_;  // decode buffer: a datagram that fails leaves lwr_message_ intact
+  Wrench lwr_wrench_;
+  CommandMessage iiwa_reply_;
+  lwr4::Command lwr_reply_;
+  JointCommand<kIiwaJoints> iiwa_command_;
+  JointCommand<lwr4::kJoints> lwr_command_;
+  std::uint8_t buffer_[kMaxDatagramSize]{};
+  bool iiwa_reply_pending_ = false;  // the cycle's driving iiwa message waits for send()
+  std::int64_t deadline_ns_ = 0;     // the timer's next deadline (the fallback's under kIiwaPackets)
+  std::int64_t last_cycle_ns_ = 0;
+  std::int64_t last_iiwa_ns_ = 0;    // the last iiwa message's arrival
+  DualArmLinkCounters counters_;
+};
+
+}  // namespace concerto::fri

@@ -1,0 +1,195 @@
+// The dual-arm assembly over KUKA FRI in real time: both arms behind simulated controllers
+// on loopback UDP, one cycle clocked by the iiwa's packets (or a local timer), the LWR4's
+// latest sample age-checked, the iiwa's flange wrench estimated from its external joint
+// torques. Each run is bounded (seconds of real time), so each test covers one stretch of
+// the scenario; the whole assembly runs in `concerto-demo --port fri`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "apps/fri_assembly.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace concerto::test {
+namespace {
+
+using board::AssemblySummary;
+using board::FriAssembly;
+using board::FriAssemblyOptions;
+namespace cell = board::cell;
+
+// This host's threads can be stalled for tens of milliseconds (a shared machine: 12.7 ms
+// wake-up lateness under SCHED_FIFO measured by concerto-latency --paced, 35 ms gaps seen);
+// the simulated controllers share its CPUs, so the age limit of the runs that must not
+// fault is well above that. The test of the age check itself silences the KRC for longer.
+constexpr std::int64_t kTolerantAgeNs = 100'000'000;
+
+const board::PhaseRecord* phase(const AssemblySummary& s, int arm, int state) {
+  for (int k = 0; k < s.phase_count[static_cast<std::size_t>(arm)]; ++k)
+    if (s.phases[static_cast<std::size_t>(arm)][static_cast<std::size_t>(k)].state == state)
+      return &s.phases[static_cast<std::size_t>(arm)][static_cast<std::size_t>(k)];
+  return nullptr;
+}
+
+TEST(DualArmLink, RejectsBadConfigurationsWithAReason) {
+  fri::DualArmLinkConfig config;
+  config.iiwa_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
+  config.lwr_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
+  config.iiwa.lower_limit.fill(-1.0);
+  config.iiwa.upper_limit.fill(1.0);
+  config.iiwa.max_torque.fill(10.0);
+  config.timer_period_ns = 50'000;  // 20 kHz
+  EXPECT_EQ(fri::DualArmLink(config).open(), fri::DualArmLinkStatus::kBadPeriod);
+  config.timer_period_ns = 1'000'000;
+  config.iiwa.max_step = 0.0;
+  EXPECT_EQ(fri::DualArmLink(config).open(), fri::DualArmLinkStatus::kBadIiwaConfig);
+  config.iiwa.max_step = 0.002;
+  config.lwr_udp.bind_address = "not an address";
+  EXPECT_EQ(fri::DualArmLink(config).open(), fri::DualArmLinkStatus::kLwrSocket);
+  EXPECT_STRNE(fri::to_string(fri::DualArmLinkStatus::kLwrSocket), "?");
+  config.lwr_udp.bind_address = "127.0.0.1";
+  EXPECT_EQ(fri::DualArmLink(config).open(), fri::DualArmLinkStatus::kOk);
+}
+
+// The iiwa's approach and its pre-pick through the first push, over FRI: the timing of the
+// in-process simulation, the push absorbed by the admittance through the estimated wrench,
+// every reply within both controllers' contracts, no allocation in the cycle.
+TEST(FriAssembly, PrePickUnderAPushOverFri) {
+  FriAssemblyOptions options;
+  options.duration = 11.8;  // through the first push (pre-pick 3.4-6.2 s) and 1.5 s after it
+  options.max_sample_age_ns = kTolerantAgeNs;
+  FriAssembly run(options);
+  const char* reason = "";
+  ASSERT_TRUE(run.start(reason)) << reason;
+  std::uint64_t allocations = 0;
+  double force_sum = 0.0;
+  int force_samples = 0;
+  double force_max = 0.0;
+  {
+    CountingScope scope;
+    while (run.step()) {
+      // The push's plateau, 0.3 s after it reached 25 N (the estimate's 10 Hz low-pass and
+      // the admittance settle): the estimated force against the truth.
+      const board::TraceRecord& r = run.record();
+      if (r.push > 24.99) {
+        force_max = std::fmax(force_max, r.iiwa_force);
+        force_sum += r.iiwa_force;
+        ++force_samples;
+      }
+    }
+    allocations = scope.allocations();
+  }
+  run.finish();
+  const AssemblySummary s = run.summary();
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(run.link_status(), fri::DualArmLinkStatus::kOk);
+
+  // Both controllers saw a conforming client all along.
+  EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
+  EXPECT_GT(run.sunrise_report().active_replies, 11'000u);
+  EXPECT_GT(run.krc_report().command_replies, 10'000u);
+
+  // The approach took its profile's time and the pre-pick began, as in the simulation.
+  const board::PhaseRecord* approach = phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::Approach>);
+  ASSERT_NE(approach, nullptr);
+  EXPECT_NEAR(approach->end - approach->start, approach->nominal, 0.1);
+  ASSERT_NE(phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::PrePick>), nullptr);
+  EXPECT_EQ(s.safe_stop_cycles, 0u);
+  EXPECT_EQ(s.fallbacks, 0u);
+  EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
+  EXPECT_GE(s.min_distance, 0.05 - 0.002);
+
+  // The push: the weight scaling gave way (the simulation: 1.0 % of the nominal advance)
+  // and the motion resumed at its cruise rate afterwards.
+  ASSERT_GT(s.push_nominal_advance[0], 0.1);
+  EXPECT_LT((s.push_s_end[0] - s.push_s_start[0]) / s.push_nominal_advance[0], 0.05);
+  EXPECT_NEAR(s.resume_rate[0], s.pre_pick_cruise_rate, 0.05 * s.pre_pick_cruise_rate);
+  // The estimated flange force during the push's plateau: 25 N through tau = J'W, the
+  // damped inverse and the tare (the admittance yields, so the push stays at 25 N).
+  std::printf("push 1 over FRI: advance %.1f %% of nominal, resume rate %.4f /s (cruise %.4f), estimated |F| mean %.2f N "
+              "max %.2f N over %d cycles at 25 N, approach %.3f s (profile %.3f s)\n",
+              100.0 * (s.push_s_end[0] - s.push_s_start[0]) / s.push_nominal_advance[0], s.resume_rate[0],
+              s.pre_pick_cruise_rate, force_sum / force_samples, force_max, force_samples, approach->end - approach->start,
+              approach->nominal);
+  ASSERT_GT(force_samples, 1000);
+  EXPECT_NEAR(force_sum / force_samples, 25.0, 2.5);
+  EXPECT_LT(force_max, 30.0);
+}
+
+// The LWR4 falls silent (its KRC's messages lost for 0.4 s): the controller keeps its
+// cycle on the iiwa's packets, finds the LWR4's latest sample too old once it passes the
+// age limit, latches the fault and brings both arms to a standstill without a jump.
+TEST(FriAssembly, ASilentLwr4IsAFaultAtTheAgeLimit) {
+  FriAssemblyOptions options;
+  options.duration = 6.0;
+  options.max_sample_age_ns = 50'000'000;
+  options.lwr_faults.network.burst_every = 2'500;  // from the KRC's 2,500th message (2.5 s) on
+  options.lwr_faults.network.burst_length = 400;
+  FriAssembly run(options);
+  const char* reason = "";
+  ASSERT_TRUE(run.start(reason)) << reason;
+  double age_at_fault = -1.0;
+  double age_before = -1.0;  // the LWR4 sample's age at the cycle before the fault
+  double age = 0.0;
+  std::uint32_t faults = 0;
+  while (run.step()) {
+    const auto& report = run.controller().report();
+    const double previous = age;
+    age = 1e-9 * static_cast<double>(run.last_cycle_ns() - run.controller().robot<cell::kLwrArm>().measured.stamp_ns);
+    if (report.status == control::CycleStatus::kSafeStop && age_at_fault < 0.0) {
+      faults = report.faults;
+      age_at_fault = age;
+      age_before = previous;
+    }
+  }
+  run.finish();
+  ASSERT_GE(age_at_fault, 0.0) << "no fault";
+  std::printf("LWR4 sample age at the fault %.2f ms, at the cycle before %.2f ms\n", 1e3 * age_at_fault, 1e3 * age_before);
+  EXPECT_NE(faults & control::kJointStateInvalid, 0u) << control::fault_name(faults);
+  // The first cycle past the limit faulted, not one before it (the iiwa's cycles go on at
+  // 1 kHz, so that is 50 ms plus at most a period, unless this host stalled the loop).
+  EXPECT_GT(age_at_fault, 0.050);
+  EXPECT_LE(age_before, 0.050);
+  // The iiwa was answered all along, never with a jump; the KRC saw no contract breach
+  // (its lost messages were answered by nobody, as they must be).
+  EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
+  EXPECT_GE(run.krc_report().lost, 400u);
+  // Standstill at the end: the last commanded velocities are zero.
+  EXPECT_LT(run.controller().robot<cell::kIiwaArm>().qdot.norm(), 1e-9);
+  EXPECT_LT(run.controller().robot<cell::kLwrArm>().qdot.norm(), 1e-9);
+}
+
+// A local timer clocks the cycle instead: both robots are answered as their messages
+// arrive, the controller runs once per timer period.
+TEST(FriAssembly, ALocalTimerClocksBothArms) {
+  FriAssemblyOptions options;
+  options.duration = 2.0;
+  options.clock = fri::CycleClock::kLocalTimer;
+  options.max_sample_age_ns = kTolerantAgeNs;
+  FriAssembly run(options);
+  const char* reason = "";
+  ASSERT_TRUE(run.start(reason)) << reason;
+  while (run.step()) {
+  }
+  const std::uint64_t cycles = run.link().counters().cycles;
+  run.finish();
+  const AssemblySummary s = run.summary();
+  EXPECT_EQ(run.link_status(), fri::DualArmLinkStatus::kOk);
+  EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.link().counters().timer_cycles, 0u);  // under kLocalTimer every cycle is the timer's, none a fallback
+  EXPECT_GT(cycles, 2'000u);
+  EXPECT_GT(run.sunrise_report().active_replies, 1'500u);
+  EXPECT_GT(run.krc_report().command_replies, 1'500u);
+  EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
+  // The approach moved on: 2 s of its 4.04 s profile.
+  EXPECT_GT(run.record().progress[cell::kIiwaArm], 0.2);
+}
+
+}  // namespace
+}  // namespace concerto::test
