@@ -32,9 +32,8 @@ std::array<double, N> to_array(const cell::Vector7& v) {
 }  // namespace
 
 FriArmWorld::FriArmWorld(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max,
-                         const cell::ArmTask& task, Reports reports, std::uint64_t seed, GripperMailbox& gripper,
-                         ArmWorldTruth& truth)
-    : arm_(chain, home, velocity_max, task), reports_(reports), gripper_(gripper), truth_(truth),
+                         const cell::ArmTask& task, Reports reports, std::uint64_t seed, ArmWorldTruth& truth)
+    : arm_(chain, home, velocity_max, task), reports_(reports), truth_(truth),
       rng_state_(seed * 0x9E3779B97F4A7C15ull + 1) {
   torque_bias_ = {0.4, -0.3, 0.2, 0.5, -0.1, 0.05, 0.02};
 }
@@ -52,12 +51,13 @@ double FriArmWorld::gaussian() noexcept {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
 }
 
-void FriArmWorld::step(const fri::SimulatedJointArray& commanded, double dt, fri::SimulatedArmSample& sample) noexcept {
-  // The gripper's mailbox: a new command number is a new command.
-  const std::uint32_t number = gripper_.command_number.load(std::memory_order_acquire);
-  if (number != seen_command_) {
-    seen_command_ = number;
-    port_.command = static_cast<GripperCommand>(gripper_.command.load(std::memory_order_relaxed));
+void FriArmWorld::step(const fri::SimulatedJointArray& commanded, std::uint16_t outputs, double dt,
+                       fri::SimulatedArmSample& sample) noexcept {
+  // The gripper's output: a new level is a new command.
+  const bool close = ((outputs >> cell::kGripperCloseBit) & 1u) != 0;
+  if (close != close_level_) {
+    close_level_ = close;
+    port_.command = close ? GripperCommand::kClose : GripperCommand::kOpen;
   }
   cell::Vector7 target;
   for (int j = 0; j < 7; ++j) target[j] = commanded[static_cast<std::size_t>(j)];
@@ -65,8 +65,9 @@ void FriArmWorld::step(const fri::SimulatedJointArray& commanded, double dt, fri
     truth_.release_depth.store(arm_.insertion_depth(), std::memory_order_relaxed);
     truth_.releases.fetch_add(1, std::memory_order_release);
   }
-  if (port_.done) gripper_.done_number.store(seen_command_, std::memory_order_release);
-  gripper_.closed.store(port_.closed, std::memory_order_release);
+  const bool opened = !arm_.gripper_closed() && !arm_.gripper_moving();
+  sample.inputs = static_cast<std::uint16_t>((arm_.gripper_closed() ? 1u << cell::kGripperClosedBit : 0u) |
+                                             (opened ? 1u << cell::kGripperOpenedBit : 0u));
 
   if (person_started_ != nullptr && push_origin_ < 0.0 && person_started_->load(std::memory_order_acquire))
     push_origin_ = t_;
@@ -108,11 +109,10 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
 
   iiwa_world_ = std::make_unique<FriArmWorld>(robots::kKukaIiwa14, cell::iiwa_home(), 1.4, cell::iiwa_task(),
                                               FriArmWorld::Reports::kExternalTorques, options.seed * 2 + 1,
-                                              grippers_[kIiwaArm], truth_[kIiwaArm]);
+                                              truth_[kIiwaArm]);
   if (options.disturbance) iiwa_world_->add_person(&pre_pick_started_);
   lwr_world_ = std::make_unique<FriArmWorld>(cell::lwr4_in_world(), cell::lwr_home(), 1.9, cell::lwr_task(),
-                                             FriArmWorld::Reports::kTcpWrench, options.seed * 2 + 2, grippers_[kLwrArm],
-                                             truth_[kLwrArm]);
+                                             FriArmWorld::Reports::kTcpWrench, options.seed * 2 + 2, truth_[kLwrArm]);
   sunrise_ = std::make_unique<fri::SimulatedSunrise>();
   krc_ = std::make_unique<fri::lwr4::SimulatedKrc>();
 
@@ -125,6 +125,9 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   // controller's own rounding; both controllers refuse 2 mrad per message.
   link.iiwa.max_step = link.lwr.max_step = 0.002;
   link.iiwa.max_torque.fill(100.0);
+  link.iiwa.boolean_outputs[cell::kGripperCloseBit] = cell::kGripperCloseOutput;
+  link.iiwa.boolean_inputs[cell::kGripperClosedBit] = cell::kGripperClosedInput;
+  link.iiwa.boolean_inputs[cell::kGripperOpenedBit] = cell::kGripperOpenedInput;
   link.clock = options.clock;
   link.timer_period_ns = static_cast<std::int64_t>(options.period_ms) * 1'000'000;
   link_ = std::make_unique<fri::DualArmLink>(link);
@@ -154,6 +157,9 @@ bool FriAssembly::start(const char*& reason) {
   sunrise.start_position = to_array<7>(cell::iiwa_home());
   sunrise.faults = options_.iiwa_faults;
   sunrise.arm = iiwa_world_.get();
+  sunrise.boolean_outputs[cell::kGripperCloseBit] = cell::kGripperCloseOutput;
+  sunrise.boolean_inputs[cell::kGripperClosedBit] = cell::kGripperClosedInput;
+  sunrise.boolean_inputs[cell::kGripperOpenedBit] = cell::kGripperOpenedInput;
   if (sunrise_->open(sunrise) != fri::UdpStatus::kOk) {
     reason = "the simulated Sunrise controller's socket did not open";
     return false;
@@ -184,22 +190,22 @@ bool FriAssembly::start(const char*& reason) {
 }
 
 void FriAssembly::exchange_grippers_in() noexcept {
-  for (std::size_t a = 0; a < 2; ++a) {
-    GripperPort& port = io_.grippers[a];
-    port.done = gripper_sent_[a] > 0 && grippers_[a].done_number.load(std::memory_order_acquire) == gripper_sent_[a];
-    port.closed = grippers_[a].closed.load(std::memory_order_acquire);
-  }
+  bool closed = false;
+  bool opened = false;
+  // An input the last message did not carry reads as off: the gripper is not done.
+  (void)link_->iiwa().boolean_input(cell::kGripperClosedBit, closed);
+  (void)link_->iiwa().boolean_input(cell::kGripperOpenedBit, opened);
+  gripper_signals_[kIiwaArm].read(closed, opened, io_.grippers[kIiwaArm]);
+  const std::uint16_t flags = link_->lwr().krl_booleans();
+  gripper_signals_[kLwrArm].read(((flags >> cell::kGripperClosedBit) & 1u) != 0,
+                                 ((flags >> cell::kGripperOpenedBit) & 1u) != 0, io_.grippers[kLwrArm]);
 }
 
 void FriAssembly::exchange_grippers_out() noexcept {
-  for (std::size_t a = 0; a < 2; ++a) {
-    GripperPort& port = io_.grippers[a];
-    if (port.command == GripperCommand::kNone) continue;
-    grippers_[a].command.store(static_cast<std::uint8_t>(port.command), std::memory_order_relaxed);
-    grippers_[a].command_number.store(++gripper_sent_[a], std::memory_order_release);
-    port.command = GripperCommand::kNone;
-    port.done = false;
-  }
+  for (std::size_t a = 0; a < 2; ++a) gripper_signals_[a].write(io_.grippers[a]);
+  link_->set_iiwa_boolean_output(cell::kGripperCloseBit, gripper_signals_[kIiwaArm].close_output());
+  link_->set_lwr_krl_booleans(
+      static_cast<std::uint16_t>(gripper_signals_[kLwrArm].close_output() ? 1u << cell::kGripperCloseBit : 0u));
 }
 
 void FriAssembly::sense(std::int64_t now_ns) noexcept {

@@ -6,8 +6,8 @@
 // pushes on the iiwa) runs in its controller's thread: what the arm feels reaches the
 // client only as the controller reports it, external joint torques for the iiwa (turned
 // into a flange wrench by FlangeWrenchEstimator) and the KRC's wrench estimate for the LWR4.
-// The grippers are not on FRI: a cell drives them over its own I/O, here a pair of atomic
-// mailboxes between the client and each arm's world.
+// The grippers are on the controllers' digital I/O, through FRI as well (cell/gripper_signals.hpp):
+// the iiwa's as boolean IOs of its FRI IO configuration, the LWR4's as KRL flags.
 #pragma once
 
 #include <array>
@@ -18,6 +18,7 @@
 
 #include "apps/assembly_recorder.hpp"
 #include "cell/dual_arm_cell.hpp"
+#include "cell/gripper_signals.hpp"
 #include "concerto/kinematics/chain_kinematics.hpp"
 #include "concerto/kinematics/flange_wrench_estimator.hpp"
 #include "sim/assembly_arm.hpp"
@@ -38,15 +39,6 @@ struct FriAssemblyOptions {
   fri::lwr4::SimulatedKrcFaults lwr_faults;    // on the KRC -> client path
 };
 
-// A gripper over the cell's own I/O: the client posts numbered commands, the arm's world
-// reports the number of the last one it completed and whether the fingers are closed.
-struct GripperMailbox {
-  std::atomic<std::uint32_t> command_number{0};
-  std::atomic<std::uint8_t> command{0};  // GripperCommand
-  std::atomic<std::uint32_t> done_number{0};
-  std::atomic<bool> closed{false};
-};
-
 // What each arm's world publishes for the run's record (truth the client cannot measure).
 struct ArmWorldTruth {
   std::atomic<double> peak_contact{0.0};     // N, rotor on bore
@@ -61,21 +53,23 @@ class FriArmWorld final : public fri::SimulatedArm {
   enum class Reports : std::uint8_t { kExternalTorques, kTcpWrench };  // iiwa (Sunrise), LWR4 (KRC)
 
   FriArmWorld(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max, const cell::ArmTask& task,
-              Reports reports, std::uint64_t seed, GripperMailbox& gripper, ArmWorldTruth& truth);
+              Reports reports, std::uint64_t seed, ArmWorldTruth& truth);
 
   // The person pushes (pre_pick_pushes()) from when `started` is first seen set: the client
   // raises it when the iiwa enters its pre-pick, as the person sees the arm move off.
   void add_person(const std::atomic<bool>* started) noexcept { person_started_ = started; }
 
-  void step(const fri::SimulatedJointArray& commanded, double dt, fri::SimulatedArmSample& sample) noexcept override;
+  // outputs: the gripper's close level at cell::kGripperCloseBit; the sample's inputs: its
+  // end switches at kGripperClosedBit and kGripperOpenedBit.
+  void step(const fri::SimulatedJointArray& commanded, std::uint16_t outputs, double dt,
+            fri::SimulatedArmSample& sample) noexcept override;
 
  private:
   AssemblyArm arm_;
   Reports reports_;
-  GripperMailbox& gripper_;
   ArmWorldTruth& truth_;
   GripperPort port_;
-  std::uint32_t seen_command_ = 0;
+  bool close_level_ = false;
   const std::atomic<bool>* person_started_ = nullptr;
   PushProfile<2> push_ = pre_pick_pushes();
   double t_ = 0.0;               // s, the world's time (the controller's messages x period)
@@ -138,8 +132,7 @@ class FriAssembly {
   FriAssemblyOptions options_;
   std::unique_ptr<cell::Controller> controller_;
   cell::CellIo io_;
-  std::array<GripperMailbox, 2> grippers_;
-  std::array<std::uint32_t, 2> gripper_sent_{};
+  std::array<cell::GripperSignals, 2> gripper_signals_;
   std::array<ArmWorldTruth, 2> truth_;
   std::atomic<bool> pre_pick_started_{false};
   std::unique_ptr<FriArmWorld> iiwa_world_;

@@ -42,6 +42,8 @@ class AssemblyArm {
   [[nodiscard]] const ChainKinematics<7>& kinematics() const noexcept { return truth_; }
   [[nodiscard]] const Eigen::Vector3d& contact() const noexcept { return contact_; }  // N, world: bore on rotor
   [[nodiscard]] bool holding() const noexcept { return holding_; }
+  [[nodiscard]] bool gripper_closed() const noexcept { return gripper_.closed(); }
+  [[nodiscard]] bool gripper_moving() const noexcept { return gripper_.moving(); }
   [[nodiscard]] bool released_in_bore() const noexcept { return released_in_bore_; }
   // m below the bore's entry where the rotor was last released (0 before).
   [[nodiscard]] double insertion_depth() const noexcept { return insertion_depth_; }

@@ -40,6 +40,7 @@ class Gripper {
     port.closed = closed_;
   }
   [[nodiscard]] bool closed() const noexcept { return closed_; }
+  [[nodiscard]] bool moving() const noexcept { return moving_; }
 
  private:
   double stroke_time_;

@@ -88,6 +88,11 @@ class DualArmLink {
   // cycle, leaves now; both are kept for the replies until the next send().
   void send(const JointCommand<kIiwaJoints>& iiwa, const JointCommand<lwr4::kJoints>& lwr) noexcept;
 
+  // Digital outputs in the replies from now on: the iiwa's boolean_outputs[index]
+  // (IiwaSessionConfig), the LWR4's KRL flags.
+  void set_iiwa_boolean_output(std::size_t index, bool value) noexcept { iiwa_.set_boolean_output(index, value); }
+  void set_lwr_krl_booleans(std::uint16_t flags) noexcept { lwr_.set_krl_booleans(flags); }
+
   // The cycle's period (ns): the iiwa's sendPeriod x receiveMultiplier once known under
   // kIiwaPackets, else timer_period_ns. The controller's dt.
   [[nodiscard]] std::int64_t cycle_period_ns() const noexcept;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace concerto::fri {
 namespace {
@@ -30,6 +31,17 @@ IiwaConfigStatus validate(const IiwaSessionConfig& config) noexcept {
   }
   if (!std::isfinite(config.max_step) || !(config.max_step > 0.0)) return IiwaConfigStatus::kBadStep;
   if (config.lost_after_periods < 1) return IiwaConfigStatus::kBadLossPeriods;
+  const auto bad_names = [](const std::array<const char*, kMaxBooleanIos>& names) {
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == nullptr) continue;
+      const std::size_t n = std::strlen(names[i]);
+      if (n == 0 || n > kMaxNameLength) return true;
+      for (std::size_t j = 0; j < i; ++j)
+        if (names[j] != nullptr && std::strcmp(names[i], names[j]) == 0) return true;
+    }
+    return false;
+  };
+  if (bad_names(config.boolean_outputs) || bad_names(config.boolean_inputs)) return IiwaConfigStatus::kBadIoName;
   return IiwaConfigStatus::kOk;
 }
 
@@ -40,6 +52,7 @@ const char* to_string(IiwaConfigStatus status) noexcept {
     case IiwaConfigStatus::kBadStep: return "max_step not finite or not positive";
     case IiwaConfigStatus::kBadTorque: return "max_torque not finite or negative";
     case IiwaConfigStatus::kBadLossPeriods: return "lost_after_periods below 1";
+    case IiwaConfigStatus::kBadIoName: return "an IO name is empty, longer than 64 bytes, or given twice";
   }
   return "unknown";
 }
@@ -118,6 +131,7 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
   if (has_ipo_position_) ipo_position_ = m.ipo_data.joint_position;
   client_command_mode_ =
       m.has_ipo_data && m.ipo_data.has_client_command_mode ? m.ipo_data.client_command_mode : ClientCommandMode::kNone;
+  read_inputs(m);
 
   if (!m.has_connection_info) {
     ++incomplete_;
@@ -155,6 +169,57 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
   return IiwaMessageNote::kReplyDue;
 }
 
+namespace {
+
+bool same_name(const char* name, const BoundedName& wire) noexcept {
+  return std::strlen(name) == wire.length && std::memcmp(name, wire.chars.data(), wire.length) == 0;
+}
+
+}  // namespace
+
+void IiwaSession::read_inputs(const MonitoringMessage& m) noexcept {
+  input_seen_.fill(false);
+  if (!m.has_monitor_data) return;
+  const MessageMonitorData& data = m.monitor_data;
+  for (std::size_t i = 0; i < kMaxBooleanIos; ++i) {
+    const char* name = config_.boolean_inputs[i];
+    if (name == nullptr) continue;
+    for (std::size_t k = 0; k < data.read_io_request_count && k < data.read_io_request.size(); ++k) {
+      const FriIOValue& io = data.read_io_request[k];
+      if (!same_name(name, io.name) || !io.has_digital_value) continue;
+      if (io.type != IOType::kBoolean && io.type != IOType::kDigital) continue;
+      inputs_[i] = io.digital_value != 0;
+      input_seen_[i] = true;
+      break;
+    }
+  }
+}
+
+void IiwaSession::set_boolean_output(std::size_t index, bool value) noexcept {
+  if (index < kMaxBooleanIos) outputs_[index] = value;
+}
+
+bool IiwaSession::boolean_input(std::size_t index, bool& value) const noexcept {
+  if (index >= kMaxBooleanIos || !input_seen_[index]) return false;
+  value = inputs_[index];
+  return true;
+}
+
+// COMMANDING_ACTIVE: every configured boolean output, at its present value.
+void IiwaSession::add_outputs(MessageCommandData& data) const noexcept {
+  for (std::size_t i = 0; i < kMaxBooleanIos && data.write_io_request_count < data.write_io_request.size(); ++i) {
+    const char* name = config_.boolean_outputs[i];
+    if (name == nullptr) continue;
+    FriIOValue& io = data.write_io_request[data.write_io_request_count++];
+    io.name.length = std::strlen(name);
+    std::memcpy(io.name.chars.data(), name, io.name.length);
+    io.type = IOType::kBoolean;
+    io.direction = IODirection::kOutput;
+    io.has_digital_value = true;
+    io.digital_value = outputs_[i] ? 1 : 0;
+  }
+}
+
 IiwaReplyNote IiwaSession::make_reply(const JointCommand<kIiwaJoints>& desired, CommandMessage& out) noexcept {
   if (!reply_due_) return IiwaReplyNote::kNotDue;
   reply_due_ = false;
@@ -176,6 +241,7 @@ IiwaReplyNote IiwaSession::make_reply(const JointCommand<kIiwaJoints>& desired, 
     note = IiwaReplyNote::kIpoPosition;
   } else {
     note = command_active(desired);
+    add_outputs(data);
   }
   data.has_joint_position = true;
   data.joint_position = sent_position_;

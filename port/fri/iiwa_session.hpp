@@ -29,6 +29,7 @@ inline constexpr int kIiwaJoints = static_cast<int>(kIiwaJointCount);
 inline constexpr std::uint16_t kIiwaDefaultPort = 30200;
 
 using IiwaJointArray = std::array<double, kIiwaJointCount>;
+inline constexpr std::size_t kMaxBooleanIos = 4;  // each of outputs and inputs
 
 struct IiwaSessionConfig {
   IiwaJointArray lower_limit{};  // rad, the joint-limit guard of the controller's command
@@ -41,6 +42,12 @@ struct IiwaSessionConfig {
   // No monitoring message for this many send periods is a lost connection (the
   // controller's sendPeriod, 1 ms until the first message says otherwise).
   int lost_after_periods = 3;
+  // Boolean IOs of the Sunrise project's FRI IO configuration the client exchanges, by
+  // name (nullptr: none): outputs are written in every COMMANDING_ACTIVE reply (the only
+  // state in which the controller takes IO writes), inputs read from every monitoring
+  // message's readIORequest.
+  std::array<const char*, kMaxBooleanIos> boolean_outputs{};
+  std::array<const char*, kMaxBooleanIos> boolean_inputs{};
 };
 
 enum class IiwaConfigStatus : std::uint8_t {
@@ -49,6 +56,7 @@ enum class IiwaConfigStatus : std::uint8_t {
   kBadStep,    // max_step not finite or not > 0
   kBadTorque,  // max_torque not finite or negative
   kBadLossPeriods,  // lost_after_periods < 1
+  kBadIoName,       // an IO name empty, longer than kMaxNameLength, or the same name twice
 };
 
 // Checked once at configuration; the session assumes a valid configuration.
@@ -119,6 +127,12 @@ class IiwaSession {
   [[nodiscard]] const IiwaJointArray& ipo_position() const noexcept { return ipo_position_; }
   // The joint position of the last reply (rad).
   [[nodiscard]] const IiwaJointArray& last_sent_position() const noexcept { return sent_position_; }
+  // The value of boolean_outputs[index] from now on (false until set; an index without a
+  // name is ignored).
+  void set_boolean_output(std::size_t index, bool value) noexcept;
+  // boolean_inputs[index] in the last accepted monitoring message: false when that message
+  // did not carry it as a boolean or digital IO (value then unchanged).
+  [[nodiscard]] bool boolean_input(std::size_t index, bool& value) const noexcept;
   // The last reply carried the controller's command (COMMANDING_ACTIVE).
   [[nodiscard]] bool commanding() const noexcept { return commanding_; }
 
@@ -144,6 +158,8 @@ class IiwaSession {
   // COMMANDING_ACTIVE: the guarded command into sent_position_ and torque_.
   IiwaReplyNote command_active(const JointCommand<kIiwaJoints>& desired) noexcept;
   void add_mode_fields(MessageCommandData& data) const noexcept;
+  void add_outputs(MessageCommandData& data) const noexcept;
+  void read_inputs(const MonitoringMessage& m) noexcept;
 
   IiwaSessionConfig config_;
   MonitoringMessage message_;  // on_datagram()'s decode buffer (fixed size, a few kB)
@@ -160,6 +176,9 @@ class IiwaSession {
   IiwaJointArray mirror_position_{};  // commandedJointPosition of the last accepted message
   IiwaJointArray sent_position_{};    // jointPosition of the last reply
   IiwaJointArray torque_{};           // jointTorque of the reply being made (TORQUE mode)
+  std::array<bool, kMaxBooleanIos> outputs_{};
+  std::array<bool, kMaxBooleanIos> inputs_{};
+  std::array<bool, kMaxBooleanIos> input_seen_{};
   bool commanding_ = false;
   bool reply_due_ = false;
   bool received_ = false;

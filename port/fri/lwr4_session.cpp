@@ -29,6 +29,7 @@ void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept
   quality_ = m.quality;
   power_ = m.power;
   reflected_sequence_ = m.header.send_sequence;
+  krl_in_ = m.krl.boolean;
   received_ = true;
 }
 
@@ -41,6 +42,7 @@ ReplyNote Session::make_reply(const JointCommand<kJoints>& desired, Command& out
   out.header.packet_size = static_cast<std::uint16_t>(kCommandSize);
   out.header.datagram_id = kCommandId;
   out.flags = command_flags::kJointPosition;
+  out.krl.boolean = krl_out_;
 
   ReplyNote note = ReplyNote::kAsCommanded;
   const bool may_command = state_ == State::kCommand && power_ == kAllDrivesPowered &&

@@ -50,6 +50,12 @@ class Session {
   // the KRC holds when command mode begins; otherwise the mirror cmdJntPos + offset.
   [[nodiscard]] ReplyNote make_reply(const JointCommand<kJoints>& desired, Command& out) noexcept;
 
+  // The KRL program's boolean flags: what the last accepted measurement carried
+  // ($FRI_TO_BOOL, one bit per flag), and what every reply carries from now on
+  // ($FRI_FRM_BOOL), in monitor and command mode alike.
+  [[nodiscard]] std::uint16_t krl_booleans() const noexcept { return krl_in_; }
+  void set_krl_booleans(std::uint16_t flags) noexcept { krl_out_ = flags; }
+
   [[nodiscard]] const JointState<kJoints>& joint_state() const noexcept { return joint_state_; }
   [[nodiscard]] State state() const noexcept { return state_; }
   [[nodiscard]] Quality quality() const noexcept { return quality_; }
@@ -74,6 +80,8 @@ class Session {
   std::uint16_t own_sequence_ = 0;
   std::uint16_t reflected_sequence_ = 0;
   std::uint32_t faults_ = 0;
+  std::uint16_t krl_in_ = 0;
+  std::uint16_t krl_out_ = 0;
 };
 
 }  // namespace concerto::fri::lwr4

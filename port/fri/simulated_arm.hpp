@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 namespace concerto::fri {
 
@@ -21,6 +22,9 @@ struct SimulatedArmSample {
   // the TCP at the flange): force (N) then torque (N m) about the flange origin, flange
   // coordinates, exerted by the environment on the robot. Sunrise FRI carries none.
   std::array<double, 6> tcp_wrench{};
+  // The arm's digital inputs (bit i: the controller's i-th boolean input, e.g. a gripper's
+  // end switch), as the controller reports them to the client.
+  std::uint16_t inputs = 0;
 };
 
 class SimulatedArm {
@@ -28,8 +32,10 @@ class SimulatedArm {
   virtual ~SimulatedArm() = default;
   // Called once per message the controller sends, before it is built: the arm moves for
   // dt (s) towards `commanded` (rad, the position the controller last accepted from the
-  // client, or its own while nobody commands) and reports where it is.
-  virtual void step(const SimulatedJointArray& commanded, double dt, SimulatedArmSample& sample) noexcept = 0;
+  // client, or its own while nobody commands), its outputs set as the client last wrote
+  // them (bit i: the controller's i-th boolean output), and it reports where it is.
+  virtual void step(const SimulatedJointArray& commanded, std::uint16_t outputs, double dt,
+                    SimulatedArmSample& sample) noexcept = 0;
 };
 
 }  // namespace concerto::fri

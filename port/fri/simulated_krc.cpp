@@ -49,6 +49,8 @@ void SimulatedKrc::build(std::uint16_t sequence, State state, std::int64_t now_n
   message_.header.packet_size = static_cast<std::uint16_t>(kMeasurementSize);
   message_.header.datagram_id = kMeasurementId;
   message_.krl.integer[0] = static_cast<std::int32_t>(report_.messages);  // a KRL counter, for the eye
+  // The KRL program hands the arm's inputs to the remote side ($FRI_TO_BOOL).
+  message_.krl.boolean = config_.arm ? arm_sample_.inputs : 0;
   message_.timestamp = static_cast<float>(static_cast<double>(now_ns % 1'000'000'000'000) * 1e-9);
   message_.state = state;
   message_.quality = quality_of(score_, config_.quality);
@@ -148,6 +150,7 @@ void SimulatedKrc::check_reply(const std::uint8_t* data, std::size_t size, std::
     return violation(report_.reflect_violations, "answers a measurement that only arrived garbled", reflected);
   }
   record.replied = true;
+  krl_outputs_ = reply_.krl.boolean;  // $FRI_FRM_BOOL: the KRL program sets the arm's outputs from it
   if (now_ns > record.due_ns + static_cast<std::int64_t>(config_.send_period_ms) * 1'000'000) ++report_.late_replies;
 
   if (!all_finite(reply_.joint_position)) {
@@ -198,6 +201,7 @@ SimulatedKrcReport SimulatedKrc::run() noexcept {
   }
   state_ = State::kMonitor;
   score_ = 0;
+  krl_outputs_ = 0;
   jump_in_command_ = false;
   has_reply_ = false;
   has_reflected_ = false;
@@ -264,7 +268,8 @@ SimulatedKrcReport SimulatedKrc::run() noexcept {
     }
 
     ++report_.messages;
-    if (config_.arm) config_.arm->step(commanded_, static_cast<double>(config_.send_period_ms) * 1e-3, arm_sample_);
+    if (config_.arm)
+      config_.arm->step(commanded_, krl_outputs_, static_cast<double>(config_.send_period_ms) * 1e-3, arm_sample_);
     build(sequence, state_, due_ns);
     Sent& record = history_[sequence % kHistory];
     record = Sent{};

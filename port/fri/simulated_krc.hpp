@@ -157,6 +157,7 @@ class SimulatedKrc {
   std::uint32_t monitor_flags_ = 0;  // cmdFlags of the last monitor-mode reply
   bool has_monitor_flags_ = false;
   SimulatedArmSample arm_sample_;
+  std::uint16_t krl_outputs_ = 0;  // $FRI_FRM_BOOL of the last accepted reply
   std::atomic<bool> stop_{false};
 };
 

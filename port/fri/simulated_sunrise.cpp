@@ -1,6 +1,8 @@
 #include "fri/simulated_sunrise.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iterator>
 
 #include "fri/iiwa_codec.hpp"
@@ -34,6 +36,55 @@ constexpr double kStrangerPositionOffset = 0.5;  // rad
 
 }  // namespace
 
+namespace {
+
+void set_name(BoundedName& name, const char* text) noexcept {
+  name.length = std::min(std::strlen(text), name.chars.size());
+  std::memcpy(name.chars.data(), text, name.length);
+}
+
+bool same_name(const char* text, const BoundedName& name) noexcept {
+  return std::strlen(text) == name.length && std::memcmp(text, name.chars.data(), name.length) == 0;
+}
+
+}  // namespace
+
+void SimulatedSunrise::add_io(MessageMonitorData& data) const noexcept {
+  data.read_io_request_count = 0;
+  const auto add = [&](const char* name, IODirection direction, bool value) {
+    if (name == nullptr || data.read_io_request_count >= data.read_io_request.size()) return;
+    FriIOValue& io = data.read_io_request[data.read_io_request_count++];
+    set_name(io.name, name);
+    io.type = IOType::kBoolean;
+    io.direction = direction;
+    io.has_digital_value = true;
+    io.digital_value = value ? 1 : 0;
+  };
+  for (std::size_t i = 0; i < config_.boolean_inputs.size(); ++i)
+    add(config_.boolean_inputs[i], IODirection::kInput, ((arm_sample_.inputs >> i) & 1u) != 0);
+  for (std::size_t i = 0; i < config_.boolean_outputs.size(); ++i)
+    add(config_.boolean_outputs[i], IODirection::kOutput, ((outputs_ >> i) & 1u) != 0);
+}
+
+bool SimulatedSunrise::apply_io(const MessageCommandData& command, SessionState state) noexcept {
+  if (command.write_io_request_count == 0) return true;
+  if (state != SessionState::kCommandingActive) return false;
+  std::uint16_t outputs = outputs_;
+  for (std::size_t k = 0; k < command.write_io_request_count && k < command.write_io_request.size(); ++k) {
+    const FriIOValue& io = command.write_io_request[k];
+    std::size_t i = 0;
+    while (i < config_.boolean_outputs.size() &&
+           (config_.boolean_outputs[i] == nullptr || !same_name(config_.boolean_outputs[i], io.name)))
+      ++i;
+    if (i == config_.boolean_outputs.size() || io.type != IOType::kBoolean || io.direction != IODirection::kOutput ||
+        !io.has_digital_value || io.digital_value > 1)
+      return false;
+    outputs = static_cast<std::uint16_t>(io.digital_value ? outputs | (1u << i) : outputs & ~(1u << i));
+  }
+  outputs_ = outputs;
+  return true;
+}
+
 UdpStatus SimulatedSunrise::open(const SimulatedSunriseConfig& config) noexcept {
   config_ = config;
   return link_.open(config.client_address, config.client_port, kMaxDatagramSize);
@@ -64,6 +115,7 @@ void SimulatedSunrise::build(std::uint32_t sequence, SessionState state) noexcep
     data.commanded_joint_position[k] = commanded_[k];
     data.external_torque[k] = config_.arm ? arm_sample_.external_torque[k] : 0.0;
   }
+  add_io(data);
   const std::int64_t now = FaultyLink::now_ns();
   data.timestamp = {static_cast<std::uint32_t>(now / 1'000'000'000), static_cast<std::uint32_t>(now % 1'000'000'000)};
   message_.has_connection_info = true;
@@ -164,6 +216,11 @@ void SimulatedSunrise::check_reply(const std::uint8_t* data, std::size_t size, s
       return violation(report_.field_violations, "WRENCH mode without a six-element wrench", reflected);
     }
   }
+  if (!apply_io(command, record.state)) {
+    return violation(report_.field_violations,
+                     "writes IO outside COMMANDING_ACTIVE, or to no configured boolean output, or a non-boolean value",
+                     reflected);
+  }
   switch (record.state) {
     case SessionState::kMonitoringWait:
     case SessionState::kMonitoringReady:
@@ -205,6 +262,7 @@ SimulatedSunriseReport SimulatedSunrise::run() noexcept {
   last_client_sequence_ = 0;
   last_reflected_ = 0;
   consecutive_missing_ = 0;
+  outputs_ = 0;
 
   const std::int64_t period_ns = static_cast<std::int64_t>(config_.send_period_ms) * 1'000'000;
   const std::int64_t start_ns = FaultyLink::now_ns();
@@ -237,7 +295,8 @@ SimulatedSunriseReport SimulatedSunrise::run() noexcept {
         }
       }
       ++report_.messages;
-      if (config_.arm) config_.arm->step(commanded_, static_cast<double>(config_.send_period_ms) * 1e-3, arm_sample_);
+        if (config_.arm)
+        config_.arm->step(commanded_, outputs_, static_cast<double>(config_.send_period_ms) * 1e-3, arm_sample_);
       build(sequence, state);
       Sent& record = history_[sequence % kHistory];
       record = Sent{};

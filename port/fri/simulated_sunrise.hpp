@@ -36,6 +36,11 @@ struct SimulatedSunriseConfig {
   SimulatedFaults faults;
   // The robot behind the controller (not owned); nullptr: a perfect servo with no load.
   SimulatedArm* arm = nullptr;
+  // The FRI IO configuration: boolean outputs the client may write (bit i of the arm's
+  // outputs) and boolean inputs it reads (bit i of the arm's inputs), by name; nullptr: none.
+  // Every one is in every monitoring message's readIORequest.
+  std::array<const char*, 4> boolean_outputs{};
+  std::array<const char*, 4> boolean_inputs{};
 };
 
 // Contract violations seen in the replies, by kind, and what happened on the way (the
@@ -51,7 +56,8 @@ struct SimulatedSunriseReport : NetworkCounters {
   std::uint32_t counter_violations = 0;    // own counter not +1, or not from 0
   std::uint32_t reflect_violations = 0;    // reflects no message sent, one not due, or not increasing
   std::uint32_t idle_replies = 0;          // a reply to an IDLE message
-  std::uint32_t field_violations = 0;      // no jointPosition, a non-finite value, a field the mode needs absent
+  std::uint32_t field_violations = 0;      // no jointPosition, a non-finite value, a field the mode needs absent,
+                                           // an IO write outside COMMANDING_ACTIVE or to no configured boolean output
   std::uint32_t position_violations = 0;   // monitoring: not the mirror; COMMANDING_WAIT: not the IPO position
   std::uint32_t jump_violations = 0;       // COMMANDING_ACTIVE: an axis moved more than max_axis_delta
   double max_active_delta = 0.0;           // rad, the largest axis step seen in COMMANDING_ACTIVE
@@ -100,6 +106,10 @@ class SimulatedSunrise {
   // data is nullptr for a datagram too large to receive.
   void check_reply(const std::uint8_t* data, std::size_t size, std::int64_t now_ns) noexcept;
   void violation(std::uint32_t& counter, const char* what, std::uint32_t sequence) noexcept;
+  void add_io(MessageMonitorData& data) const noexcept;
+  // The reply's IO writes: applied when every one is to a configured boolean output in
+  // COMMANDING_ACTIVE; false (nothing applied) otherwise.
+  [[nodiscard]] bool apply_io(const MessageCommandData& command, SessionState state) noexcept;
 
   SimulatedSunriseConfig config_;
   FaultyLink link_;
@@ -115,6 +125,7 @@ class SimulatedSunrise {
   std::uint32_t last_reflected_ = 0;
   std::uint32_t consecutive_missing_ = 0;
   SimulatedArmSample arm_sample_;
+  std::uint16_t outputs_ = 0;  // the boolean outputs as the client last wrote them
   std::atomic<bool> stop_{false};
 };
 

@@ -715,6 +715,83 @@ TEST(IiwaSessionConfig, ValidatesEveryField) {
   c.lost_after_periods = 0;
   EXPECT_EQ(validate(c), IiwaConfigStatus::kBadLossPeriods);
   EXPECT_STREQ(to_string(IiwaConfigStatus::kBadStep), "max_step not finite or not positive");
+  c = config();
+  c.boolean_outputs[0] = "";
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadIoName);
+  c.boolean_outputs[0] = "Gripper_Close";
+  c.boolean_outputs[2] = "Gripper_Close";  // twice
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadIoName);
+  c = config();
+  const std::string long_name(kMaxNameLength + 1, 'x');
+  c.boolean_inputs[1] = long_name.c_str();
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadIoName);
+  const std::string longest(kMaxNameLength, 'x');
+  c.boolean_inputs[1] = longest.c_str();
+  EXPECT_EQ(validate(c), IiwaConfigStatus::kOk);
+}
+
+// ---- Digital I/O ----------------------------------------------------------------------------
+
+FriIOValue boolean_io(const char* name, IODirection direction, std::uint64_t value, IOType type = IOType::kBoolean) {
+  FriIOValue io;
+  io.name.length = std::char_traits<char>::length(name);
+  std::copy(name, name + io.name.length, io.name.chars.begin());
+  io.type = type;
+  io.direction = direction;
+  io.has_digital_value = true;
+  io.digital_value = value;
+  return io;
+}
+
+// Outputs travel in COMMANDING_ACTIVE replies only, every configured one at its present
+// value; inputs are read by name from each accepted message and are absent when it lacks them.
+TEST(IiwaSession, BooleanIoByNameOutputsOnlyWhileCommanding) {
+  IiwaSessionConfig c = config();
+  c.boolean_outputs = {"Gripper_Close", nullptr, "Lamp", nullptr};
+  c.boolean_inputs = {"Gripper_Closed", "Gripper_Opened", nullptr, nullptr};
+  ASSERT_EQ(validate(c), IiwaConfigStatus::kOk);
+  IiwaSession s(c);
+  s.set_boolean_output(0, true);
+  s.set_boolean_output(7, true);  // no such index: ignored
+  CommandMessage reply;
+  std::uint32_t sequence = 1;
+  for (SessionState state : {SessionState::kMonitoringReady, SessionState::kCommandingWait}) {
+    MonitoringMessage m = monitoring(sequence++, state);
+    m.monitor_data.read_io_request[0] = boolean_io("Gripper_Opened", IODirection::kInput, 1);
+    m.monitor_data.read_io_request[1] = boolean_io("Gripper_Closed", IODirection::kInput, 0);
+    m.monitor_data.read_io_request[2] = boolean_io("Gripper_Close", IODirection::kOutput, 0);
+    m.monitor_data.read_io_request_count = 3;
+    ASSERT_EQ(feed(s, m), IiwaMessageNote::kReplyDue);
+    (void)s.make_reply(position_command(0.0), reply);
+    EXPECT_EQ(on_the_wire(reply).command_data.write_io_request_count, 0u) << "no IO write outside COMMANDING_ACTIVE";
+    bool closed = true, opened = false;
+    ASSERT_TRUE(s.boolean_input(0, closed));
+    ASSERT_TRUE(s.boolean_input(1, opened));
+    EXPECT_FALSE(closed);
+    EXPECT_TRUE(opened);
+  }
+  MonitoringMessage m = monitoring(sequence++, SessionState::kCommandingActive);
+  m.monitor_data.read_io_request[0] = boolean_io("Gripper_Closed", IODirection::kInput, 1, IOType::kDigital);
+  m.monitor_data.read_io_request_count = 1;  // Gripper_Opened absent
+  ASSERT_EQ(feed(s, m), IiwaMessageNote::kReplyDue);
+  (void)s.make_reply(position_command(ipo_array()), reply);
+  const CommandMessage wire = on_the_wire(reply);
+  ASSERT_EQ(wire.command_data.write_io_request_count, 2u);
+  const FriIOValue& close = wire.command_data.write_io_request[0];
+  EXPECT_EQ(std::string(close.name.chars.data(), close.name.length), "Gripper_Close");
+  EXPECT_EQ(close.type, IOType::kBoolean);
+  EXPECT_EQ(close.direction, IODirection::kOutput);
+  EXPECT_TRUE(close.has_digital_value);
+  EXPECT_EQ(close.digital_value, 1u);
+  const FriIOValue& lamp = wire.command_data.write_io_request[1];
+  EXPECT_EQ(std::string(lamp.name.chars.data(), lamp.name.length), "Lamp");
+  EXPECT_EQ(lamp.digital_value, 0u);
+  bool closed = false, opened = true;
+  ASSERT_TRUE(s.boolean_input(0, closed));
+  EXPECT_TRUE(closed);
+  EXPECT_FALSE(s.boolean_input(1, opened));
+  EXPECT_TRUE(opened) << "an absent input leaves the value alone";
+  EXPECT_FALSE(s.boolean_input(2, opened));  // not configured
 }
 
 // ---- No heap ------------------------------------------------------------------------------

@@ -358,5 +358,81 @@ TEST(IiwaSimulation, TheSimulatorCatchesABrokenClient) {
       << r.first_violation.data();
 }
 
+// The arm behind the controller wires its boolean output 0 to its input 0 (a gripper whose
+// switch follows its command at once), and holds still where it is commanded.
+class WiredArm final : public SimulatedArm {
+ public:
+  void step(const SimulatedJointArray& commanded, std::uint16_t outputs, double, SimulatedArmSample& sample) noexcept override {
+    sample.measured_position = commanded;
+    sample.inputs = static_cast<std::uint16_t>(outputs & 1u);
+    max_outputs = static_cast<std::uint16_t>(max_outputs | outputs);
+  }
+  std::uint16_t max_outputs = 0;
+};
+
+// A client writing IO through the session: its output reaches the arm only in
+// COMMANDING_ACTIVE and comes back as the input; a client writing an IO the controller's
+// configuration does not have is caught.
+TEST(IiwaSimulation, BooleanIoTravelsBothWaysAndIsCheckedAgainstTheConfiguration) {
+  for (const char* output_name : {"Gripper_Close", "Not_Configured"}) {
+    SCOPED_TRACE(output_name);
+    UdpEndpoint endpoint;
+    UdpConfig u;
+    u.bind_address = "127.0.0.1";
+    u.controller_address = "127.0.0.1";
+    ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
+    WiredArm arm;
+    SimulatedSunrise sim;
+    SimulatedSunriseConfig c = sim_config(2, {5, 5, 5, 60, 5});
+    c.client_port = endpoint.bound_port();
+    c.arm = &arm;
+    c.boolean_outputs[0] = "Gripper_Close";
+    c.boolean_inputs[0] = "Gripper_Closed";
+    ASSERT_EQ(sim.open(c), UdpStatus::kOk);
+    endpoint.set_controller_port(sim.port());
+    IiwaSessionConfig sc;
+    sc.lower_limit.fill(-2.9);
+    sc.upper_limit.fill(2.9);
+    sc.max_torque.fill(20.0);
+    sc.boolean_outputs[0] = output_name;
+    sc.boolean_inputs[0] = "Gripper_Closed";
+    ASSERT_EQ(validate(sc), IiwaConfigStatus::kOk);
+    auto session = std::make_unique<IiwaSession>(sc);
+    std::atomic<bool> stop{false};
+    int input_seen_high = 0;
+    std::thread client([&] {
+      std::array<std::uint8_t, kMaxDatagramSize> in{};
+      std::array<std::uint8_t, kMaxDatagramSize> out{};
+      CommandMessage reply;
+      while (!stop.load()) {
+        std::size_t size = 0;
+        if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+        if (session->on_datagram(in.data(), size, monotonic_ns()) != IiwaMessageNote::kReplyDue) continue;
+        bool closed = false;
+        if (session->boolean_input(0, closed) && closed) ++input_seen_high;
+        session->set_boolean_output(0, true);  // from the start: the session holds it back until commanding
+        JointCommand<kIiwaJoints> hold;
+        hold.mode = CommandMode::kPosition;
+        hold.position = session->commanding() ? session->last_sent_position() : session->ipo_position();
+        (void)session->make_reply(hold, reply);
+        const EncodeResult e = encode_command(reply, out.data(), out.size());
+        if (e.ok()) (void)endpoint.reply(out.data(), e.size);
+      }
+    });
+    const SimulatedSunriseReport r = sim.run();
+    stop.store(true);
+    client.join();
+    if (std::string(output_name) == "Gripper_Close") {
+      EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+      EXPECT_EQ(arm.max_outputs, 1u);
+      EXPECT_GT(input_seen_high, 50) << "the input follows the output through the monitoring messages";
+    } else {
+      EXPECT_GE(r.field_violations, 50u);
+      EXPECT_EQ(arm.max_outputs, 0u) << "a refused write changes no output";
+      EXPECT_NE(std::string(r.first_violation.data()).find("IO"), std::string::npos) << r.first_violation.data();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace concerto::fri

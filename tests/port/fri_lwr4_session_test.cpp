@@ -57,6 +57,30 @@ TEST(FriLwr4Session, CountersAdvanceByOneAndReflectTheMeasurement) {
   }
 }
 
+// The KRL program's flags: read from each accepted measurement, written into every reply
+// in monitor and command mode alike; a stale measurement's flags are not taken.
+TEST(FriLwr4Session, KrlFlagsBothWays) {
+  Session s(config());
+  Command reply;
+  s.set_krl_booleans(0x0005);
+  Measurement m = measurement(10, State::kMonitor);
+  m.krl.boolean = 0x0002;
+  s.on_measurement(m, 0);
+  EXPECT_EQ(s.krl_booleans(), 0x0002);
+  (void)s.make_reply(position_command(0.0), reply);
+  EXPECT_EQ(reply.krl.boolean, 0x0005);
+  m = measurement(11, State::kCommand);
+  m.krl.boolean = 0x0001;
+  s.on_measurement(m, 1);
+  (void)s.make_reply(position_command(0.0), reply);
+  EXPECT_EQ(reply.krl.boolean, 0x0005);
+  EXPECT_EQ(s.krl_booleans(), 0x0001);
+  m = measurement(9, State::kCommand);  // a late duplicate
+  m.krl.boolean = 0x00ff;
+  s.on_measurement(m, 2);
+  EXPECT_EQ(s.krl_booleans(), 0x0001);
+}
+
 TEST(FriLwr4Session, MonitorModeMirrorsTheCommandedPositionPlusOffset) {
   Session s(config());
   s.on_measurement(measurement(1, State::kMonitor), 0);
