@@ -5,6 +5,7 @@
 // cycle it runs does not.
 #include <atomic>
 #include <charconv>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -43,12 +44,16 @@ constexpr const char* kUsage =
     "                    the cycle clocked by the iiwa's packets, the LWR4's latest sample age-checked\n"
     "    --clock iiwa|timer   what clocks the cycle (default iiwa: its packets; timer: a local 1 kHz timer)\n"
     "    --period-ms N        both controllers' send period (default 1)\n"
-    "    --max-sample-age-ms N  a sample older than this at a cycle is a fault (default 100: the simulated\n"
-    "                         controllers share this host's CPUs, and a shared host stalls threads for tens of\n"
-    "                         ms; on a real cell 3 periods)\n"
+    "    --max-sample-age-ms N  a sample older than this at a cycle is a fault (default: 3 periods with\n"
+    "                         real controllers; 100 with the simulated ones, which share this host's CPUs:\n"
+    "                         a shared host stalls threads for tens of ms)\n"
     "    --rt-priority N      SCHED_FIFO priority of the control thread (default 80; 0: leave the scheduler)\n"
     "    --cpu N              pin the control thread to CPU N (default: not pinned)\n"
-    "                    (memory locked, FIFO and pinning fall back with a warning where not permitted)\n"
+    "                         (memory locked, FIFO and pinning fall back with a warning where not permitted)\n"
+    "    --iiwa-controller A  with --lwr-controller B: the real robot controllers at these IPv4\n"
+    "    --lwr-controller B   addresses instead of the simulated ones (ports 30200 and 49938 bound on\n"
+    "                         --bind ADDR, default 0.0.0.0; the grippers on both controllers' IO as\n"
+    "                         board/README.md describes). Ctrl-C ends the loop.\n"
     "  --port can        instead: a 7-joint arm on CiA 402 drives over three simulated CAN buses\n"
     "                    (3 + 2 + 2 drives at 1 kHz) running a joint motion, then holding\n"
     "  --help            this text\n"
@@ -60,7 +65,10 @@ struct Arguments {
   bool fri = false;
   concerto::fri::CycleClock clock = concerto::fri::CycleClock::kIiwaPackets;
   std::uint32_t period_ms = 1;
-  std::uint32_t max_sample_age_ms = 100;
+  std::uint32_t max_sample_age_ms = 0;  // 0: the default of the mode (see the usage)
+  const char* iiwa_controller = nullptr;
+  const char* lwr_controller = nullptr;
+  const char* bind_address = "0.0.0.0";
   concerto::board::RealtimeRequest realtime;
   std::filesystem::path out = "out/demo";
   long dump_qp = -1;
@@ -126,6 +134,12 @@ int parse(int argc, char** argv, Arguments& a) {
         std::cerr << "concerto-demo: --max-sample-age-ms needs an integer from 1 to 10000, got '" << argv[i] << "'\n";
         return 2;
       }
+    } else if (arg == "--iiwa-controller" && has_value) {
+      a.iiwa_controller = argv[++i];
+    } else if (arg == "--lwr-controller" && has_value) {
+      a.lwr_controller = argv[++i];
+    } else if (arg == "--bind" && has_value) {
+      a.bind_address = argv[++i];
     } else if (arg == "--rt-priority" && has_value) {
       if (!parse_integer(argv[++i], a.realtime.priority) || a.realtime.priority < 0 || a.realtime.priority > 99) {
         std::cerr << "concerto-demo: --rt-priority needs an integer from 0 to 99, got '" << argv[i] << "'\n";
@@ -148,8 +162,17 @@ int parse(int argc, char** argv, Arguments& a) {
       return 2;
     }
   }
+  if ((a.iiwa_controller == nullptr) != (a.lwr_controller == nullptr)) {
+    std::cerr << "concerto-demo: the cell needs both --iiwa-controller and --lwr-controller, or neither\n";
+    return 2;
+  }
+  if (a.iiwa_controller != nullptr) a.fri = true;
   return 0;
 }
+
+// Ctrl-C: the loop ends at its next cycle (async-signal-safe: one lock-free store).
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) { g_interrupted.store(true, std::memory_order_relaxed); }
 
 const char* state_name(int arm, int state) {
   return arm == cell::kIiwaArm ? cell::IiwaRegion::name_of(state) : cell::LwrRegion::name_of(state);
@@ -293,7 +316,7 @@ int run_can_arm() {
 }
 
 // FRI: what the link and the two simulated controllers saw.
-void print_fri_report(const concerto::board::FriAssembly& run) {
+void print_fri_report(const concerto::board::FriAssembly& run, bool real_controllers) {
   const auto& c = run.link().counters();
   const auto& sunrise = run.sunrise_report();
   const auto& krc = run.krc_report();
@@ -305,6 +328,7 @@ void print_fri_report(const concerto::board::FriAssembly& run) {
               static_cast<unsigned long long>(c.iiwa_replies), static_cast<unsigned long long>(c.lwr_replies),
               static_cast<unsigned long long>(c.lwr_malformed), static_cast<unsigned long long>(c.send_errors),
               static_cast<unsigned long long>(run.trace_drops()));
+  if (real_controllers) return;
   std::printf("  simulated Sunrise: %u messages, %u replies in COMMANDING_ACTIVE, %u late, %u missing, %u contract "
               "violations%s%s, largest step %.3f mrad\n",
               sunrise.messages, sunrise.active_replies, sunrise.late_replies, sunrise.missing_replies,
@@ -340,7 +364,7 @@ AssemblySummary run_assembly(Run& run, const Arguments& args, std::ofstream& csv
   before_loop();
   bool going = true;
   while (going) {
-    going = run.step();
+    going = run.step() && !g_interrupted.load(std::memory_order_relaxed);
     // Simulated time waits for the writer; real time drops a row rather than wait (and
     // records from the controller's start: before it, no cycle of the run's time passed).
     if constexpr (requires { run.count_trace_drop(); }) {
@@ -387,11 +411,24 @@ int main(int argc, char** argv) {
     options.seed = args.options.seed;
     options.period_ms = args.period_ms;
     options.clock = args.clock;
-    options.max_sample_age_ns = 1'000'000LL * args.max_sample_age_ms;
+    const bool real = args.iiwa_controller != nullptr;
+    const std::uint32_t age_ms = args.max_sample_age_ms > 0 ? args.max_sample_age_ms : real ? 3 * args.period_ms : 100;
+    options.max_sample_age_ns = 1'000'000LL * age_ms;
+    options.iiwa_controller = args.iiwa_controller;
+    options.lwr_controller = args.lwr_controller;
+    options.bind_address = args.bind_address;
     concerto::board::FriAssembly run(options);
-    std::printf("concerto demo: dual-arm compressor assembly over KUKA FRI (loopback UDP, %u ms, clocked by %s), %s\n",
-                args.period_ms, args.clock == concerto::fri::CycleClock::kIiwaPackets ? "the iiwa's packets" : "a local timer",
-                args.options.disturbance ? "pushes on the iiwa" : "no disturbance");
+    if (options.real_controllers())
+      std::printf("concerto: dual-arm compressor assembly over KUKA FRI with the robot controllers at %s (iiwa) and %s "
+                  "(LWR4), clocked by %s\n",
+                  args.iiwa_controller, args.lwr_controller,
+                  args.clock == concerto::fri::CycleClock::kIiwaPackets ? "the iiwa's packets" : "a local timer");
+    else
+      std::printf("concerto demo: dual-arm compressor assembly over KUKA FRI (loopback UDP, %u ms, clocked by %s), %s\n",
+                  args.period_ms,
+                  args.clock == concerto::fri::CycleClock::kIiwaPackets ? "the iiwa's packets" : "a local timer",
+                  args.options.disturbance ? "pushes on the iiwa" : "no disturbance");
+    std::signal(SIGINT, on_interrupt);
     const char* reason = "";
     if (!run.start(reason)) {
       std::cerr << "concerto-demo: " << reason << "\n";
@@ -408,7 +445,7 @@ int main(int argc, char** argv) {
       std::printf("FRI link: %s\n", concerto::fri::to_string(run.link_status()));
     csv.close();
     print_summary(s);
-    print_fri_report(run);
+    print_fri_report(run, options.real_controllers());
     rows = s.cycles;
   } else {
     std::printf("concerto demo: dual-arm compressor assembly, %s, seed %llu\n",

@@ -107,18 +107,22 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   controller_ = std::make_unique<cell::Controller>(parameters, cell::make_machine());
   cell::configure(*controller_);
 
-  iiwa_world_ = std::make_unique<FriArmWorld>(robots::kKukaIiwa14, cell::iiwa_home(), 1.4, cell::iiwa_task(),
-                                              FriArmWorld::Reports::kExternalTorques, options.seed * 2 + 1,
-                                              truth_[kIiwaArm]);
-  if (options.disturbance) iiwa_world_->add_person(&pre_pick_started_);
-  lwr_world_ = std::make_unique<FriArmWorld>(cell::lwr4_in_world(), cell::lwr_home(), 1.9, cell::lwr_task(),
-                                             FriArmWorld::Reports::kTcpWrench, options.seed * 2 + 2, truth_[kLwrArm]);
-  sunrise_ = std::make_unique<fri::SimulatedSunrise>();
-  krc_ = std::make_unique<fri::lwr4::SimulatedKrc>();
-
   fri::DualArmLinkConfig link;
-  link.iiwa_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
-  link.lwr_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
+  if (options.real_controllers()) {
+    link.iiwa_udp = {options.bind_address, options.iiwa_port, options.iiwa_controller, 0};
+    link.lwr_udp = {options.bind_address, options.lwr_port, options.lwr_controller, 0};
+  } else {
+    link.iiwa_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
+    link.lwr_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
+    iiwa_world_ = std::make_unique<FriArmWorld>(robots::kKukaIiwa14, cell::iiwa_home(), 1.4, cell::iiwa_task(),
+                                                FriArmWorld::Reports::kExternalTorques, options.seed * 2 + 1,
+                                                truth_[kIiwaArm]);
+    if (options.disturbance) iiwa_world_->add_person(&pre_pick_started_);
+    lwr_world_ = std::make_unique<FriArmWorld>(cell::lwr4_in_world(), cell::lwr_home(), 1.9, cell::lwr_task(),
+                                               FriArmWorld::Reports::kTcpWrench, options.seed * 2 + 2, truth_[kLwrArm]);
+    sunrise_ = std::make_unique<fri::SimulatedSunrise>();
+    krc_ = std::make_unique<fri::lwr4::SimulatedKrc>();
+  }
   chain_limits(robots::kKukaIiwa14, link.iiwa.lower_limit, link.iiwa.upper_limit);
   chain_limits(robots::kKukaLwr4, link.lwr.lower_limit, link.lwr.upper_limit);
   // The step guard: the fastest joint (1.9 rad/s) over one period, with room for the
@@ -150,6 +154,7 @@ bool FriAssembly::start(const char*& reason) {
     reason = fri::to_string(link_status_);
     return false;
   }
+  if (options_.real_controllers()) return true;
   fri::SimulatedSunriseConfig sunrise;
   sunrise.client_port = link_->iiwa_endpoint().bound_port();
   sunrise.send_period_ms = options_.period_ms;
@@ -268,6 +273,7 @@ bool FriAssembly::step() noexcept {
 }
 
 void FriAssembly::finish() {
+  if (!sunrise_thread_.joinable() && !krc_thread_.joinable()) return;  // real controllers, or not started
   sunrise_->request_stop();
   krc_->request_stop();
   // Both walks end with messages that still want answers (the KRC's monitor mode): keep

@@ -37,6 +37,17 @@ struct FriAssemblyOptions {
   std::int64_t max_sample_age_ns = 3'000'000;  // the controller's age check (the LWR4's latest sample)
   fri::NetworkFaults iiwa_faults;              // on the Sunrise -> client path
   fri::lwr4::SimulatedKrcFaults lwr_faults;    // on the KRC -> client path
+  // Real robot controllers instead of the simulated ones: both addresses set (dotted IPv4;
+  // datagrams from any other address are dropped). The client binds bind_address on the
+  // FRI ports (0: an ephemeral port, for tests). The grippers then need the IO of
+  // cell/gripper_signals.hpp on both controllers.
+  const char* iiwa_controller = nullptr;
+  const char* lwr_controller = nullptr;
+  const char* bind_address = "0.0.0.0";
+  std::uint16_t iiwa_port = fri::kIiwaDefaultPort;
+  std::uint16_t lwr_port = fri::lwr4::kDefaultPort;
+
+  [[nodiscard]] bool real_controllers() const noexcept { return iiwa_controller != nullptr && lwr_controller != nullptr; }
 };
 
 // What each arm's world publishes for the run's record (truth the client cannot measure).
@@ -91,8 +102,9 @@ class FriAssembly {
   FriAssembly(const FriAssembly&) = delete;
   FriAssembly& operator=(const FriAssembly&) = delete;
 
-  // Opens the client's endpoints and both simulated controllers on 127.0.0.1 and starts
-  // their threads. False with a reason (a static string) when something would not open.
+  // Opens the client's endpoints and, unless options.real_controllers(), both simulated
+  // controllers on 127.0.0.1 and their threads. False with a reason (a static string)
+  // when something would not open.
   [[nodiscard]] bool start(const char*& reason);  // not RT
 
   // One cycle: waits for the clock, senses both arms, runs the controller, sends both

@@ -13,3 +13,7 @@ target_link_libraries(concerto_board_fri_assembly_test PRIVATE concerto_board_fr
                       concerto_test_support GTest::gtest_main)
 gtest_discover_tests(concerto_board_fri_assembly_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES RUN_SERIAL TRUE LABELS realtime)
+
+# The real-time set-up of a control thread: done, or refused with a warning.
+concerto_add_test(concerto_board_realtime_setup_test realtime_setup_test.cpp)
+target_link_libraries(concerto_board_realtime_setup_test PRIVATE concerto_board_rt)

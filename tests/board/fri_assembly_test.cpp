@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <thread>
 
 #include "apps/fri_assembly.hpp"
 #include "support/allocation_counter.hpp"
@@ -189,6 +190,70 @@ TEST(FriAssembly, ALocalTimerClocksBothArms) {
   EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
   // The approach moved on: 2 s of its 4.04 s profile.
   EXPECT_GT(run.record().progress[cell::kIiwaArm], 0.2);
+}
+
+// Real controllers instead of the simulated ones in-process: the client binds its own
+// endpoints and takes datagrams from the configured controller addresses, here two
+// simulated controllers started separately (perfect servos, no grippers: the approach only).
+TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
+  FriAssemblyOptions options;
+  options.duration = 2.5;
+  options.max_sample_age_ns = kTolerantAgeNs;
+  options.iiwa_controller = "127.0.0.1";
+  options.lwr_controller = "127.0.0.1";
+  options.bind_address = "127.0.0.1";
+  options.iiwa_port = 0;  // ephemeral, told to the controllers below
+  options.lwr_port = 0;
+  ASSERT_TRUE(options.real_controllers());
+  FriAssembly run(options);
+  const char* reason = "";
+  ASSERT_TRUE(run.start(reason)) << reason;
+
+  fri::SimulatedSunrise sunrise;
+  fri::SimulatedSunriseConfig sc;
+  sc.client_port = run.link().iiwa_endpoint().bound_port();
+  sc.send_period_ms = 1;
+  sc.messages_per_state = {20, 20, 20, 10'000, 20};  // longer than the run: stopped after it
+  // The controller's FRI IO configuration must have the gripper's IOs (board/README.md).
+  sc.boolean_outputs[cell::kGripperCloseBit] = cell::kGripperCloseOutput;
+  sc.boolean_inputs[cell::kGripperClosedBit] = cell::kGripperClosedInput;
+  sc.boolean_inputs[cell::kGripperOpenedBit] = cell::kGripperOpenedInput;
+  for (std::size_t k = 0; k < 7; ++k) sc.start_position[k] = cell::iiwa_home()[static_cast<Eigen::Index>(k)];
+  ASSERT_EQ(sunrise.open(sc), fri::UdpStatus::kOk);
+  fri::lwr4::SimulatedKrc krc;
+  fri::lwr4::SimulatedKrcConfig kc;
+  kc.client_port = run.link().lwr_endpoint().bound_port();
+  kc.send_period_ms = 1;
+  kc.command_messages = 10'000;
+  kc.max_messages = 20'000;
+  for (std::size_t k = 0; k < 7; ++k) kc.start_position[k] = cell::lwr_home()[static_cast<Eigen::Index>(k)];
+  ASSERT_EQ(krc.open(kc), fri::UdpStatus::kOk);
+  fri::SimulatedSunriseReport sunrise_report;
+  fri::lwr4::SimulatedKrcReport krc_report;
+  std::thread sunrise_thread([&] { sunrise_report = sunrise.run(); });
+  std::thread krc_thread([&] { krc_report = krc.run(); });
+  while (run.step()) {
+  }
+  run.finish();  // nothing of its own to stop
+  sunrise.request_stop();
+  krc.request_stop();
+  sunrise_thread.join();
+  krc_thread.join();
+
+  EXPECT_EQ(sunrise_report.violations(), 0u) << sunrise_report.first_violation.data();
+  EXPECT_EQ(krc_report.violations(), 0u) << krc_report.first_violation.data();
+  EXPECT_GT(sunrise_report.active_replies, 2'000u);
+  EXPECT_GT(krc_report.command_replies, 2'000u);
+  EXPECT_EQ(run.link().counters().timer_cycles, 0u);
+  EXPECT_EQ(run.summary().faults_seen, 0u) << control::fault_name(run.summary().faults_seen);
+  // Both arms were moved along their approach by the controller's commands.
+  double iiwa_moved = 0.0, lwr_moved = 0.0;
+  for (std::size_t k = 0; k < 7; ++k) {
+    iiwa_moved = std::fmax(iiwa_moved, std::abs(sunrise_report.final_position[k] - sc.start_position[k]));
+    lwr_moved = std::fmax(lwr_moved, std::abs(krc_report.final_position[k] - kc.start_position[k]));
+  }
+  EXPECT_GT(iiwa_moved, 0.05);
+  EXPECT_GT(lwr_moved, 0.05);
 }
 
 }  // namespace

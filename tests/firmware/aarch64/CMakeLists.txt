@@ -46,6 +46,7 @@ function(aarch64_test name)
 endfunction()
 
 aarch64_test(board_assembly_test ${root}/tests/board/assembly_test.cpp ${root}/board/cell/dual_arm_cell.cpp
+             ${root}/board/sim/assembly_arm.cpp ${root}/board/apps/assembly_recorder.cpp
              ${root}/board/apps/assembly_simulation.cpp)
 # The assembly's four runs take most of the emulated time: two halves, one per core.
 set_tests_properties(aarch64.board_assembly_test PROPERTIES DISABLED TRUE)
