@@ -104,6 +104,7 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   parameters.cycle_time = dt;
   parameters.compute_budget_ns = 1e9 * dt;
   parameters.max_sample_age_ns = options.max_sample_age_ns;
+  parameters.max_overruns_in_row = options.max_overruns_in_row;
   controller_ = std::make_unique<cell::Controller>(parameters, cell::make_machine());
   cell::configure(*controller_);
 

@@ -35,6 +35,7 @@ struct FriAssemblyOptions {
   std::uint32_t period_ms = 1;     // both controllers' send period; the cycle's under kIiwaPackets
   fri::CycleClock clock = fri::CycleClock::kIiwaPackets;
   std::int64_t max_sample_age_ns = 3'000'000;  // the controller's age check (the LWR4's latest sample)
+  int max_overruns_in_row = 3;                 // cycles over the period's compute budget that latch a fault
   fri::NetworkFaults iiwa_faults;              // on the Sunrise -> client path
   fri::lwr4::SimulatedKrcFaults lwr_faults;    // on the KRC -> client path
   // Real robot controllers instead of the simulated ones: both addresses set (dotted IPv4;

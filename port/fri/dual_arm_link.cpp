@@ -33,7 +33,7 @@ const char* to_string(DualArmLinkStatus status) noexcept {
 }
 
 DualArmLink::DualArmLink(const DualArmLinkConfig& config) noexcept
-    : config_(config), iiwa_(config.iiwa), lwr_(config.lwr) {}
+    : config_(config), iiwa_(config.iiwa), lwr_(config.lwr), timer_(config.timer_period_ns) {}
 
 DualArmLinkStatus DualArmLink::open() noexcept {
   if (validate(config_.iiwa) != IiwaConfigStatus::kOk) return DualArmLinkStatus::kBadIiwaConfig;
@@ -46,7 +46,7 @@ DualArmLinkStatus DualArmLink::open() noexcept {
   last_cycle_ns_ = now;
   last_iiwa_ns_ = now;
   const bool timer = config_.clock == CycleClock::kLocalTimer;
-  deadline_ns_ = now + (timer ? 1 : config_.iiwa.lost_after_periods) * config_.timer_period_ns;
+  timer_.set_deadline(now + (timer ? 1 : config_.iiwa.lost_after_periods) * config_.timer_period_ns);
   return DualArmLinkStatus::kOk;
 }
 
@@ -61,7 +61,7 @@ DualArmLinkStatus DualArmLink::wait_cycle(CycleTick& tick) noexcept {
   const bool timer = config_.clock == CycleClock::kLocalTimer;
   for (;;) {
     std::int64_t now = monotonic_ns();
-    if (now >= deadline_ns_) {
+    if (now >= timer_.deadline_ns()) {
       // Whatever arrived while this thread was not running first: a loop that woke late
       // (the host stalled it) finds the robots' messages waiting, and they, not the timer,
       // make the cycle; the timer ticks only for a robot that really fell silent.
@@ -71,16 +71,15 @@ DualArmLinkStatus DualArmLink::wait_cycle(CycleTick& tick) noexcept {
         begin_cycle(tick, now, false);
         return DualArmLinkStatus::kOk;
       }
-      if (now < deadline_ns_) continue;  // an iiwa message moved the fallback's deadline
-      const std::int64_t period = cycle_period_ns();
-      // A deadline more than a period behind restarts the schedule from now: no burst of
-      // catch-up cycles after a stall.
-      deadline_ns_ = now - deadline_ns_ > period ? now + period : deadline_ns_ + period;
+      if (now < timer_.deadline_ns()) continue;  // an iiwa message moved the fallback's deadline
+      timer_.set_period(cycle_period_ns());
+      if (timer_.behind(now)) timer_.restart(now);  // after a stall: no burst of catch-up cycles
+      timer_.next();
       begin_cycle(tick, now, !timer);
       return DualArmLinkStatus::kOk;
     }
     pollfd fds[2] = {{iiwa_udp_.native_handle(), POLLIN, 0}, {lwr_udp_.native_handle(), POLLIN, 0}};
-    const std::int64_t wait = deadline_ns_ - now;
+    const std::int64_t wait = timer_.deadline_ns() - now;
     const timespec timeout{static_cast<time_t>(wait / 1'000'000'000), static_cast<long>(wait % 1'000'000'000)};
     const int ready = ::ppoll(fds, 2, &timeout, nullptr);
     if (ready < 0) {
@@ -134,7 +133,7 @@ bool DualArmLink::drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept {
       continue;
     }
     // The fallback timer waits for lost_after_periods of silence from here.
-    deadline_ns_ = now_ns + config_.iiwa.lost_after_periods * cycle_period_ns();
+    timer_.set_deadline(now_ns + config_.iiwa.lost_after_periods * cycle_period_ns());
     if (note == IiwaMessageNote::kReplyDue) {
       cycle_due = true;
       iiwa_reply_pending_ = true;

@@ -9,8 +9,9 @@
 //    periods, a local timer at that period takes over (cycles flagged timer_driven) until
 //    its packets return: the controller keeps running, sees the iiwa's sample age and
 //    latches its fault, and brings the LWR4 to a standstill through its replies.
-//  - kLocalTimer: a cycle every timer_period_ns on CLOCK_MONOTONIC (absolute deadlines, as
-//    board/rt's PeriodicClock); both robots are answered as their messages arrive.
+//  - kLocalTimer: a cycle every timer_period_ns on CLOCK_MONOTONIC (the absolute deadlines
+//    of PeriodicSchedule, as the latency tool's PeriodicClock); both robots are answered as
+//    their messages arrive.
 // The robot that does not clock the cycle (the LWR4, or both under the timer) is answered
 // the moment its message arrives, with the last command the controller gave it, so a reply
 // never waits for the other robot's packets; the controller uses its latest sample, whose
@@ -24,6 +25,7 @@
 #include <cstdint>
 
 #include "concerto/port/joint_command.hpp"
+#include "concerto/port/periodic_schedule.hpp"
 #include "concerto/port/wrench.hpp"
 #include "fri/iiwa_session.hpp"
 #include "fri/lwr4_codec.hpp"
@@ -132,7 +134,7 @@ class DualArmLink {
   JointCommand<lwr4::kJoints> lwr_command_;
   std::uint8_t buffer_[kMaxDatagramSize]{};
   bool iiwa_reply_pending_ = false;  // the cycle's driving iiwa message waits for send()
-  std::int64_t deadline_ns_ = 0;     // the timer's next deadline (the fallback's under kIiwaPackets)
+  PeriodicSchedule timer_;           // the timer's deadlines (the fallback's under kIiwaPackets)
   std::int64_t last_cycle_ns_ = 0;
   std::int64_t last_iiwa_ns_ = 0;    // the last iiwa message's arrival
   DualArmLinkCounters counters_;

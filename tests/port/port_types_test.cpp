@@ -8,6 +8,7 @@
 
 #include "concerto/port/joint_command.hpp"
 #include "concerto/port/joint_state.hpp"
+#include "concerto/port/periodic_schedule.hpp"
 #include "concerto/port/wrench.hpp"
 
 namespace concerto {
@@ -54,6 +55,28 @@ TEST(JointState, RejectsStaleAndFutureSamples) {
   EXPECT_EQ(s.check(105 * kMs, 5 * kMs), SampleStatus::kOk);
   EXPECT_EQ(s.check(105 * kMs + 1, 5 * kMs), SampleStatus::kStale);
   EXPECT_EQ(s.check(99 * kMs, 5 * kMs), SampleStatus::kStale);
+}
+
+// Absolute deadlines a period apart; more than a period behind is one missed period and a
+// restart from then, never a burst of catch-up deadlines.
+TEST(PeriodicSchedule, KeepsAbsoluteDeadlinesAndRestartsAfterAMiss) {
+  PeriodicSchedule s(kMs);
+  s.start(10 * kMs);
+  EXPECT_EQ(s.deadline_ns(), 11 * kMs);
+  s.next();  // met late (at 11.9 ms): the next deadline does not move with the lateness
+  EXPECT_EQ(s.deadline_ns(), 12 * kMs);
+  EXPECT_FALSE(s.behind(13 * kMs));  // exactly one period behind is still on schedule
+  EXPECT_TRUE(s.behind(13 * kMs + 1));
+  s.restart(15 * kMs + 300);
+  s.next();
+  EXPECT_EQ(s.deadline_ns(), 16 * kMs + 300);
+  EXPECT_EQ(s.missed(), 1u);
+  s.set_period(2 * kMs);
+  s.next();
+  EXPECT_EQ(s.deadline_ns(), 18 * kMs + 300);
+  s.set_deadline(5 * kMs);
+  EXPECT_EQ(s.deadline_ns(), 5 * kMs);
+  EXPECT_EQ(s.period_ns(), 2 * kMs);
 }
 
 TEST(JointCommand, DefaultsToNoMotion) {
