@@ -219,6 +219,10 @@ void FriAssembly::sense(std::int64_t now_ns) noexcept {
   auto& lwr = controller_->robot<kLwrArm>();
   iiwa.measured = link_->iiwa().joint_state();
   lwr.measured = link_->lwr().joint_state();
+  // A robot whose controller does not take commands now (Sunrise outside COMMANDING_ACTIVE,
+  // the KRC in monitor mode) is held where it stands, and restarts from rest when it does.
+  iiwa.accepts_commands = link_->iiwa().session_state() == fri::SessionState::kCommandingActive;
+  lwr.accepts_commands = link_->lwr().accepts_commands();
   lwr.wrench = link_->lwr_wrench();
   // Each new iiwa sample once through the estimator (its tare and filter count samples).
   if (iiwa.measured.valid && iiwa.measured.stamp_ns != last_iiwa_stamp_) {

@@ -45,8 +45,7 @@ ReplyNote Session::make_reply(const JointCommand<kJoints>& desired, Command& out
   out.krl.boolean = krl_out_;
 
   ReplyNote note = ReplyNote::kAsCommanded;
-  const bool may_command = state_ == State::kCommand && power_ == kAllDrivesPowered &&
-                           desired.mode == CommandMode::kPosition;
+  const bool may_command = accepts_commands() && desired.mode == CommandMode::kPosition;
   const auto all_finite = [](const std::array<double, kJoints>& q) {
     bool finite = true;
     for (double x : q) finite = finite && std::isfinite(x);

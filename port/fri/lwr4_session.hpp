@@ -58,6 +58,8 @@ class Session {
 
   [[nodiscard]] const JointState<kJoints>& joint_state() const noexcept { return joint_state_; }
   [[nodiscard]] State state() const noexcept { return state_; }
+  // The KRC executes position commands now: command mode with every drive powered.
+  [[nodiscard]] bool accepts_commands() const noexcept { return state_ == State::kCommand && power_ == kAllDrivesPowered; }
   [[nodiscard]] Quality quality() const noexcept { return quality_; }
   [[nodiscard]] bool received() const noexcept { return received_; }
   // Replies that clamped or held the controller's command (ReplyNote kStepClamped and up).

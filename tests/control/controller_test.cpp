@@ -306,6 +306,41 @@ TEST(Controller, CommandStaysWithinTheTrackingBoundOfAStuckRobot) {
   }
 }
 
+// A robot that stops accepting commands mid-motion (its FRI session left commanding) and
+// does not move: held at rest, its command its measured position every cycle, reported;
+// when it accepts commands again it starts from rest where it stands: no catch-up step.
+TEST(Controller, ARobotNotAcceptingCommandsIsHeldAndRestartsFromRest) {
+  Cell cell(Eigen::Vector3d(0.0, -0.3, 0.1), 0.2);
+  auto& robot = cell.controller->robot<0>();
+  for (int k = 0; k < 600; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
+  ASSERT_GT(cell.qdot().norm(), 0.05) << "moving when the robot drops out";
+  robot.accepts_commands = false;
+  cell.frozen = true;
+  for (int k = 0; k < 300; ++k) {
+    const auto& r = cell.step();
+    ASSERT_EQ(r.status, control::CycleStatus::kOk) << k;
+    ASSERT_EQ(r.held, 1u);
+    ASSERT_EQ(cell.qdot().norm(), 0.0) << k;
+    for (int j = 0; j < 7; ++j) ASSERT_EQ(cell.command()[j], cell.q[j]) << "cycle " << k << " joint " << j;
+  }
+  robot.accepts_commands = true;
+  cell.frozen = false;
+  const double a_dt = 10.0 * 1e-3;  // the test arm's a_max times dt
+  Vector7 previous_qdot = Vector7::Zero();
+  for (int k = 0; k < 400; ++k) {
+    const Vector7 before = cell.q;
+    const auto& r = cell.step();
+    ASSERT_EQ(r.status, control::CycleStatus::kOk) << k;
+    ASSERT_EQ(r.held, 0u);
+    for (int j = 0; j < 7; ++j) {
+      ASSERT_LE(std::abs(cell.qdot()[j] - previous_qdot[j]), a_dt + 1e-12) << "cycle " << k << " joint " << j;
+      ASSERT_NEAR(cell.command()[j] - before[j], cell.qdot()[j] * 1e-3, 1e-15) << "no step beyond qdot dt";
+    }
+    previous_qdot = cell.qdot();
+  }
+  EXPECT_GT(cell.qdot().norm(), 0.05) << "the motion resumed";
+}
+
 TEST(Controller, OverrunsInARowLatchAFault) {
   Cell cell;
   control::ControllerParameters p = cell.controller->parameters();

@@ -38,6 +38,11 @@ struct RobotChannel {
   // Inputs of this cycle (from the port).
   JointState<R::kDof> measured;
   Wrench wrench;  // flange coordinates, used when R::kWrench != kNoWrench
+  // The robot executes commands now (an FRI session commanding, its drives enabled). While
+  // it does not, the controller holds it: its velocity is zero in the QP (the other robots
+  // plan around it standing), its command is its measured position, and when it accepts
+  // commands again it starts from rest where it stands, without catching up on anything.
+  bool accepts_commands = true;
 
   // Output of this cycle (to the port): positions and their velocity feed-forward.
   JointCommand<R::kDof> command;

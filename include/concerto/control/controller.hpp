@@ -270,6 +270,12 @@ class Controller {
       const task::JointLimitStatus s = task::joint_velocity_bounds(r.limits, q, r.qdot, dt, r.bounds);
       if (s == task::JointLimitStatus::kBeyondHardLimit) faults |= kBeyondHardLimit;
       else if (s != task::JointLimitStatus::kOk) faults |= kJointStateInvalid;
+      if (!r.accepts_commands) {  // held: standing still, nothing to recover toward
+        r.bounds.lower.setZero();
+        r.bounds.upper.setZero();
+        r.bounds.recovery_velocity.setZero();
+        r.bounds.outside_count = 0;
+      }
     });
     return faults;
   }
@@ -387,16 +393,24 @@ class Controller {
 
   // q_cmd += qdot dt, within max_tracking_error of the measurement when it is trusted (not
   // in a safe stop: a corrupt reading must not pull the command), the flange velocity for
-  // the next cycle's speed row, and the port's command.
+  // the next cycle's speed row, and the port's command. A held robot (accepts_commands
+  // false) stands: qdot 0 whatever the solve or the ramp gave, and with a trusted
+  // measurement the command is that measurement.
   void write_commands(std::int64_t now_ns, bool measurement_trusted) noexcept {
     const double dt = parameters_.cycle_time;
     const double delta = parameters_.max_tracking_error;
+    report_.held = 0;
     for_each_robot([&]<int I>(auto& r) {
       using G = typename RobotAt<I>::Group;
+      const bool held = !r.accepts_commands;
+      if (held) {
+        r.qdot.setZero();
+        report_.held |= 1u << I;
+      }
       for (int j = 0; j < G::size; ++j) {
         double q = r.q_cmd[j] + r.qdot[j] * dt;
         const double measured = r.measured.position[static_cast<std::size_t>(j)];
-        if (measurement_trusted) q = std::clamp(q, measured - delta, measured + delta);
+        if (measurement_trusted) q = held ? measured : std::clamp(q, measured - delta, measured + delta);
         r.q_cmd[j] = q;
         r.command.position[static_cast<std::size_t>(j)] = q;
         r.command.velocity[static_cast<std::size_t>(j)] = r.qdot[j];

@@ -37,6 +37,7 @@ struct CycleReport {
   double compute_ns = 0.0;                         // the cycle's own time, steady clock
   double solve_ns = 0.0;                           // of which the QP solve (0 when none ran)
   bool overrun = false;                            // compute_ns above the configured budget
+  std::uint32_t held = 0;                          // bit i: robot i did not accept commands and was held
   int constraint_count = 0;
   std::array<ConstraintReport, kBlocks> constraints{};
   // Totals since start.
