@@ -1,5 +1,6 @@
 #include "apps/fri_assembly.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -8,6 +9,9 @@ namespace {
 
 using cell::kIiwaArm;
 using cell::kLwrArm;
+// rad per message: the sessions' step guard, the largest axis step both controllers (the
+// simulated ones as configured; check a real controller's) accept between two commands.
+constexpr double kMaxStep = 0.002;
 
 // The joint-limit guard of both sessions: the chains' limits (rad).
 template <int kSegments, class Limits>
@@ -107,6 +111,16 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   parameters.max_overruns_in_row = options.max_overruns_in_row;
   controller_ = std::make_unique<cell::Controller>(parameters, cell::make_machine());
   cell::configure(*controller_);
+  // The sessions' step guard is a velocity limit: the controller plans within it (with 5 %
+  // for rounding), so no command it gives is ever clamped on the way (the iiwa's wrist
+  // joints are rated 2.36 rad/s, 2.36 mrad per 1 ms message, above the 2 mrad guard).
+  const double step_velocity = 0.95 * kMaxStep / dt;
+  for (int j = 0; j < 7; ++j) {
+    double& iiwa_v = controller_->robot<kIiwaArm>().limits.velocity_max[j];
+    double& lwr_v = controller_->robot<kLwrArm>().limits.velocity_max[j];
+    iiwa_v = std::min(iiwa_v, step_velocity);
+    lwr_v = std::min(lwr_v, step_velocity);
+  }
 
   fri::DualArmLinkConfig link;
   if (options.real_controllers()) {
@@ -126,9 +140,7 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   }
   chain_limits(robots::kKukaIiwa14, link.iiwa.lower_limit, link.iiwa.upper_limit);
   chain_limits(robots::kKukaLwr4, link.lwr.lower_limit, link.lwr.upper_limit);
-  // The step guard: the fastest joint (1.9 rad/s) over one period, with room for the
-  // controller's own rounding; both controllers refuse 2 mrad per message.
-  link.iiwa.max_step = link.lwr.max_step = 0.002;
+  link.iiwa.max_step = link.lwr.max_step = kMaxStep;
   link.iiwa.max_torque.fill(100.0);
   link.iiwa.boolean_outputs[cell::kGripperCloseBit] = cell::kGripperCloseOutput;
   link.iiwa.boolean_inputs[cell::kGripperClosedBit] = cell::kGripperClosedInput;

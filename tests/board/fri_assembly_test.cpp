@@ -98,6 +98,9 @@ TEST(FriAssembly, PrePickUnderAPushOverFri) {
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
   EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
+  // The controller planned within the sessions' step guard: no command was clamped.
+  EXPECT_EQ(run.link().iiwa().faults(), 0u);
+  EXPECT_EQ(run.link().lwr().faults(), 0u);
   EXPECT_GT(run.sunrise_report().active_replies, 11'000u);
   EXPECT_GT(run.krc_report().command_replies, 10'000u);
 
