@@ -60,7 +60,7 @@ void AssemblyRecorder::contact(int arm, double force) noexcept {
 }
 
 void AssemblyRecorder::record(const cell::Controller& controller, double t, const std::array<double, 14>& q,
-                              const Eigen::Vector3d& push) noexcept {
+                              double push) noexcept {
   const auto& report = controller.report();
   const cell::Machine& m = controller.machine();
   const auto& iiwa_region = m.region<kIiwaArm>();
@@ -78,7 +78,7 @@ void AssemblyRecorder::record(const cell::Controller& controller, double t, cons
   r.admittance_weight = in_pre_pick ? pre_pick.w * pre_pick.second.weights.task * factor : 0.0;
   r.iiwa_force = controller.robot<kIiwaArm>().wrench.force.norm();
   r.lwr_force = controller.robot<kLwrArm>().wrench.force.norm();
-  r.push = push.norm();
+  r.push = push;
   r.min_distance = m.always<0>().minimum_distance();
   r.coupled = m.coupling_active(0);
   const double master = lwr_region.skill<cell::PrePick>().progress();

@@ -97,9 +97,8 @@ class AssemblyRecorder {
   AssemblyRecorder(const PushProfile<2>& push, std::size_t cycles, double dt);  // not RT
 
   // After the controller's cycle at time t (s): q the measured positions (rad, iiwa 0-6,
-  // LWR4 7-13), push the person's force on the iiwa now (N, world).
-  void record(const cell::Controller& controller, double t, const std::array<double, 14>& q,
-              const Eigen::Vector3d& push) noexcept;
+  // LWR4 7-13), push the magnitude of the person's force on the iiwa now (N).
+  void record(const cell::Controller& controller, double t, const std::array<double, 14>& q, double push) noexcept;
   // The rotor of an arm was released at this depth (m below the bore's entry).
   void released(int arm, double depth) noexcept;
   // The largest contact force between a rotor and its bore so far (N, truth).

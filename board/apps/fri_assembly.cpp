@@ -226,7 +226,7 @@ void FriAssembly::exchange_grippers_out() noexcept {
       static_cast<std::uint16_t>(gripper_signals_[kLwrArm].close_output() ? 1u << cell::kGripperCloseBit : 0u));
 }
 
-void FriAssembly::sense(std::int64_t now_ns) noexcept {
+void FriAssembly::sense() noexcept {
   auto& iiwa = controller_->robot<kIiwaArm>();
   auto& lwr = controller_->robot<kLwrArm>();
   iiwa.measured = link_->iiwa().joint_state();
@@ -245,7 +245,6 @@ void FriAssembly::sense(std::int64_t now_ns) noexcept {
     iiwa_wrench_ = estimate.wrench;
   }
   iiwa.wrench = iiwa_wrench_;
-  (void)now_ns;
 }
 
 bool FriAssembly::step() noexcept {
@@ -253,7 +252,7 @@ bool FriAssembly::step() noexcept {
   link_status_ = link_->wait_cycle(tick);
   if (link_status_ != fri::DualArmLinkStatus::kOk) return false;
   last_cycle_ns_ = tick.now_ns;
-  sense(tick.now_ns);
+  sense();
   exchange_grippers_in();
   controller_->update(tick.now_ns, io_);
   exchange_grippers_out();
@@ -275,7 +274,7 @@ bool FriAssembly::step() noexcept {
         recorder_.released(a, truth_[k].release_depth.load(std::memory_order_relaxed));
       }
     }
-    recorder_.record(*controller_, t_, q, Eigen::Vector3d(push_truth(), 0.0, 0.0));
+    recorder_.record(*controller_, t_, q, push_truth());
     if (recorder_.pre_pick_entered() >= 0.0) pre_pick_started_.store(true, std::memory_order_release);
     t_ += controller_->parameters().cycle_time;
   }

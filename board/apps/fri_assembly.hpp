@@ -138,7 +138,7 @@ class FriAssembly {
   void count_trace_drop() noexcept { ++trace_drops_; }
 
  private:
-  void sense(std::int64_t now_ns) noexcept;
+  void sense() noexcept;
   void exchange_grippers_in() noexcept;
   void exchange_grippers_out() noexcept;
 

@@ -3,12 +3,14 @@
 // every reply it makes is due, encodes, reflects the message it answers, counts on by one,
 // holds no NaN or infinity, sends exactly the IPO position in COMMANDING_WAIT and the mirror
 // in monitoring, and in COMMANDING_ACTIVE moves at most max_step from the last position
-// sent (or from the IPO position on its first reply). A violation is __builtin_trap().
+// sent (or from the IPO position on its first reply) and writes its boolean outputs (only
+// there). A violation is __builtin_trap().
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 #include "fri/iiwa_codec.hpp"
 #include "fri/iiwa_session.hpp"
@@ -27,7 +29,13 @@ IiwaSessionConfig fuzz_config() {
   c.upper_limit.fill(2.9);
   c.max_step = kMaxStep;
   c.max_torque.fill(100.0);
+  c.boolean_outputs = {"Gripper_Close", "Lamp", nullptr, nullptr};
+  c.boolean_inputs = {"Gripper_Closed", "Gripper_Opened", nullptr, nullptr};
   return c;
+}
+
+bool named(const FriIOValue& io, const char* name) {
+  return io.name.length == std::strlen(name) && std::memcmp(io.name.chars.data(), name, io.name.length) == 0;
 }
 
 // Names the broken invariant before the trap, so a crash report says which one.
@@ -76,6 +84,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const IiwaMessageNote note = s.on_datagram(datagram, length, static_cast<std::int64_t>(at));
     const bool was_commanding = s.commanding();
     const IiwaJointArray before = was_commanding ? s.last_sent_position() : s.ipo_position();
+    const bool close = (value & 1u) != 0;
+    const bool lamp = (value & 2u) != 0;
+    s.set_boolean_output(0, close);
+    s.set_boolean_output(1, lamp);
     const IiwaReplyNote reply_note = s.make_reply(command_for(command, value, s.last_sent_position()), reply);
     if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kMalformed) {
       CONCERTO_CHECK(reply_note == IiwaReplyNote::kNotDue);
@@ -95,6 +107,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     const SessionState state = s.session_state();
     CONCERTO_CHECK(state != SessionState::kIdle);
+    // IO writes: both configured outputs at their values in COMMANDING_ACTIVE, none otherwise.
+    const auto& io = wire.command_data.write_io_request;
+    if (state == SessionState::kCommandingActive) {
+      CONCERTO_CHECK(wire.command_data.write_io_request_count == 2);
+      CONCERTO_CHECK(named(io[0], "Gripper_Close") && io[0].digital_value == (close ? 1u : 0u));
+      CONCERTO_CHECK(named(io[1], "Lamp") && io[1].digital_value == (lamp ? 1u : 0u));
+      CONCERTO_CHECK(io[0].type == IOType::kBoolean && io[0].direction == IODirection::kOutput);
+    } else {
+      CONCERTO_CHECK(wire.command_data.write_io_request_count == 0);
+    }
     if (state == SessionState::kCommandingWait) CONCERTO_CHECK(wire.command_data.joint_position == s.ipo_position());
     if (state == SessionState::kCommandingActive) {
       for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
