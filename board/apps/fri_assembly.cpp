@@ -226,14 +226,16 @@ void FriAssembly::exchange_grippers_out() noexcept {
       static_cast<std::uint16_t>(gripper_signals_[kLwrArm].close_output() ? 1u << cell::kGripperCloseBit : 0u));
 }
 
-void FriAssembly::sense() noexcept {
+void FriAssembly::sense(const fri::CycleTick& tick) noexcept {
   auto& iiwa = controller_->robot<kIiwaArm>();
   auto& lwr = controller_->robot<kLwrArm>();
   iiwa.measured = link_->iiwa().joint_state();
   lwr.measured = link_->lwr().joint_state();
-  // A robot whose controller does not take commands now (Sunrise outside COMMANDING_ACTIVE,
-  // the KRC in monitor mode) is held where it stands, and restarts from rest when it does.
-  iiwa.accepts_commands = link_->iiwa().session_state() == fri::SessionState::kCommandingActive;
+  // A robot whose controller does not take this cycle's command (Sunrise outside
+  // COMMANDING_ACTIVE, or silent so that the fallback timer drives the cycle and no reply
+  // goes out; the KRC in monitor mode) is held where it stands, and restarts from rest.
+  iiwa.accepts_commands =
+      link_->iiwa().session_state() == fri::SessionState::kCommandingActive && !tick.timer_driven;
   lwr.accepts_commands = link_->lwr().accepts_commands();
   lwr.wrench = link_->lwr_wrench();
   // Each new iiwa sample once through the estimator (its tare and filter count samples).
@@ -252,7 +254,7 @@ bool FriAssembly::step() noexcept {
   link_status_ = link_->wait_cycle(tick);
   if (link_status_ != fri::DualArmLinkStatus::kOk) return false;
   last_cycle_ns_ = tick.now_ns;
-  sense();
+  sense(tick);
   exchange_grippers_in();
   controller_->update(tick.now_ns, io_);
   exchange_grippers_out();
@@ -260,6 +262,13 @@ bool FriAssembly::step() noexcept {
 
   const auto& report = controller_->report();
   if (report.status != control::CycleStatus::kNotStarted) {
+    for (std::size_t a = 0; a < 2; ++a) {
+      const std::uint32_t bit = 1u << a;
+      if ((report.held & bit) == 0) continue;
+      ++held_cycles_[a];
+      if ((held_before_ & bit) == 0) ++holds_[a];
+    }
+    held_before_ = report.held;
     std::array<double, 14> q{};
     for (std::size_t j = 0; j < 7; ++j) {
       q[j] = controller_->robot<kIiwaArm>().measured.position[j];

@@ -125,6 +125,7 @@ class FriAssembly {
   [[nodiscard]] std::uint64_t cycle() const noexcept { return cycle_; }
   [[nodiscard]] std::uint64_t transitions() const noexcept { return controller_->report().transitions; }
   [[nodiscard]] AssemblySummary summary() const { return recorder_.summary(*controller_); }  // not RT
+  [[nodiscard]] const AssemblyRecorder& recorder() const noexcept { return recorder_; }
   [[nodiscard]] const fri::DualArmLink& link() const noexcept { return *link_; }
   [[nodiscard]] fri::DualArmLinkStatus link_status() const noexcept { return link_status_; }
   // Valid after finish().
@@ -135,10 +136,14 @@ class FriAssembly {
   // The person's force on the iiwa (truth, N) at the last cycle.
   [[nodiscard]] double push_truth() const noexcept { return truth_[cell::kIiwaArm].push.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t trace_drops() const noexcept { return trace_drops_; }
+  // Cycles each arm was held (its controller not taking that cycle's command), and how
+  // many times a hold began.
+  [[nodiscard]] const std::array<std::uint64_t, 2>& held_cycles() const noexcept { return held_cycles_; }
+  [[nodiscard]] const std::array<std::uint64_t, 2>& holds() const noexcept { return holds_; }
   void count_trace_drop() noexcept { ++trace_drops_; }
 
  private:
-  void sense() noexcept;
+  void sense(const fri::CycleTick& tick) noexcept;
   void exchange_grippers_in() noexcept;
   void exchange_grippers_out() noexcept;
 
@@ -171,6 +176,9 @@ class FriAssembly {
   std::uint64_t cycle_ = 0;
   double fault_since_ = -1.0;
   std::uint64_t trace_drops_ = 0;
+  std::array<std::uint64_t, 2> held_cycles_{};
+  std::array<std::uint64_t, 2> holds_{};
+  std::uint32_t held_before_ = 0;
 };
 
 }  // namespace concerto::board

@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 
@@ -17,6 +18,16 @@ std::int64_t monotonic_ns() noexcept {
 
 constexpr std::int64_t kMinPeriodNs = 100'000;        // 10 kHz: faster than any FRI controller sends
 constexpr std::int64_t kMaxPeriodNs = 1'000'000'000;  // 1 Hz
+
+// A position command carried forward to now_ns along its velocity, at most `horizon_ns`.
+template <int kJoints>
+JointCommand<kJoints> carried_forward(const JointCommand<kJoints>& c, std::int64_t now_ns, std::int64_t horizon_ns) noexcept {
+  JointCommand<kJoints> out = c;
+  if (c.mode != CommandMode::kPosition) return out;
+  const double ahead = 1e-9 * static_cast<double>(std::clamp<std::int64_t>(now_ns - c.stamp_ns, 0, horizon_ns));
+  for (std::size_t k = 0; k < out.position.size(); ++k) out.position[k] += c.velocity[k] * ahead;
+  return out;
+}
 
 }  // namespace
 
@@ -129,7 +140,7 @@ bool DualArmLink::drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept {
     if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kNoReplyDue) continue;
     last_iiwa_ns_ = now_ns;
     if (config_.clock == CycleClock::kLocalTimer) {
-      if (note == IiwaMessageNote::kReplyDue) reply_iiwa();
+      if (note == IiwaMessageNote::kReplyDue) reply_iiwa(carried_forward(iiwa_command_, now_ns, cycle_period_ns()));
       continue;
     }
     // The fallback timer waits for lost_after_periods of silence from here.
@@ -163,7 +174,8 @@ bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
     lwr_wrench_.torque = w.tail<3>();
     lwr_wrench_.stamp_ns = now_ns;
     lwr_wrench_.valid = w.allFinite();
-    (void)lwr_.make_reply(lwr_command_, lwr_reply_);  // its faults are counted by the session
+    // Its faults (a clamped step, a non-finite command) are counted by the session.
+    (void)lwr_.make_reply(carried_forward(lwr_command_, now_ns, cycle_period_ns()), lwr_reply_);
     if (lwr4::encode_command(lwr_reply_, buffer_, sizeof buffer_) != lwr4::CodecStatus::kOk ||
         lwr_udp_.reply(buffer_, lwr4::kCommandSize) != UdpStatus::kOk) {
       ++counters_.send_errors;
@@ -173,8 +185,8 @@ bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
   }
 }
 
-void DualArmLink::reply_iiwa() noexcept {
-  if (iiwa_.make_reply(iiwa_command_, iiwa_reply_) == IiwaReplyNote::kNotDue) return;
+void DualArmLink::reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept {
+  if (iiwa_.make_reply(command, iiwa_reply_) == IiwaReplyNote::kNotDue) return;
   const EncodeResult encoded = encode_command(iiwa_reply_, buffer_, sizeof buffer_);
   if (!encoded.ok() || iiwa_udp_.reply(buffer_, encoded.size) != UdpStatus::kOk) {
     ++counters_.send_errors;
@@ -188,7 +200,7 @@ void DualArmLink::send(const JointCommand<kIiwaJoints>& iiwa, const JointCommand
   lwr_command_ = lwr;
   if (iiwa_reply_pending_) {
     iiwa_reply_pending_ = false;
-    reply_iiwa();
+    reply_iiwa(iiwa_command_);
   }
 }
 

@@ -13,9 +13,13 @@
 //    of PeriodicSchedule, as the latency tool's PeriodicClock); both robots are answered as
 //    their messages arrive.
 // The robot that does not clock the cycle (the LWR4, or both under the timer) is answered
-// the moment its message arrives, with the last command the controller gave it, so a reply
-// never waits for the other robot's packets; the controller uses its latest sample, whose
-// age (now - arrival, one monotonic clock for both) it checks against max_sample_age_ns.
+// the moment its message arrives, so a reply never waits for the other robot's packets,
+// with the controller's last command carried forward to that moment along its velocity
+// feed-forward (q + qdot (now - the command's stamp), at most one cycle period ahead): its
+// own clock then sees steps of qdot times its own period however the two clocks' phases
+// drift, where the bare last command would step 0 or 2 cycles' worth now and then. The
+// controller uses its latest sample, whose age (now - arrival, one monotonic clock for
+// both) it checks against max_sample_age_ns.
 //
 // No allocation, no exceptions; wait_cycle() blocks in ppoll (this is the transport, not
 // the controller's cycle).
@@ -117,7 +121,7 @@ class DualArmLink {
   // Each returns false on a socket error.
   bool drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept;
   bool drain_lwr(std::int64_t now_ns) noexcept;
-  void reply_iiwa() noexcept;
+  void reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept;
   void begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_driven) noexcept;
 
   DualArmLinkConfig config_;

@@ -5,6 +5,7 @@
 // the scenario; the whole assembly runs in `concerto-demo --port fri`.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -62,7 +63,7 @@ TEST(DualArmLink, RejectsBadConfigurationsWithAReason) {
 // every reply within both controllers' contracts, no allocation in the cycle.
 TEST(FriAssembly, PrePickUnderAPushOverFri) {
   FriAssemblyOptions options;
-  options.duration = 11.8;  // through the first push (pre-pick 3.4-6.2 s) and 1.5 s after it
+  options.duration = 20.0;  // at most; the loop ends 1.5 s after the first push (pre-pick 3.4-6.2 s)
   options.max_sample_age_ns = kTolerantAgeNs;
   options.max_overruns_in_row = kTolerantOverruns;
   FriAssembly run(options);
@@ -72,12 +73,24 @@ TEST(FriAssembly, PrePickUnderAPushOverFri) {
   double force_sum = 0.0;
   int force_samples = 0;
   double force_max = 0.0;
+  // When the iiwa falls silent (here: its simulated controller's thread stalled by this
+  // host) the controller holds it and its motion restarts from rest afterwards, which
+  // costs that motion time: the times each hold began, to allow for them below.
+  std::array<double, 512> holds{};
+  std::size_t hold_count = 0;
+  bool held = false;
   // The first cycles outside the count: the simulated controllers' threads must be running
   // (under ASan a new thread's start-up allocates, in the thread, whenever it first runs).
   for (int k = 0; k < 50; ++k) ASSERT_TRUE(run.step());
   {
     CountingScope scope;
+    const double resume_after = board::pre_pick_pushes().windows[0].end + 1.5 + 0.01;  // s into the pre-pick
     while (run.step()) {
+      const double pre_pick_entered = run.recorder().pre_pick_entered();
+      if (pre_pick_entered >= 0.0 && run.time() > pre_pick_entered + resume_after) break;
+      const bool iiwa_held = (run.controller().report().held & (1u << cell::kIiwaArm)) != 0;
+      if (iiwa_held && !held && hold_count < holds.size()) holds[hold_count++] = run.time();
+      held = iiwa_held;
       // The push's plateau, 0.3 s after it reached 25 N (the estimate's 10 Hz low-pass and
       // the admittance settle): the estimated force against the truth.
       const board::TraceRecord& r = run.record();
@@ -102,12 +115,23 @@ TEST(FriAssembly, PrePickUnderAPushOverFri) {
   EXPECT_EQ(run.link().iiwa().faults(), 0u);
   EXPECT_EQ(run.link().lwr().faults(), 0u);
   EXPECT_GT(run.sunrise_report().active_replies, 11'000u);
-  EXPECT_GT(run.krc_report().command_replies, 10'000u);
+  EXPECT_GT(run.krc_report().command_replies, 11'000u);
 
-  // The approach took its profile's time and the pre-pick began, as in the simulation.
+  // The approach took its profile's time and the pre-pick began, as in the simulation; a
+  // hold stops the arm and its motion's progress re-accelerates from rest, which loses at
+  // most v / 2a of the profile (0.5 s at the cell's 0.1 m/s and 0.1 m/s^2) per hold.
   const board::PhaseRecord* approach = phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::Approach>);
   ASSERT_NE(approach, nullptr);
-  EXPECT_NEAR(approach->end - approach->start, approach->nominal, 0.1);
+  const auto holds_between = [&](double from, double to) {
+    int n = 0;
+    for (std::size_t k = 0; k < hold_count; ++k) n += holds[k] >= from && holds[k] < to ? 1 : 0;
+    return n;
+  };
+  const int approach_holds = holds_between(approach->start, approach->end);
+  const auto& limits = run.controller().machine().region<cell::kIiwaArm>().skill<cell::Approach>().parameters.limits;
+  const double loss_per_hold = limits.v_max / (2.0 * limits.a_max);
+  EXPECT_GE(approach->end - approach->start, approach->nominal - 0.1);
+  EXPECT_LE(approach->end - approach->start, approach->nominal + 0.1 + loss_per_hold * approach_holds);
   ASSERT_NE(phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::PrePick>), nullptr);
   EXPECT_EQ(s.safe_stop_cycles, 0u);
   EXPECT_EQ(s.fallbacks, 0u);
@@ -118,14 +142,22 @@ TEST(FriAssembly, PrePickUnderAPushOverFri) {
   // and the motion resumed at its cruise rate afterwards.
   ASSERT_GT(s.push_nominal_advance[0], 0.1);
   EXPECT_LT((s.push_s_end[0] - s.push_s_start[0]) / s.push_nominal_advance[0], 0.05);
-  EXPECT_NEAR(s.resume_rate[0], s.pre_pick_cruise_rate, 0.05 * s.pre_pick_cruise_rate);
+  // The rate 1.5 s after the push, unless a hold in the 0.5 s before that instant slowed it.
+  const board::PhaseRecord* pre_pick = phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::PrePick>);
+  ASSERT_NE(pre_pick, nullptr);
+  const double resume_at = pre_pick->start + board::pre_pick_pushes().windows[0].end + 1.5;
+  if (holds_between(resume_at - 0.5, resume_at + 0.01) == 0)
+    EXPECT_NEAR(s.resume_rate[0], s.pre_pick_cruise_rate, 0.05 * s.pre_pick_cruise_rate);
+  else
+    std::printf("resume rate not checked: the iiwa was held within 0.5 s before it\n");
   // The estimated flange force during the push's plateau: 25 N through tau = J'W, the
   // damped inverse and the tare (the admittance yields, so the push stays at 25 N).
   std::printf("push 1 over FRI: advance %.1f %% of nominal, resume rate %.4f /s (cruise %.4f), estimated |F| mean %.2f N "
-              "max %.2f N over %d cycles at 25 N, approach %.3f s (profile %.3f s), %llu overruns\n",
+              "max %.2f N over %d cycles at 25 N, approach %.3f s (profile %.3f s, %d holds in it), %zu holds in all, "
+              "%llu overruns\n",
               100.0 * (s.push_s_end[0] - s.push_s_start[0]) / s.push_nominal_advance[0], s.resume_rate[0],
               s.pre_pick_cruise_rate, force_sum / force_samples, force_max, force_samples, approach->end - approach->start,
-              approach->nominal, static_cast<unsigned long long>(s.overruns));
+              approach->nominal, approach_holds, hold_count, static_cast<unsigned long long>(s.overruns));
   ASSERT_GT(force_samples, 1000);
   EXPECT_NEAR(force_sum / force_samples, 25.0, 2.5);
   EXPECT_LT(force_max, 30.0);

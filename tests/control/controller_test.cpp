@@ -307,8 +307,8 @@ TEST(Controller, CommandStaysWithinTheTrackingBoundOfAStuckRobot) {
 }
 
 // A robot that stops accepting commands mid-motion (its FRI session left commanding) and
-// does not move: held at rest, its command its measured position every cycle, reported;
-// when it accepts commands again it starts from rest where it stands: no catch-up step.
+// does not move: held at rest, its command the last one it took every cycle, reported;
+// when it accepts commands again it starts from rest from there: no catch-up step.
 TEST(Controller, ARobotNotAcceptingCommandsIsHeldAndRestartsFromRest) {
   Cell cell(Eigen::Vector3d(0.0, -0.3, 0.1), 0.2);
   auto& robot = cell.controller->robot<0>();
@@ -316,12 +316,13 @@ TEST(Controller, ARobotNotAcceptingCommandsIsHeldAndRestartsFromRest) {
   ASSERT_GT(cell.qdot().norm(), 0.05) << "moving when the robot drops out";
   robot.accepts_commands = false;
   cell.frozen = true;
+  const Vector7 last_taken = cell.command();  // where the robot holds itself
   for (int k = 0; k < 300; ++k) {
     const auto& r = cell.step();
     ASSERT_EQ(r.status, control::CycleStatus::kOk) << k;
     ASSERT_EQ(r.held, 1u);
     ASSERT_EQ(cell.qdot().norm(), 0.0) << k;
-    for (int j = 0; j < 7; ++j) ASSERT_EQ(cell.command()[j], cell.q[j]) << "cycle " << k << " joint " << j;
+    for (int j = 0; j < 7; ++j) ASSERT_EQ(cell.command()[j], last_taken[j]) << "cycle " << k << " joint " << j;
   }
   robot.accepts_commands = true;
   cell.frozen = false;

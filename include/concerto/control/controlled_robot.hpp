@@ -38,10 +38,11 @@ struct RobotChannel {
   // Inputs of this cycle (from the port).
   JointState<R::kDof> measured;
   Wrench wrench;  // flange coordinates, used when R::kWrench != kNoWrench
-  // The robot executes commands now (an FRI session commanding, its drives enabled). While
-  // it does not, the controller holds it: its velocity is zero in the QP (the other robots
-  // plan around it standing), its command is its measured position, and when it accepts
-  // commands again it starts from rest where it stands, without catching up on anything.
+  // The robot executes this cycle's command (an FRI session commanding and this cycle's
+  // reply going out, its drives enabled). While it does not, the controller holds it: its
+  // velocity is zero in the QP (the other robots plan around it standing), its command
+  // stays the last one it took (where a position-controlled robot holds itself), and when
+  // it accepts commands again it starts from rest from there, without catching up.
   bool accepts_commands = true;
 
   // Output of this cycle (to the port): positions and their velocity feed-forward.

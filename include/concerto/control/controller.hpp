@@ -394,8 +394,8 @@ class Controller {
   // q_cmd += qdot dt, within max_tracking_error of the measurement when it is trusted (not
   // in a safe stop: a corrupt reading must not pull the command), the flange velocity for
   // the next cycle's speed row, and the port's command. A held robot (accepts_commands
-  // false) stands: qdot 0 whatever the solve or the ramp gave, and with a trusted
-  // measurement the command is that measurement.
+  // false) stands: qdot 0 whatever the solve or the ramp gave, so its command stays where
+  // its robot holds it (the last one it took), within the tracking bound as always.
   void write_commands(std::int64_t now_ns, bool measurement_trusted) noexcept {
     const double dt = parameters_.cycle_time;
     const double delta = parameters_.max_tracking_error;
@@ -410,7 +410,7 @@ class Controller {
       for (int j = 0; j < G::size; ++j) {
         double q = r.q_cmd[j] + r.qdot[j] * dt;
         const double measured = r.measured.position[static_cast<std::size_t>(j)];
-        if (measurement_trusted) q = held ? measured : std::clamp(q, measured - delta, measured + delta);
+        if (measurement_trusted) q = std::clamp(q, measured - delta, measured + delta);
         r.q_cmd[j] = q;
         r.command.position[static_cast<std::size_t>(j)] = q;
         r.command.velocity[static_cast<std::size_t>(j)] = r.qdot[j];
