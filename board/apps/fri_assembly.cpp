@@ -146,6 +146,10 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   link.iiwa.boolean_inputs[cell::kGripperClosedBit] = cell::kGripperClosedInput;
   link.iiwa.boolean_inputs[cell::kGripperOpenedBit] = cell::kGripperOpenedInput;
   link.clock = options.clock;
+  // The cell waits for the iiwa's packets, its clock, through a silence shorter than the
+  // age limit (the arms pause with it); the fallback timer starts when the silence becomes
+  // the fault that stops both arms.
+  link.fallback_after_ns = options.max_sample_age_ns;
   link.timer_period_ns = static_cast<std::int64_t>(options.period_ms) * 1'000'000;
   link_ = std::make_unique<fri::DualArmLink>(link);
 

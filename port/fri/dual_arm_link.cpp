@@ -55,10 +55,14 @@ DualArmLinkStatus DualArmLink::open() noexcept {
   if (lwr_udp_.open(config_.lwr_udp) != UdpStatus::kOk) return DualArmLinkStatus::kLwrSocket;
   const std::int64_t now = monotonic_ns();
   last_cycle_ns_ = now;
-  last_iiwa_ns_ = now;
   const bool timer = config_.clock == CycleClock::kLocalTimer;
-  timer_.set_deadline(now + (timer ? 1 : config_.iiwa.lost_after_periods) * config_.timer_period_ns);
+  timer_.set_deadline(now + (timer ? config_.timer_period_ns : fallback_after_ns()));
   return DualArmLinkStatus::kOk;
+}
+
+std::int64_t DualArmLink::fallback_after_ns() const noexcept {
+  if (config_.fallback_after_ns > 0) return config_.fallback_after_ns;
+  return config_.iiwa.lost_after_periods * cycle_period_ns();
 }
 
 std::int64_t DualArmLink::cycle_period_ns() const noexcept {
@@ -138,13 +142,12 @@ bool DualArmLink::drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept {
     if (status != UdpStatus::kOk) return false;
     const IiwaMessageNote note = iiwa_.on_datagram(buffer_, size, now_ns);
     if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kNoReplyDue) continue;
-    last_iiwa_ns_ = now_ns;
     if (config_.clock == CycleClock::kLocalTimer) {
       if (note == IiwaMessageNote::kReplyDue) reply_iiwa(carried_forward(iiwa_command_, now_ns, cycle_period_ns()));
       continue;
     }
-    // The fallback timer waits for lost_after_periods of silence from here.
-    timer_.set_deadline(now_ns + config_.iiwa.lost_after_periods * cycle_period_ns());
+    // The fallback timer waits for fallback_after_ns of silence from here.
+    timer_.set_deadline(now_ns + fallback_after_ns());
     if (note == IiwaMessageNote::kReplyDue) {
       cycle_due = true;
       iiwa_reply_pending_ = true;

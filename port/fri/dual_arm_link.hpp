@@ -5,10 +5,11 @@
 //  - kIiwaPackets: a cycle is due when a monitoring message of the iiwa arrives that is due
 //    a reply; the iiwa's reply leaves after the controller ran (send()), so its command is
 //    the cycle's. The cycle's period, and the controller's dt, is the iiwa's sendPeriod x
-//    receiveMultiplier. Should the iiwa fall silent for IiwaSessionConfig::lost_after_periods
-//    periods, a local timer at that period takes over (cycles flagged timer_driven) until
-//    its packets return: the controller keeps running, sees the iiwa's sample age and
-//    latches its fault, and brings the LWR4 to a standstill through its replies.
+//    receiveMultiplier. Should the iiwa fall silent for fallback_after_ns (by default
+//    IiwaSessionConfig::lost_after_periods periods), a local timer at that period takes over
+//    (cycles flagged timer_driven) until its packets return: the controller keeps running,
+//    sees the iiwa's sample age and latches its fault, and brings the LWR4 to a standstill
+//    through its replies.
 //  - kLocalTimer: a cycle every timer_period_ns on CLOCK_MONOTONIC (the absolute deadlines
 //    of PeriodicSchedule, as the latency tool's PeriodicClock); both robots are answered as
 //    their messages arrive.
@@ -49,6 +50,11 @@ struct DualArmLinkConfig {
   // ns: the timer's period (kLocalTimer), and the cycle's period under kIiwaPackets until
   // the iiwa's first message tells its own.
   std::int64_t timer_period_ns = 1'000'000;
+  // kIiwaPackets: how long the iiwa may stay silent before the fallback timer drives the
+  // cycle (ns; 0: IiwaSessionConfig::lost_after_periods of its periods). Until then the
+  // cell waits for its clock; set it to the controller's sample age limit, so the timer
+  // starts when the iiwa's silence becomes a fault the controller acts on.
+  std::int64_t fallback_after_ns = 0;
 };
 
 enum class DualArmLinkStatus : std::uint8_t {
@@ -123,6 +129,7 @@ class DualArmLink {
   bool drain_lwr(std::int64_t now_ns) noexcept;
   void reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept;
   void begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_driven) noexcept;
+  [[nodiscard]] std::int64_t fallback_after_ns() const noexcept;
 
   DualArmLinkConfig config_;
   UdpEndpoint iiwa_udp_;
@@ -140,7 +147,6 @@ class DualArmLink {
   bool iiwa_reply_pending_ = false;  // the cycle's driving iiwa message waits for send()
   PeriodicSchedule timer_;           // the timer's deadlines (the fallback's under kIiwaPackets)
   std::int64_t last_cycle_ns_ = 0;
-  std::int64_t last_iiwa_ns_ = 0;    // the last iiwa message's arrival
   DualArmLinkCounters counters_;
 };
 

@@ -209,6 +209,52 @@ TEST(FriAssembly, ASilentLwr4IsAFaultAtTheAgeLimit) {
   EXPECT_LT(run.controller().robot<cell::kLwrArm>().qdot.norm(), 1e-9);
 }
 
+// The iiwa, the clock, falls silent (its controller's messages lost for 0.4 s): the cell
+// waits through a silence shorter than the age limit, then the fallback timer drives the
+// cycle, the controller finds the iiwa's sample too old, latches the fault and brings the
+// LWR4, still answered, to a standstill within the KRC's contract.
+TEST(FriAssembly, ASilentIiwaStopsBothArmsOnTheFallbackTimer) {
+  FriAssemblyOptions options;
+  options.duration = 6.0;
+  options.max_sample_age_ns = 50'000'000;
+  options.max_overruns_in_row = kTolerantOverruns;
+  options.iiwa_faults.burst_every = 2'500;  // from the Sunrise's 2,500th message (2.5 s) on
+  options.iiwa_faults.burst_length = 400;
+  FriAssembly run(options);
+  const char* reason = "";
+  ASSERT_TRUE(run.start(reason)) << reason;
+  double age_at_fault = -1.0;
+  double age_before = -1.0;
+  double age = 0.0;
+  std::uint32_t faults = 0;
+  std::uint64_t timer_cycles_at_fault = 0;
+  while (run.step()) {
+    const auto& report = run.controller().report();
+    const double previous = age;
+    age = 1e-9 * static_cast<double>(run.last_cycle_ns() - run.controller().robot<cell::kIiwaArm>().measured.stamp_ns);
+    if (report.status == control::CycleStatus::kSafeStop && age_at_fault < 0.0) {
+      faults = report.faults;
+      age_at_fault = age;
+      age_before = previous;
+      timer_cycles_at_fault = run.link().counters().timer_cycles;
+    }
+  }
+  run.finish();
+  ASSERT_GE(age_at_fault, 0.0) << "no fault";
+  std::printf("iiwa sample age at the fault %.2f ms, at the cycle before %.2f ms, %llu fallback cycles by then\n",
+              1e3 * age_at_fault, 1e3 * age_before, static_cast<unsigned long long>(timer_cycles_at_fault));
+  EXPECT_NE(faults & control::kJointStateInvalid, 0u) << control::fault_name(faults);
+  EXPECT_GT(age_at_fault, 0.050);
+  EXPECT_LE(age_before, 0.050);
+  EXPECT_GE(timer_cycles_at_fault, 1u) << "the fault came on the fallback timer";
+  EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_LE(run.krc_report().max_command_delta, 0.002 + fri::lwr4::SimulatedKrc::kWireQuantization);
+  EXPECT_GE(run.sunrise_report().lost, 400u);
+  EXPECT_LT(run.controller().robot<cell::kIiwaArm>().qdot.norm(), 1e-9);
+  EXPECT_LT(run.controller().robot<cell::kLwrArm>().qdot.norm(), 1e-9);
+}
+
 // A local timer clocks the cycle instead: both robots are answered as their messages
 // arrive, the controller runs once per timer period.
 TEST(FriAssembly, ALocalTimerClocksBothArms) {
