@@ -317,7 +317,7 @@ int run_can_arm() {
 
 // FRI: what the link and the two simulated controllers saw.
 void print_fri_report(const concerto::board::FriAssembly& run, bool real_controllers) {
-  const auto& c = run.link().counters();
+  const auto& c = run.run_counters();
   const auto& sunrise = run.sunrise_report();
   const auto& krc = run.krc_report();
   std::printf("  FRI link: %llu cycles (%llu driven by the fallback timer), largest gap between cycles %.2f ms, "

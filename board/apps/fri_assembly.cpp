@@ -302,6 +302,8 @@ bool FriAssembly::step() noexcept {
 }
 
 void FriAssembly::finish() {
+  if (!finished_) run_counters_ = link_->counters();
+  finished_ = true;
   if (!sunrise_thread_.joinable() && !krc_thread_.joinable()) return;  // real controllers, or not started
   sunrise_->request_stop();
   krc_->request_stop();

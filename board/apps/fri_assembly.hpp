@@ -127,6 +127,10 @@ class FriAssembly {
   [[nodiscard]] AssemblySummary summary() const { return recorder_.summary(*controller_); }  // not RT
   [[nodiscard]] const AssemblyRecorder& recorder() const noexcept { return recorder_; }
   [[nodiscard]] const fri::DualArmLink& link() const noexcept { return *link_; }
+  // The link's counters over the run: as finish() found them (its own wind-down excluded).
+  [[nodiscard]] const fri::DualArmLinkCounters& run_counters() const noexcept {
+    return finished_ ? run_counters_ : link_->counters();
+  }
   [[nodiscard]] fri::DualArmLinkStatus link_status() const noexcept { return link_status_; }
   // Valid after finish().
   [[nodiscard]] const fri::SimulatedSunriseReport& sunrise_report() const noexcept { return sunrise_report_; }
@@ -179,6 +183,8 @@ class FriAssembly {
   std::array<std::uint64_t, 2> held_cycles_{};
   std::array<std::uint64_t, 2> holds_{};
   std::uint32_t held_before_ = 0;
+  fri::DualArmLinkCounters run_counters_;
+  bool finished_ = false;
 };
 
 }  // namespace concerto::board
