@@ -329,9 +329,10 @@ void print_fri_report(const concerto::board::FriAssembly& run, bool real_control
               static_cast<unsigned long long>(c.lwr_malformed), static_cast<unsigned long long>(c.send_errors),
               static_cast<unsigned long long>(run.trace_drops()));
   std::printf("  held (its controller not taking the cycle's command): iiwa %llu cycles in %llu holds, LWR4 %llu cycles "
-              "in %llu holds\n",
+              "in %llu holds; of those overdue (a late message): iiwa %llu cycles, LWR4 %llu\n",
               static_cast<unsigned long long>(run.held_cycles()[0]), static_cast<unsigned long long>(run.holds()[0]),
-              static_cast<unsigned long long>(run.held_cycles()[1]), static_cast<unsigned long long>(run.holds()[1]));
+              static_cast<unsigned long long>(run.held_cycles()[1]), static_cast<unsigned long long>(run.holds()[1]),
+              static_cast<unsigned long long>(c.iiwa_overdue_cycles), static_cast<unsigned long long>(c.lwr_overdue_cycles));
   if (real_controllers) return;
   std::printf("  simulated Sunrise: %u messages, %u replies in COMMANDING_ACTIVE, %u late, %u missing, %u contract "
               "violations%s%s, largest step %.3f mrad\n",

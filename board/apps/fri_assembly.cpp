@@ -113,13 +113,19 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   cell::configure(*controller_);
   // The sessions' step guard is a velocity limit: the controller plans within it (with 5 %
   // for rounding), so no command it gives is ever clamped on the way (the iiwa's wrist
-  // joints are rated 2.36 rad/s, 2.36 mrad per 1 ms message, above the 2 mrad guard).
-  const double step_velocity = 0.95 * kMaxStep / dt;
+  // joints are rated 2.36 rad/s, 2.36 mrad per 1 ms message, above the 2 mrad guard). A
+  // robot answered on arrival (the LWR4; the iiwa too under the local timer) has half of
+  // it: a reply may carry its command a period further, and the link holds it as overdue
+  // when the next could step past the guard (DualArmLink), which then never happens
+  // unless its message is late. The cell's LWR4 moves at 0.28 rad/s at most.
+  const double clocked_velocity = 0.95 * kMaxStep / dt;
+  const double on_arrival_velocity = 0.95 * kMaxStep / (2.0 * dt);
+  const bool timer = options.clock == fri::CycleClock::kLocalTimer;
   for (int j = 0; j < 7; ++j) {
     double& iiwa_v = controller_->robot<kIiwaArm>().limits.velocity_max[j];
     double& lwr_v = controller_->robot<kLwrArm>().limits.velocity_max[j];
-    iiwa_v = std::min(iiwa_v, step_velocity);
-    lwr_v = std::min(lwr_v, step_velocity);
+    iiwa_v = std::min(iiwa_v, timer ? on_arrival_velocity : clocked_velocity);
+    lwr_v = std::min(lwr_v, on_arrival_velocity);
   }
 
   fri::DualArmLinkConfig link;
@@ -237,10 +243,11 @@ void FriAssembly::sense(const fri::CycleTick& tick) noexcept {
   lwr.measured = link_->lwr().joint_state();
   // A robot whose controller does not take this cycle's command (Sunrise outside
   // COMMANDING_ACTIVE, or silent so that the fallback timer drives the cycle and no reply
-  // goes out; the KRC in monitor mode) is held where it stands, and restarts from rest.
-  iiwa.accepts_commands =
-      link_->iiwa().session_state() == fri::SessionState::kCommandingActive && !tick.timer_driven;
-  lwr.accepts_commands = link_->lwr().accepts_commands();
+  // goes out; the KRC in monitor mode; either overdue, its message so late that the next
+  // reply could step past the guard) is held where it stands, and restarts from rest.
+  iiwa.accepts_commands = link_->iiwa().session_state() == fri::SessionState::kCommandingActive &&
+                          !tick.timer_driven && !tick.iiwa_overdue;
+  lwr.accepts_commands = link_->lwr().accepts_commands() && !tick.lwr_overdue;
   lwr.wrench = link_->lwr_wrench();
   // Each new iiwa sample once through the estimator (its tare and filter count samples).
   if (iiwa.measured.valid && iiwa.measured.stamp_ns != last_iiwa_stamp_) {

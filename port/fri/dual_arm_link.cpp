@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 
@@ -27,6 +28,21 @@ JointCommand<kJoints> carried_forward(const JointCommand<kJoints>& c, std::int64
   const double ahead = 1e-9 * static_cast<double>(std::clamp<std::int64_t>(now_ns - c.stamp_ns, 0, horizon_ns));
   for (std::size_t k = 0; k < out.position.size(); ++k) out.position[k] += c.velocity[k] * ahead;
   return out;
+}
+
+// Whether one more cycle of `c` could take the robot's next reply further than
+// `allowed_step` (rad) from `last_sent`: the command advances one period (ns) in this
+// cycle and its reply may be carried forward another.
+template <int kJoints, std::size_t kSent>
+bool could_outrun(const JointCommand<kJoints>& c, const std::array<double, kSent>& last_sent, double allowed_step,
+                  std::int64_t period_ns) noexcept {
+  static_assert(kSent == static_cast<std::size_t>(kJoints));
+  if (c.mode != CommandMode::kPosition) return false;
+  const double ahead = 2e-9 * static_cast<double>(period_ns);
+  for (std::size_t k = 0; k < last_sent.size(); ++k) {
+    if (!(std::abs(c.position[k] + c.velocity[k] * ahead - last_sent[k]) <= allowed_step)) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -127,7 +143,17 @@ void DualArmLink::begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_d
   if (lwr_.received()) {
     const std::int64_t age = now_ns - lwr_.joint_state().stamp_ns;
     if (age > counters_.max_lwr_age_ns) counters_.max_lwr_age_ns = age;
+    lwr_overdue_ = lwr_overdue_ || could_outrun(lwr_command_, lwr_.last_sent_position(),
+                                                kOverdueStepShare * config_.lwr.max_step, cycle_period_ns());
   }
+  if (config_.clock == CycleClock::kLocalTimer && iiwa_.received()) {
+    iiwa_overdue_ = iiwa_overdue_ || could_outrun(iiwa_command_, iiwa_.last_sent_position(),
+                                                  kOverdueStepShare * config_.iiwa.max_step, cycle_period_ns());
+  }
+  tick.iiwa_overdue = iiwa_overdue_;
+  tick.lwr_overdue = lwr_overdue_;
+  if (iiwa_overdue_) ++counters_.iiwa_overdue_cycles;
+  if (lwr_overdue_) ++counters_.lwr_overdue_cycles;
 }
 
 // Every datagram queued: under kIiwaPackets the newest one due a reply clocks the cycle
@@ -179,6 +205,7 @@ bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
     lwr_wrench_.valid = w.allFinite();
     // Its faults (a clamped step, a non-finite command) are counted by the session.
     (void)lwr_.make_reply(carried_forward(lwr_command_, now_ns, cycle_period_ns()), lwr_reply_);
+    lwr_overdue_ = false;  // it stands at this reply's position now
     if (lwr4::encode_command(lwr_reply_, buffer_, sizeof buffer_) != lwr4::CodecStatus::kOk ||
         lwr_udp_.reply(buffer_, lwr4::kCommandSize) != UdpStatus::kOk) {
       ++counters_.send_errors;
@@ -190,6 +217,7 @@ bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
 
 void DualArmLink::reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept {
   if (iiwa_.make_reply(command, iiwa_reply_) == IiwaReplyNote::kNotDue) return;
+  iiwa_overdue_ = false;
   const EncodeResult encoded = encode_command(iiwa_reply_, buffer_, sizeof buffer_);
   if (!encoded.ok() || iiwa_udp_.reply(buffer_, encoded.size) != UdpStatus::kOk) {
     ++counters_.send_errors;

@@ -21,6 +21,18 @@
 // drift, where the bare last command would step 0 or 2 cycles' worth now and then. The
 // controller uses its latest sample, whose age (now - arrival, one monotonic clock for
 // both) it checks against max_sample_age_ns.
+// A robot answered on arrival whose message is late (lost, delayed, its controller
+// stalled) stands at the position it was last sent while the cycles go on: were the
+// controller to keep advancing its command, the reply that finally goes out would step the
+// whole lead at once, and the session would clamp it. So at each cycle the link checks
+// whether one more cycle could take that robot's next reply further than the step guard
+// allows (kOverdueStepShare of max_step) from the position last sent: the command advances
+// a period in this cycle and its reply may be carried forward another (the message arriving
+// just before the next cycle), so the test is |q + 2 qdot T - q_sent| for every joint. When
+// it could, the robot is overdue (CycleTick::lwr_overdue, iiwa_overdue) until its next reply
+// goes out, and the controller should hold it (RobotChannel::accepts_commands false): it then
+// restarts from rest where it stands. Without a late message the test holds nothing as long
+// as the robot is planned within kOverdueStepShare max_step / (2 T) per joint.
 //
 // No allocation, no exceptions; wait_cycle() blocks in ppoll (this is the transport, not
 // the controller's cycle).
@@ -72,6 +84,11 @@ enum class DualArmLinkStatus : std::uint8_t {
 struct CycleTick {
   std::int64_t now_ns = 0;     // CLOCK_MONOTONIC of the cycle: the driving message's arrival, or the deadline's wake-up
   bool timer_driven = false;   // kIiwaPackets only: the iiwa is silent and the fallback timer ticked
+  // The robot's message is late by so much that one more cycle of its command could step
+  // its next reply past the step guard (see above): hold it this cycle. The iiwa only
+  // under kLocalTimer (its packets otherwise clock the cycle).
+  bool iiwa_overdue = false;
+  bool lwr_overdue = false;
 };
 
 // Counts since open(), for the report and the tests.
@@ -84,10 +101,17 @@ struct DualArmLinkCounters {
   std::uint64_t send_errors = 0;         // replies the socket refused
   std::int64_t max_lwr_age_ns = 0;       // the LWR4 sample's largest age at a cycle
   std::int64_t max_cycle_gap_ns = 0;     // the largest time between two cycles
+  std::uint64_t iiwa_overdue_cycles = 0; // cycles the iiwa was overdue (kLocalTimer)
+  std::uint64_t lwr_overdue_cycles = 0;  // cycles the LWR4 was overdue
 };
 
 class DualArmLink {
  public:
+  // The share of the sessions' max_step a robot answered on arrival may be sent in one
+  // reply before it is overdue; the rest covers one cycle's change of velocity in the
+  // prediction (2 a T^2: 20 urad at 10 rad/s^2 and 1 ms, against 50 urad of a 2 mrad guard).
+  static constexpr double kOverdueStepShare = 0.975;
+
   explicit DualArmLink(const DualArmLinkConfig& config) noexcept;
 
   // Checks the configuration and binds both endpoints (not in the cycle).
@@ -145,6 +169,8 @@ class DualArmLink {
   JointCommand<lwr4::kJoints> lwr_command_;
   std::uint8_t buffer_[kMaxDatagramSize]{};
   bool iiwa_reply_pending_ = false;  // the cycle's driving iiwa message waits for send()
+  bool iiwa_overdue_ = false;        // held until its next reply (see CycleTick)
+  bool lwr_overdue_ = false;
   PeriodicSchedule timer_;           // the timer's deadlines (the fallback's under kIiwaPackets)
   std::int64_t last_cycle_ns_ = 0;
   DualArmLinkCounters counters_;

@@ -57,6 +57,8 @@ class Session {
   void set_krl_booleans(std::uint16_t flags) noexcept { krl_out_ = flags; }
 
   [[nodiscard]] const JointState<kJoints>& joint_state() const noexcept { return joint_state_; }
+  // The joint position of the last reply (rad): the controller's command as sent, or the mirror.
+  [[nodiscard]] const std::array<double, kJoints>& last_sent_position() const noexcept { return commanded_; }
   [[nodiscard]] State state() const noexcept { return state_; }
   // The KRC executes position commands now: command mode with every drive powered.
   [[nodiscard]] bool accepts_commands() const noexcept { return state_ == State::kCommand && power_ == kAllDrivesPowered; }

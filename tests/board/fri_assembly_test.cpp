@@ -209,6 +209,46 @@ TEST(FriAssembly, ASilentLwr4IsAFaultAtTheAgeLimit) {
   EXPECT_LT(run.controller().robot<cell::kLwrArm>().qdot.norm(), 1e-9);
 }
 
+// The KRC sends a measurement 30 ms late now and then (as when its thread stalls: the late
+// one still in command mode; the measurements it then sends in a hurry to catch up find
+// their replies missing, so it leaves command mode for a while after each). Meanwhile the
+// iiwa's packets clock 30 cycles; had the controller gone on advancing the LWR4's command,
+// the reply to that late message would step about 5 mrad (0.17 rad/s on its approach) and
+// the session would clamp it (16 clamps in this run without the hold). The link finds the
+// LWR4 overdue once one more cycle could step its reply past the guard, the controller
+// holds it, and it restarts from rest when answered.
+TEST(FriAssembly, ALateLwr4IsHeldNotClamped) {
+  FriAssemblyOptions options;
+  options.duration = 4.0;
+  options.max_sample_age_ns = kTolerantAgeNs;
+  options.max_overruns_in_row = kTolerantOverruns;
+  options.lwr_faults.delay = 0.0015;  // about one measurement in 700
+  options.lwr_faults.delay_ms = 30;
+  FriAssembly run(options);
+  const char* reason = "";
+  ASSERT_TRUE(run.start(reason)) << reason;
+  while (run.step()) {
+  }
+  run.finish();
+  const AssemblySummary s = run.summary();
+  const auto& c = run.run_counters();
+  std::printf("%u late measurements, LWR4 overdue %llu cycles, held %llu cycles in %llu holds, largest step %.3f mrad\n",
+              run.krc_report().delayed, static_cast<unsigned long long>(c.lwr_overdue_cycles),
+              static_cast<unsigned long long>(run.held_cycles()[cell::kLwrArm]),
+              static_cast<unsigned long long>(run.holds()[cell::kLwrArm]), 1e3 * run.krc_report().max_command_delta);
+  ASSERT_GE(run.krc_report().delayed, 4u);
+  EXPECT_EQ(run.link().lwr().faults(), 0u);       // no reply clamped
+  EXPECT_EQ(run.link().iiwa().faults(), 0u);
+  EXPECT_GE(c.lwr_overdue_cycles, 4u);
+  EXPECT_GE(run.holds()[cell::kLwrArm], 4u);
+  EXPECT_EQ(c.iiwa_overdue_cycles, 0u);  // the clock is never overdue
+  EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_LE(run.krc_report().max_command_delta, 0.002 + fri::lwr4::SimulatedKrc::kWireQuantization);
+  EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
+  EXPECT_EQ(s.fallbacks, 0u);
+}
+
 // The iiwa, the clock, falls silent (its controller's messages lost for 0.4 s): the cell
 // waits through a silence shorter than the age limit, then the fallback timer drives the
 // cycle, the controller finds the iiwa's sample too old, latches the fault and brings the
