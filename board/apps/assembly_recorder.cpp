@@ -60,7 +60,7 @@ void AssemblyRecorder::contact(int arm, double force) noexcept {
 }
 
 void AssemblyRecorder::record(const cell::Controller& controller, double t, const std::array<double, 14>& q,
-                              double push) noexcept {
+                              double push, double push_clock) noexcept {
   const auto& report = controller.report();
   const cell::Machine& m = controller.machine();
   const auto& iiwa_region = m.region<kIiwaArm>();
@@ -125,22 +125,27 @@ void AssemblyRecorder::record(const cell::Controller& controller, double t, cons
     pre_pick_entered_ = t;
     s.pre_pick_cruise_rate = pre_pick.first.profile().chidot_limit();
   }
-  // The pushes: progress at each window's edges, and its rate 1.5 s after each one.
-  if (pre_pick_entered_ >= 0.0 && in_pre_pick) {
-    const double rel = t - pre_pick_entered_;
+  // The pushes: progress at each window's edges on the person's clock (the first cycle
+  // within half a cycle of the edge or past it, so that a clock which does not tick with the
+  // cycles misses no edge), and its rate 1.5 s after each one.
+  if (pre_pick_entered_ >= 0.0 && in_pre_pick && push_clock >= 0.0) {
+    const auto crossed = [&](double edge) {
+      return last_push_clock_ < edge - 0.5 * dt_ && push_clock >= edge - 0.5 * dt_;
+    };
     for (std::size_t w = 0; w < 2; ++w) {
       const PushWindow& window = push_.windows[w];
-      if (std::abs(rel - window.start) < 0.5 * dt_) {
+      if (crossed(window.start)) {
         s.push_s_start[w] = pre_pick.progress();
-        s.push_s_nominal_start[w] = pre_pick.first.profile().chi(rel);
+        s.push_s_nominal_start[w] = pre_pick.first.profile().chi(t - pre_pick_entered_);  // the motion's own time
       }
-      if (std::abs(rel - window.end) < 0.5 * dt_) {
+      if (crossed(window.end)) {
         s.push_s_end[w] = pre_pick.progress();
         s.push_nominal_advance[w] = s.pre_pick_cruise_rate * (window.end - window.start);
       }
-      if (std::abs(rel - window.end - 1.5) < 0.5 * dt_) s.resume_rate[w] = pre_pick.progress_rate();
+      if (crossed(window.end + 1.5)) s.resume_rate[w] = pre_pick.progress_rate();
     }
   }
+  last_push_clock_ = push_clock;
   // Synchronization.
   if (r.coupled) {
     if (s.sync_start < 0.0) s.sync_start = t;

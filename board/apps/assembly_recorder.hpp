@@ -97,8 +97,13 @@ class AssemblyRecorder {
   AssemblyRecorder(const PushProfile<2>& push, std::size_t cycles, double dt);  // not RT
 
   // After the controller's cycle at time t (s): q the measured positions (rad, iiwa 0-6,
-  // LWR4 7-13), push the magnitude of the person's force on the iiwa now (N).
-  void record(const cell::Controller& controller, double t, const std::array<double, 14>& q, double push) noexcept;
+  // LWR4 7-13), push the magnitude of the person's force on the iiwa now (N), push_clock
+  // the person's schedule time now (s since its origin, < 0 before it began), on which the
+  // windows are: in the in-process simulation the controller's time since the pre-pick's
+  // entry; over FRI the simulated Sunrise's messages since the person began, which do not
+  // wait for a client that missed some (so the windows stay on the real push).
+  void record(const cell::Controller& controller, double t, const std::array<double, 14>& q, double push,
+              double push_clock) noexcept;
   // The rotor of an arm was released at this depth (m below the bore's entry).
   void released(int arm, double depth) noexcept;
   // The largest contact force between a rotor and its bore so far (N, truth).
@@ -114,6 +119,7 @@ class AssemblyRecorder {
   PushProfile<2> push_;
   double dt_;
   double pre_pick_entered_ = -1.0;
+  double last_push_clock_ = -1.0;  // s, push_clock at the last record()
   TraceRecord record_;
   AssemblySummary summary_;
   std::vector<double> compute_us_;  // reserved at construction for the whole run

@@ -84,7 +84,8 @@ bool AssemblySimulation::step() noexcept {
   }
   const double pre_pick_entered = recorder_.pre_pick_entered();
   const bool pushed = options_.disturbance && pre_pick_entered >= 0.0;
-  recorder_.record(*controller_, t_, q, pushed ? push_.force(t_ - pre_pick_entered).norm() : 0.0);
+  recorder_.record(*controller_, t_, q, pushed ? push_.force(t_ - pre_pick_entered).norm() : 0.0,
+                   pre_pick_entered >= 0.0 ? t_ - pre_pick_entered : -1.0);
   ++cycle_;
   t_ = static_cast<double>(cycle_) * kDt;
   if (controller_->report().status == control::CycleStatus::kSafeStop) {

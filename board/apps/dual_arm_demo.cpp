@@ -324,8 +324,10 @@ void print_fri_report(const concerto::board::FriAssembly& run, bool real_control
               "LWR4 sample age at most %.2f ms\n",
               static_cast<unsigned long long>(c.cycles), static_cast<unsigned long long>(c.timer_cycles),
               1e-6 * static_cast<double>(c.max_cycle_gap_ns), 1e-6 * static_cast<double>(c.max_lwr_age_ns));
-  std::printf("  replies: iiwa %llu, LWR4 %llu; malformed LWR4 datagrams %llu, failed sends %llu, trace rows dropped %llu\n",
+  std::printf("  replies: iiwa %llu, LWR4 %llu (clamped or held by the sessions' guards: iiwa %u, LWR4 %u); malformed LWR4 "
+              "datagrams %llu, failed sends %llu, trace rows dropped %llu\n",
               static_cast<unsigned long long>(c.iiwa_replies), static_cast<unsigned long long>(c.lwr_replies),
+              run.link().iiwa().faults(), run.link().lwr().faults(),
               static_cast<unsigned long long>(c.lwr_malformed), static_cast<unsigned long long>(c.send_errors),
               static_cast<unsigned long long>(run.trace_drops()));
   std::printf("  held (its controller not taking the cycle's command): iiwa %llu cycles in %llu holds, LWR4 %llu cycles "

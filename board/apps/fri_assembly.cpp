@@ -77,6 +77,7 @@ void FriArmWorld::step(const fri::SimulatedJointArray& commanded, std::uint16_t 
     push_origin_ = t_;
   const Eigen::Vector3d push = push_origin_ >= 0.0 ? push_.force(t_ - push_origin_) : Eigen::Vector3d::Zero();
   truth_.push.store(push.norm(), std::memory_order_relaxed);
+  truth_.push_clock.store(push_origin_ >= 0.0 ? t_ - push_origin_ : -1.0, std::memory_order_relaxed);
   const AssemblyArm::Vector6 w = arm_.load(push, dt);  // flange coordinates
   if (arm_.contact().norm() > truth_.peak_contact.load(std::memory_order_relaxed))
     truth_.peak_contact.store(arm_.contact().norm(), std::memory_order_relaxed);
@@ -294,7 +295,12 @@ bool FriAssembly::step() noexcept {
         recorder_.released(a, truth_[k].release_depth.load(std::memory_order_relaxed));
       }
     }
-    recorder_.record(*controller_, t_, q, push_truth());
+    // The person's clock when there is one; else the pre-pick's windows on the controller's time.
+    const double entered = recorder_.pre_pick_entered();
+    const double push_clock = iiwa_world_ && options_.disturbance ? truth_[kIiwaArm].push_clock.load(std::memory_order_relaxed)
+                              : entered >= 0.0    ? t_ - entered
+                                                  : -1.0;
+    recorder_.record(*controller_, t_, q, push_truth(), push_clock);
     if (recorder_.pre_pick_entered() >= 0.0) pre_pick_started_.store(true, std::memory_order_release);
     t_ += controller_->parameters().cycle_time;
   }

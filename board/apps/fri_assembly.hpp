@@ -57,6 +57,7 @@ struct ArmWorldTruth {
   std::atomic<double> release_depth{0.0};    // m below the bore's entry at the last release
   std::atomic<std::uint32_t> releases{0};
   std::atomic<double> push{0.0};             // N, the person's force on the arm now
+  std::atomic<double> push_clock{-1.0};      // s, the person's schedule time now (< 0 before it began)
 };
 
 // One arm's world behind its simulated controller (runs in that controller's thread).
