@@ -143,13 +143,14 @@ void DualArmLink::begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_d
   if (lwr_.received()) {
     const std::int64_t age = now_ns - lwr_.joint_state().stamp_ns;
     if (age > counters_.max_lwr_age_ns) counters_.max_lwr_age_ns = age;
-    lwr_overdue_ = lwr_overdue_ || could_outrun(lwr_command_, lwr_.last_sent_position(),
-                                                kOverdueStepShare * config_.lwr.max_step, cycle_period_ns());
   }
-  if (config_.clock == CycleClock::kLocalTimer && iiwa_.received()) {
-    iiwa_overdue_ = iiwa_overdue_ || could_outrun(iiwa_command_, iiwa_.last_sent_position(),
-                                                  kOverdueStepShare * config_.iiwa.max_step, cycle_period_ns());
-  }
+  // Only a robot that takes commands can be overdue (otherwise it is held anyway).
+  lwr_overdue_ = lwr_.accepts_commands() &&
+                 (lwr_overdue_ || could_outrun(lwr_command_, lwr_.last_sent_position(),
+                                               kOverdueStepShare * config_.lwr.max_step, cycle_period_ns()));
+  iiwa_overdue_ = config_.clock == CycleClock::kLocalTimer && iiwa_.session_state() == SessionState::kCommandingActive &&
+                  (iiwa_overdue_ || could_outrun(iiwa_command_, iiwa_.last_sent_position(),
+                                                 kOverdueStepShare * config_.iiwa.max_step, cycle_period_ns()));
   tick.iiwa_overdue = iiwa_overdue_;
   tick.lwr_overdue = lwr_overdue_;
   if (iiwa_overdue_) ++counters_.iiwa_overdue_cycles;
