@@ -3,10 +3,9 @@
 #include <poll.h>
 #include <time.h>
 
-#include <algorithm>
-#include <array>
 #include <cerrno>
-#include <cmath>
+
+#include "fri/reply_on_arrival.hpp"
 
 namespace concerto::fri {
 namespace {
@@ -19,31 +18,6 @@ std::int64_t monotonic_ns() noexcept {
 
 constexpr std::int64_t kMinPeriodNs = 100'000;        // 10 kHz: faster than any FRI controller sends
 constexpr std::int64_t kMaxPeriodNs = 1'000'000'000;  // 1 Hz
-
-// A position command carried forward to now_ns along its velocity, at most `horizon_ns`.
-template <int kJoints>
-JointCommand<kJoints> carried_forward(const JointCommand<kJoints>& c, std::int64_t now_ns, std::int64_t horizon_ns) noexcept {
-  JointCommand<kJoints> out = c;
-  if (c.mode != CommandMode::kPosition) return out;
-  const double ahead = 1e-9 * static_cast<double>(std::clamp<std::int64_t>(now_ns - c.stamp_ns, 0, horizon_ns));
-  for (std::size_t k = 0; k < out.position.size(); ++k) out.position[k] += c.velocity[k] * ahead;
-  return out;
-}
-
-// Whether one more cycle of `c` could take the robot's next reply further than
-// `allowed_step` (rad) from `last_sent`: the command advances one period (ns) in this
-// cycle and its reply may be carried forward another.
-template <int kJoints, std::size_t kSent>
-bool could_outrun(const JointCommand<kJoints>& c, const std::array<double, kSent>& last_sent, double allowed_step,
-                  std::int64_t period_ns) noexcept {
-  static_assert(kSent == static_cast<std::size_t>(kJoints));
-  if (c.mode != CommandMode::kPosition) return false;
-  const double ahead = 2e-9 * static_cast<double>(period_ns);
-  for (std::size_t k = 0; k < last_sent.size(); ++k) {
-    if (!(std::abs(c.position[k] + c.velocity[k] * ahead - last_sent[k]) <= allowed_step)) return true;
-  }
-  return false;
-}
 
 }  // namespace
 
@@ -146,11 +120,11 @@ void DualArmLink::begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_d
   }
   // Only a robot that takes commands can be overdue (otherwise it is held anyway).
   lwr_overdue_ = lwr_.accepts_commands() &&
-                 (lwr_overdue_ || could_outrun(lwr_command_, lwr_.last_sent_position(),
-                                               kOverdueStepShare * config_.lwr.max_step, cycle_period_ns()));
+                 (lwr_overdue_ || reply_could_outrun(lwr_command_, lwr_.last_sent_position(),
+                                                     kOverdueStepShare * config_.lwr.max_step, cycle_period_ns()));
   iiwa_overdue_ = config_.clock == CycleClock::kLocalTimer && iiwa_.session_state() == SessionState::kCommandingActive &&
-                  (iiwa_overdue_ || could_outrun(iiwa_command_, iiwa_.last_sent_position(),
-                                                 kOverdueStepShare * config_.iiwa.max_step, cycle_period_ns()));
+                  (iiwa_overdue_ || reply_could_outrun(iiwa_command_, iiwa_.last_sent_position(),
+                                                       kOverdueStepShare * config_.iiwa.max_step, cycle_period_ns()));
   tick.iiwa_overdue = iiwa_overdue_;
   tick.lwr_overdue = lwr_overdue_;
   if (iiwa_overdue_) ++counters_.iiwa_overdue_cycles;

@@ -16,6 +16,10 @@ target_link_libraries(fri_iiwa_codec_test PRIVATE concerto_fri)
 concerto_add_test(fri_udp_endpoint_test fri_udp_endpoint_test.cpp)
 target_link_libraries(fri_udp_endpoint_test PRIVATE concerto_fri)
 
+# A robot answered on arrival: the command carried forward, the overdue check at its bound.
+concerto_add_test(fri_reply_on_arrival_test fri_reply_on_arrival_test.cpp)
+target_link_libraries(fri_reply_on_arrival_test PRIVATE concerto_fri)
+
 # The Sunrise FRI client contract: the SDK's replies reproduced, counters, multiplier, IDLE,
 # mirror, IPO start, step and limit guards, mode fields, stale and malformed input, no heap.
 concerto_add_test(fri_iiwa_session_test fri_iiwa_session_test.cpp)
