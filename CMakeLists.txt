@@ -10,7 +10,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(CONCERTO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CONCERTO_BUILD_BENCH "Build the Google Benchmark and latency tools" ON)
 option(CONCERTO_BUILD_BOARD "Build the board targets and host tools" ON)
-option(CONCERTO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+# Off for a user's build (a newer compiler's new warning must not break it); CI turns it on
+# (CONCERTO_WARNINGS_AS_ERRORS=ON in the environment of scripts/test and scripts/firmware).
+option(CONCERTO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(CONCERTO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (no recover)" OFF)
 set(CONCERTO_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared reference folder (DESIGN.md, refdata/, fri/, can/); tests that need it skip where it is absent")

@@ -7,6 +7,7 @@ project(concerto_firmware LANGUAGES C CXX ASM)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+option(CONCERTO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (on in CI)" OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -25,7 +26,8 @@ target_include_directories(concerto_m7_application PRIVATE ${concerto_root}/incl
                            ${CMAKE_CURRENT_SOURCE_DIR}/m7 ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(concerto_m7_application SYSTEM PRIVATE ${CONCERTO_EIGEN_DIR})
 target_compile_options(concerto_m7_application PRIVATE -ffp-contract=off -fstack-usage -fcallgraph-info=su
-                       -Wall -Wextra -Wpedantic -Wshadow -Werror)
+                       -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<BOOL:${CONCERTO_WARNINGS_AS_ERRORS}>:-Werror>)
 target_include_directories(concerto_m7_application PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 # One image per board: the linker script is the only difference.

@@ -435,7 +435,12 @@ void lwr4_header_and_krl(const lwr4::Header& h, const lwr4::KrlData& k) {
   field("header.datagramId", hex_u16(h.datagram_id));
   field("krl.realData", floats(k.real));
   std::string ints;
-  for (std::size_t i = 0; i < k.integer.size(); ++i) ints += (i > 0 ? " " : "") + std::to_string(k.integer[i]);
+  for (std::size_t i = 0; i < k.integer.size(); ++i) {
+    // Two appends, not `" " + std::to_string(...)`: GCC 12 at -O3 reports a false
+    // -Wrestrict overlap in operator+(const char*, string&&), which -Werror turns fatal.
+    if (i > 0) ints += ' ';
+    ints += std::to_string(k.integer[i]);
+  }
   field("krl.intData", ints);
   field("krl.boolData", hex_u16(k.boolean));
 }

@@ -60,7 +60,10 @@ std::string g9(float v) {
 template <typename T, std::size_t N, typename F>
 std::string joined(const std::array<T, N>& v, F format) {
   std::string s;
-  for (std::size_t i = 0; i < N; ++i) s += (i > 0 ? " " : "") + format(v[i]);
+  for (std::size_t i = 0; i < N; ++i) {
+    if (i > 0) s += ' ';  // not `" " + format(...)`: GCC 12's false -Wrestrict at -O3
+    s += format(v[i]);
+  }
   return s;
 }
 
