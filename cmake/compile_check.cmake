@@ -1,5 +1,8 @@
 # Runs one compile of SOURCE (a compile-fail test or its twin) and checks the outcome.
-# -DCOMPILER=... -DSOURCE=... -DFLAGS="a;b" -DEXPECT=fail|pass [-DMESSAGE=regex]
+# -DCOMPILER=... -DSOURCE=... -DFLAGS="a;b" -DEXPECT=fail|pass [-DMESSAGE=regex] [-DALSO=regex]
+# A failing compile's first error line must hold MESSAGE (the rule is the first thing the
+# user reads, not a consequence of it), and the whole diagnostic ALSO where given (e.g. the
+# names of what broke the rule, as the checking template's arguments print them).
 execute_process(COMMAND ${COMPILER} ${FLAGS} -fsyntax-only ${SOURCE}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
@@ -12,8 +15,12 @@ else()
   if(rc EQUAL 0)
     message(FATAL_ERROR "expected ${SOURCE} to fail to compile, it compiled")
   endif()
-  if(NOT all MATCHES "${MESSAGE}")
-    message(FATAL_ERROR "${SOURCE} failed to compile, but without the expected message '${MESSAGE}':\n${all}")
+  string(REGEX MATCH "[^\n]*error:[^\n]*" first_error "${all}")
+  if(NOT first_error MATCHES "${MESSAGE}")
+    message(FATAL_ERROR "${SOURCE}: the first error does not state the rule '${MESSAGE}':\n${first_error}\n\n${all}")
+  endif()
+  if(DEFINED ALSO AND NOT all MATCHES "${ALSO}")
+    message(FATAL_ERROR "${SOURCE} failed with the rule but its diagnostic lacks '${ALSO}':\n${all}")
   endif()
   message(STATUS "failed as expected with '${MESSAGE}': ${SOURCE}")
 endif()

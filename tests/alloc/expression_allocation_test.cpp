@@ -343,6 +343,7 @@ auto mixed_expression() {
 // std::vector scratch buffer would. It shows the harness below would catch one.
 struct HeapTouchingScalar {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<>;
   using Kind = expr::Scalar;
   using Cols = expr::NoColumns;
 
@@ -357,6 +358,7 @@ struct HeapTouchingScalar {
 // The same mistake made with an Eigen dynamic-size vector, which Eigen's guard sees.
 struct EigenHeapScalar {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<>;
   using Kind = expr::Scalar;
   using Cols = expr::NoColumns;
   int size = 4;

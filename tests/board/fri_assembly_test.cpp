@@ -132,7 +132,8 @@ TEST(FriAssembly, PrePickUnderAPushOverFri) {
   const double loss_per_hold = limits.v_max / (2.0 * limits.a_max);
   EXPECT_GE(approach->end - approach->start, approach->nominal - 0.1);
   EXPECT_LE(approach->end - approach->start, approach->nominal + 0.1 + loss_per_hold * approach_holds);
-  ASSERT_NE(phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::PrePick>), nullptr);
+  ASSERT_NE(phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::PrePick>), nullptr)
+      << "faults seen: " << control::fault_name(s.faults_seen) << " (0x" << std::hex << s.faults_seen << ")";
   EXPECT_EQ(s.safe_stop_cycles, 0u);
   EXPECT_EQ(s.fallbacks, 0u);
   EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);

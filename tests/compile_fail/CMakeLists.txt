@@ -6,12 +6,16 @@ foreach(dir IN LISTS concerto_eigen_dirs)
   list(APPEND concerto_check_flags -isystem ${dir})
 endforeach()
 
-# concerto_compile_check(NAME SOURCE pass|fail [MESSAGE])
+# concerto_compile_check(NAME SOURCE pass|fail [MESSAGE [ALSO]]): MESSAGE in the first error,
+# ALSO anywhere in the diagnostic (cmake/compile_check.cmake).
 function(concerto_compile_check name source expect)
-  set(message "${ARGV3}")
+  set(extra)
+  if(ARGC GREATER 4)
+    set(extra "-DALSO=${ARGV4}")
+  endif()
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} "-DFLAGS=${concerto_check_flags}"
-                   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/${source} -DEXPECT=${expect} "-DMESSAGE=${message}"
+                   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/${source} -DEXPECT=${expect} "-DMESSAGE=${ARGV3}" ${extra}
                    -P ${PROJECT_SOURCE_DIR}/cmake/compile_check.cmake)
   set_tests_properties(${name} PROPERTIES LABELS compile_check)
 endfunction()
@@ -58,3 +62,21 @@ concerto_compile_check(compile_fail.fsm_coupling_missing_state_twin fsm_coupling
 concerto_compile_check(compile_fail.fsm_capacity_too_small fsm_capacity_too_small_fail.cpp fail
                        "concerto: the QP capacity is too small for the state machine")
 concerto_compile_check(compile_fail.fsm_capacity_sufficient fsm_capacity_sufficient_pass.cpp pass)
+
+# A skill reads only inputs a robot of the controller provides (a force sensor cannot be
+# silently absent), found from its expressions' input leaves through the declared Operands,
+# so a user's own skill and a composition's activation are covered too. The diagnostic names
+# the skill, the slot and the robots through SkillInputIsProvided's arguments.
+set(concerto_wrench_rule "concerto: a skill reads an input slot that no robot of the controller provides")
+concerto_compile_check(compile_fail.wrench_slot_missing wrench_slot_missing_fail.cpp fail "${concerto_wrench_rule}"
+  "SkillInputIsProvided<concerto::skill::GuardedMotion<concerto::expr::JointGroup<0, 7>, 0>, concerto::expr::InputSlot<0, 3>, concerto::control::Robot<concerto::expr::JointGroup<0, 7>, -1> ?>")
+concerto_compile_check(compile_fail.wrench_slot_missing_twin wrench_slot_provided_pass.cpp pass)
+concerto_compile_check(compile_fail.wrench_slot_user_skill wrench_slot_user_skill_fail.cpp fail "${concerto_wrench_rule}"
+  "SkillInputIsProvided<concerto::compile_check::PressWithSensor, concerto::expr::InputSlot<8, 6>, concerto::control::Robot<concerto::expr::JointGroup<0, 7>, 0> ?>")
+concerto_compile_check(compile_fail.wrench_slot_activation wrench_slot_activation_fail.cpp fail "${concerto_wrench_rule}"
+  "concerto::expr::InputSlot<6, 3>")
+concerto_compile_check(compile_fail.wrench_slot_user_skill_twin wrench_slot_user_skill_pass.cpp pass)
+concerto_compile_check(compile_fail.skill_without_operands skill_without_operands_fail.cpp fail
+                       "concerto: a state's skill declares what it evaluates")
+concerto_compile_check(compile_fail.node_without_operands node_without_operands_fail.cpp fail
+                       "concerto: a skill, a constraint, a monitor and an expression node declare what they evaluate")

@@ -2,6 +2,7 @@
 // rules: one of each type.
 #pragma once
 
+#include "concerto/expr/expression.hpp"
 #include "concerto/skill/skill_concept.hpp"
 
 namespace concerto::compile_check {
@@ -10,6 +11,7 @@ template <skill::SkillType kSkillType>
 struct TypedSkill {
   static constexpr skill::SkillType kType = kSkillType;
   static constexpr int kRows = 1;
+  using Operands = expr::Operands<>;
   skill::SkillWeights weights{};
   double progress() const { return 0.0; }
   double progress_rate() const { return 0.0; }

@@ -57,7 +57,9 @@ struct Cell {
   std::int64_t now_ns = 0;
   bool frozen = false;  // the robot does not move (held by an obstacle)
 
-  explicit Cell(const Eigen::Vector3d& offset = Eigen::Vector3d(0.0, -0.2, 0.1), double speed = 0.1) {
+  explicit Cell(const Eigen::Vector3d& offset = Eigen::Vector3d(0.0, -0.2, 0.1), double speed = 0.1,
+                const control::ControllerParameters& parameters = {}) {
+    controller = std::make_unique<Controller>(parameters);
     EXPECT_EQ(controller->set_chain<0>(robots::kKukaIiwa14), ChainStatus::kOk);
     auto& r = controller->robot<0>();
     for (int j = 0; j < 7; ++j) {
@@ -189,11 +191,19 @@ TEST(Controller, WrenchSpikeGivesASafeRamp) {
   expect_safe_ramp(cell, control::kWrenchLimit, [&] { cell.controller->robot<0>().wrench.force.x() = 400.0; });
 }
 
+TEST(Controller, WrenchTorqueSpikeGivesASafeRamp) {
+  Cell cell;
+  expect_safe_ramp(cell, control::kWrenchLimit, [&] { cell.controller->robot<0>().wrench.torque.y() = 1e300; });
+}
+
+// The joint's limit is moved to 15 mrad below its reading (a reading that jumped there
+// would be a measurement fault first): 10 mrad beyond the limit plus the hard margin.
 TEST(Controller, JointBeyondItsHardThresholdGivesASafeRamp) {
   Cell cell;
   expect_safe_ramp(cell, control::kBeyondHardLimit, [&] {
     auto& r = cell.controller->robot<0>();
-    r.measured.position[0] = r.limits.position_max[0] + r.limits.hard_margin + 0.01;
+    r.limits.hard_margin = 0.005;
+    r.limits.position_max[0] = r.measured.position[0] - 0.015;
   });
 }
 
@@ -234,6 +244,7 @@ TEST(Controller, IterationCapGivesTheCountedFallback) {
 // A skill whose hard bounds on its feature variable contradict each other: no solution.
 struct ContradictoryBounds : skill::ReactiveSkill {
   static constexpr int kRows = 1;
+  using Operands = expr::Operands<>;  // its rows are bounds on chi itself
   template <class Ctx, class W>
   bool write_task_rows(const Ctx&, W& writer, skill::SkillWeights) noexcept {
     writer.template bound_variable<Chi>(0, 1.0, 2.0);
@@ -356,6 +367,188 @@ TEST(Controller, OverrunsInARowLatchAFault) {
   EXPECT_EQ(r.status, control::CycleStatus::kSafeStop);
   EXPECT_NE(r.faults & control::kOverrunLimit, 0u);
   EXPECT_EQ(r.overruns, 4u);
+}
+
+// The joint's velocity limit times the cycle, rad: no command step may exceed it.
+double step_limit(const Cell& cell, int j) { return cell.controller->robot<0>().limits.velocity_max[j] * 1e-3; }
+
+// A finite glitch in one joint's reading (0.5 rad, inside the limits): the reading moved
+// further than the joint can between the two samples' stamps, so it is a measurement fault,
+// latched; the command does not follow it (it moved 0.48 rad in one cycle, status ok).
+TEST(Controller, AReadingThatJumpsFurtherThanTheJointCanMoveIsAMeasurementFault) {
+  Cell cell;
+  for (int k = 0; k < 500; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
+  const Vector7 before = cell.command();
+  cell.measure();
+  cell.controller->robot<0>().measured.position[2] += 0.5;
+  const auto& r = cell.cycle();
+  EXPECT_EQ(r.status, control::CycleStatus::kSafeStop);
+  EXPECT_NE(r.faults & control::kMeasurementJump, 0u) << control::fault_name(r.faults);
+  EXPECT_NE(cell.controller->latched_faults() & control::kMeasurementJump, 0u);
+  for (int j = 0; j < 7; ++j) EXPECT_LE(std::abs(cell.command()[j] - before[j]), step_limit(cell, j) + 1e-12) << j;
+}
+
+// The bound, exactly: v_max (dt between the stamps + the allowed sample delay) + the reading
+// margin. Just inside it is a reading; just beyond it a fault.
+TEST(Controller, TheMeasurementJumpBoundIsTheJointsReachBetweenTheSamples) {
+  for (const double side : {-1.0, 1.0}) {
+    Cell cell;
+    cell.frozen = true;  // readings change only by what the test adds
+    for (int k = 0; k < 10; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
+    const control::ControllerParameters& p = cell.controller->parameters();
+    const double reach = step_limit(cell, 4) + cell.controller->robot<0>().limits.velocity_max[4] * 1e-9 *
+                                                   static_cast<double>(p.max_sample_delay_ns) +
+                         p.reading_margin;
+    cell.q[4] += side * (reach - 1e-9);
+    ASSERT_EQ(cell.step().status, control::CycleStatus::kOk) << "inside the bound";
+    cell.q[4] += side * (reach + 1e-9);
+    EXPECT_EQ(cell.step().faults & control::kMeasurementJump, control::kMeasurementJump) << "beyond it";
+  }
+}
+
+// The command is kept within max_tracking_error of the reading, but that clamp moves it at
+// most the joint's velocity limit per cycle: a reading that moved 40 mrad (no fault: within
+// what the joint can do across an allowed sample delay) no longer drags the command 40 mrad
+// in one cycle.
+TEST(Controller, TheTrackingClampNeverStepsTheCommandFasterThanTheJoint) {
+  Cell cell;
+  cell.frozen = true;  // the robot does not follow: each command runs to the tracking bound
+  for (int k = 0; k < 400; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
+  Vector7 previous = cell.command();
+  int at_bound = 0;
+  for (int j = 0; j < 7; ++j) {
+    const double offset = previous[j] - cell.q[j];
+    if (std::abs(offset) > 0.019) ++at_bound;
+    cell.q[j] -= std::copysign(0.04, offset);  // the reading jumps away from the command
+  }
+  ASSERT_GT(at_bound, 0) << "some joint's command sits at its tracking bound";
+  for (int k = 0; k < 100; ++k) {
+    const auto& r = cell.step();
+    ASSERT_EQ(r.status, control::CycleStatus::kOk) << k;
+    for (int j = 0; j < 7; ++j)
+      ASSERT_LE(std::abs(cell.command()[j] - previous[j]), step_limit(cell, j) + 1e-12) << "cycle " << k << " joint " << j;
+    previous = cell.command();
+  }
+  for (int j = 0; j < 7; ++j) EXPECT_LE(std::abs(cell.command()[j] - cell.q[j]), 0.02 + 1e-12) << "back within the bound";
+}
+
+// A fault, a safe stop to standstill, then the arm drifts 0.3 rad (the robot not holding its
+// command) before the operator's reset: the controller restarts from the position the
+// robot's own controller commands (where it reports one; else the reading), at rest, so the
+// reset is no step for the robot (it was a 0.28 rad step toward the old command's clamp).
+TEST(Controller, AResetRestartsFromTheRobotsOwnCommandAtRest) {
+  for (const bool reported : {true, false}) {
+    SCOPED_TRACE(reported ? "commanded position reported" : "not reported");
+    Cell cell;
+    auto& robot = cell.controller->robot<0>();
+    for (int k = 0; k < 500; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
+    cell.measure();
+    robot.measured.valid = false;
+    ASSERT_EQ(cell.cycle().status, control::CycleStatus::kSafeStop);
+    for (int k = 0; k < 300; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kSafeStop);
+    ASSERT_EQ(cell.qdot().norm(), 0.0);
+    cell.frozen = true;
+    for (int k = 0; k < 3000; ++k) {  // 0.1 rad/s on joint 1 for 3 s: no jump
+      cell.q[1] += 1e-4;
+      ASSERT_EQ(cell.step().status, control::CycleStatus::kSafeStop);
+    }
+    const Vector7 robot_command = cell.q + Vector7::Constant(0.005);  // its interpolator, 5 mrad off the reading
+    control::ControllerParameters p = cell.controller->parameters();
+    p.fault_reset += 1;
+    cell.controller->parameter_handoff().publish(p);
+    cell.frozen = false;
+    cell.measure();
+    if (reported) {
+      for (int j = 0; j < 7; ++j) robot.measured.commanded_position[static_cast<std::size_t>(j)] = robot_command[j];
+      robot.measured.fields |= kJointCommandedPosition;
+    }
+    const Vector7 reference = reported ? robot_command : cell.q;
+    ASSERT_EQ(cell.cycle().status, control::CycleStatus::kOk);
+    const double a_dt = 10.0 * 1e-3;
+    for (int j = 0; j < 7; ++j) {
+      EXPECT_LE(std::abs(cell.qdot()[j]), a_dt + 1e-12) << "from rest, joint " << j;
+      EXPECT_NEAR(cell.command()[j], reference[j] + cell.qdot()[j] * 1e-3, 1e-12) << "joint " << j;
+    }
+  }
+}
+
+// The robot's own commanded position is where commanding starts, too (DESIGN.md section 4).
+TEST(Controller, CommandingStartsFromTheRobotsOwnCommand) {
+  Cell cell;
+  cell.measure();
+  auto& robot = cell.controller->robot<0>();
+  const Vector7 robot_command = cell.q + Vector7::Constant(-0.003);
+  for (int j = 0; j < 7; ++j) robot.measured.commanded_position[static_cast<std::size_t>(j)] = robot_command[j];
+  robot.measured.fields |= kJointCommandedPosition;
+  ASSERT_EQ(cell.cycle().status, control::CycleStatus::kOk);
+  for (int j = 0; j < 7; ++j) EXPECT_NEAR(cell.command()[j], robot_command[j] + cell.qdot()[j] * 1e-3, 1e-12) << j;
+}
+
+// Each parameter's range, and the one it names when it is out of it.
+TEST(ControllerParameters, EveryParameterIsCheckedAndNamed) {
+  using control::ParametersCheck;
+  const control::ControllerParameters good;
+  ASSERT_EQ(good.check(), ParametersCheck::kOk);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    std::function<void(control::ControllerParameters&)> set;
+    ParametersCheck expected;
+  };
+  const Case cases[] = {
+      {[](auto& p) { p.cycle_time = 1e6; }, ParametersCheck::kCycleTime},
+      {[](auto& p) { p.cycle_time = 0.2; }, ParametersCheck::kCycleTime},
+      {[](auto& p) { p.cycle_time = 1e-6; }, ParametersCheck::kCycleTime},
+      {[&](auto& p) { p.cycle_time = nan; }, ParametersCheck::kCycleTime},
+      {[](auto& p) { p.flange_speed_limit = 0.0; }, ParametersCheck::kFlangeSpeedLimit},
+      {[&](auto& p) { p.flange_speed_limit = inf; }, ParametersCheck::kFlangeSpeedLimit},
+      {[](auto& p) { p.max_tracking_error = -0.01; }, ParametersCheck::kMaxTrackingError},
+      {[](auto& p) { p.max_tracking_error = 2.0; }, ParametersCheck::kMaxTrackingError},
+      {[](auto& p) { p.max_sample_age_ns = 0; }, ParametersCheck::kMaxSampleAge},
+      {[](auto& p) { p.max_sample_age_ns = 20'000'000'000; }, ParametersCheck::kMaxSampleAge},
+      {[](auto& p) { p.max_sample_delay_ns = -1; }, ParametersCheck::kMaxSampleDelay},
+      {[](auto& p) { p.max_sample_delay_ns = 20'000'000'000; }, ParametersCheck::kMaxSampleDelay},
+      {[](auto& p) { p.reading_margin = -1e-3; }, ParametersCheck::kReadingMargin},
+      {[&](auto& p) { p.reading_margin = nan; }, ParametersCheck::kReadingMargin},
+      {[](auto& p) { p.max_force = 0.0; }, ParametersCheck::kMaxForce},
+      {[&](auto& p) { p.max_force = nan; }, ParametersCheck::kMaxForce},
+      {[](auto& p) { p.max_torque = -1.0; }, ParametersCheck::kMaxTorque},
+      {[&](auto& p) { p.max_torque = nan; }, ParametersCheck::kMaxTorque},
+      {[&](auto& p) { p.compute_budget_ns = inf; }, ParametersCheck::kComputeBudget},
+      {[](auto& p) { p.compute_budget_ns = 0.0; }, ParametersCheck::kComputeBudget},
+      {[](auto& p) { p.max_overruns_in_row = 0; }, ParametersCheck::kMaxOverrunsInRow},
+      {[](auto& p) { p.max_fallbacks_in_row = -3; }, ParametersCheck::kMaxFallbacksInRow},
+      {[&](auto& p) { p.feature_rate_limit = inf; }, ParametersCheck::kFeatureRateLimit},
+      {[](auto& p) { p.feature_rate_limit = 0.0; }, ParametersCheck::kFeatureRateLimit},
+  };
+  for (const Case& c : cases) {
+    control::ControllerParameters p;
+    c.set(p);
+    EXPECT_EQ(p.check(), c.expected) << control::to_string(p.check());
+    EXPECT_STRNE(control::to_string(c.expected), control::to_string(ParametersCheck::kOk));
+  }
+  // Infinite force and torque limits are allowed: the check switched off on purpose.
+  control::ControllerParameters off;
+  off.max_force = inf;
+  off.max_torque = inf;
+  EXPECT_EQ(off.check(), ParametersCheck::kOk);
+}
+
+// Parameters that fail their check at construction: nothing is ever commanded, and the
+// report says why, until a valid set arrives through the hand-off.
+TEST(Controller, InvalidParametersAtConstructionCommandNothing) {
+  control::ControllerParameters bad;
+  bad.cycle_time = 1e6;
+  Cell cell(Eigen::Vector3d(0.0, -0.2, 0.1), 0.1, bad);
+  for (int k = 0; k < 3; ++k) {
+    const auto& r = cell.step();
+    EXPECT_EQ(r.status, control::CycleStatus::kNotStarted);
+    EXPECT_NE(r.faults & control::kConfigurationInvalid, 0u);
+    EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kNone);
+  }
+  cell.controller->parameter_handoff().publish(control::ControllerParameters{});
+  EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);
+  EXPECT_EQ(cell.controller->parameters().cycle_time, 0.001);
 }
 
 TEST(Controller, AnInvalidParameterSetIsIgnored) {

@@ -139,6 +139,7 @@ TEST_F(RotationOps, UnitAxes) {
 template <class A>
 struct BodyVelocityRotation {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = expr::Rotation;
   using Cols = expr::ColsOf<A>;
   A a;

@@ -48,6 +48,11 @@ TEST(JointState, RejectsNonFiniteValuesOnlyInFilledFields) {
   EXPECT_EQ(s.check(101 * kMs, 5 * kMs), SampleStatus::kOk);
   s.fields |= kJointVelocity;
   EXPECT_EQ(s.check(101 * kMs, 5 * kMs), SampleStatus::kNotFinite);
+  s = good_state();
+  s.commanded_position[2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(s.check(101 * kMs, 5 * kMs), SampleStatus::kOk) << "not reported: unused";
+  s.fields |= kJointCommandedPosition;
+  EXPECT_EQ(s.check(101 * kMs, 5 * kMs), SampleStatus::kNotFinite);
 }
 
 TEST(JointState, RejectsStaleAndFutureSamples) {
@@ -55,6 +60,32 @@ TEST(JointState, RejectsStaleAndFutureSamples) {
   EXPECT_EQ(s.check(105 * kMs, 5 * kMs), SampleStatus::kOk);
   EXPECT_EQ(s.check(105 * kMs + 1, 5 * kMs), SampleStatus::kStale);
   EXPECT_EQ(s.check(99 * kMs, 5 * kMs), SampleStatus::kStale);
+}
+
+// The age is now - stamp, which overflows a signed 64-bit difference for stamps far in the
+// past (a corrupt or uninitialized stamp of INT64_MIN looked fresh: the difference wrapped
+// negative). Ages are exact over the whole range of both clocks.
+TEST(JointState, AStampAtTheEndsOfTheClockRangeIsNotFresh) {
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  JointState<7> s = good_state();
+  s.stamp_ns = kMin;
+  EXPECT_EQ(s.check(1'000'000'000, 5 * kMs), SampleStatus::kStale);
+  EXPECT_EQ(s.check(0, 5 * kMs), SampleStatus::kStale);
+  EXPECT_EQ(s.check(kMax, kMax), SampleStatus::kStale) << "an age of 2^64 - 1 ns is above any limit";
+  EXPECT_EQ(s.check(kMin + 5 * kMs, 5 * kMs), SampleStatus::kOk) << "exactly the limit old";
+  EXPECT_EQ(s.check(kMin + 5 * kMs + 1, 5 * kMs), SampleStatus::kStale);
+  s.stamp_ns = kMax;
+  EXPECT_EQ(s.check(kMin, 5 * kMs), SampleStatus::kStale) << "stamped in the future";
+  EXPECT_EQ(s.check(kMax, 0), SampleStatus::kOk) << "age 0";
+  s.stamp_ns = kMax - 5 * kMs;
+  EXPECT_EQ(s.check(kMax, 5 * kMs), SampleStatus::kOk);
+  EXPECT_FALSE(is_fresh(0, 0, -1)) << "a negative age limit accepts nothing";
+  EXPECT_FALSE(is_fresh(kMin, kMax, kMax));
+  Wrench w;
+  w.valid = true;
+  w.stamp_ns = kMin;
+  EXPECT_EQ(w.check(1'000'000'000, 5 * kMs), SampleStatus::kStale);
 }
 
 // Absolute deadlines a period apart; more than a period behind is one missed period and a

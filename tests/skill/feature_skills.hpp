@@ -21,6 +21,7 @@ template <class G>
 struct FeatureRamp {
   static constexpr skill::SkillType kType = skill::SkillType::kI;
   static constexpr int kRows = 1;
+  using Operands = expr::Operands<>;  // rows on chi itself
   double rate = 0.1;  // nominal ds/dt, 1/s
   skill::SkillWeights weights{};
   int level = 1;
@@ -60,6 +61,7 @@ template <class G>
 struct FeatureHold {
   static constexpr skill::SkillType kType = skill::SkillType::kIII;
   static constexpr int kRows = 1;
+  using Operands = expr::Operands<>;  // rows on chi itself
   skill::SkillWeights weights{};
   int level = 1;
 

@@ -2,6 +2,8 @@
 // limits (configuration), the port's inputs of this cycle and the command it gets back.
 #pragma once
 
+#include <cstdint>
+
 #include <Eigen/Core>
 
 #include "concerto/port/joint_command.hpp"
@@ -53,6 +55,10 @@ struct RobotChannel {
   Vector qdot = Vector::Zero();   // rad/s: the commanded velocity of the last cycle
   task::JointVelocityBounds<R::kDof> bounds;
   Eigen::Vector3d flange_velocity = Eigen::Vector3d::Zero();  // m/s, base coordinates, of the last command at the measured pose
+  // The last reading that passed its check, to bound how far the next one may have moved.
+  Vector last_reading = Vector::Zero();  // rad
+  std::int64_t last_reading_stamp_ns = 0;
+  bool has_last_reading = false;
 };
 
 }  // namespace concerto::control

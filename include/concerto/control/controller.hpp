@@ -19,6 +19,7 @@
 #include "concerto/control/cycle_report.hpp"
 #include "concerto/control/cycle_status.hpp"
 #include "concerto/control/parameter_handoff.hpp"
+#include "concerto/control/provided_inputs.hpp"
 #include "concerto/control/safe_stop.hpp"
 #include "concerto/expr/eval_context.hpp"
 #include "concerto/expr/variable_space.hpp"
@@ -34,9 +35,13 @@ namespace concerto::control {
 // QP's task-row capacity; kLevels its priority levels; Robots: control::Robot<G, slot>...
 //
 // One update(now, io):
+//  0. configuration: until the parameters and every robot's joint limits pass their
+//     checks, nothing is commanded (kNotStarted, kConfigurationInvalid).
 //  1. inputs: every joint state (and the wrench of a robot whose skills read one) checked
-//     for validity, finiteness and age; a force above max_force is a spike. Any of these
-//     latches a fault.
+//     for validity, finiteness and age; a force above max_force or a torque above
+//     max_torque is a spike; a reading that moved further since the last one than its joint
+//     can (v_max (stamp difference + max_sample_delay) + reading_margin) is a measurement
+//     fault. Any of these latches a fault.
 //  2. kinematics on the measured joint positions, once per robot (EvalContext::set_values);
 //     the wrench into the context in base coordinates.
 //  3. hard rows: joint velocity bounds (position, velocity, acceleration limits; a joint
@@ -48,11 +53,16 @@ namespace concerto::control {
 //  5. the solve; a failure is a fallback (the previous qdot decelerated within the hard
 //     bounds), counted, and a fault event; max_fallbacks_in_row in a row latch.
 //  6. integration: feature variables chi += chidot dt; q_cmd += qdot dt kept within
-//     max_tracking_error of the measured position.
+//     max_tracking_error of the measured position, and no command step beyond the joint's
+//     velocity limit times dt (the tracking clamp is rate-limited too: a port's step guard
+//     set at v_max dt is never reached).
 //  7. the skills' step, the machine's transitions (faults as events), the report.
 // While a fault is latched: the commands ramp to standstill and hold (never a NaN, never a
 // jump), the machine is still stepped and dispatched (so it enters its safe states), until
-// a fault_reset value different from the last one arrives through the hand-off.
+// a fault_reset value different from the last one arrives through the hand-off. Commanding
+// starts, and restarts after a reset, from the position the robot's own controller
+// commands (JointState::commanded_position where the port reports it, else the reading),
+// at rest: taking over is no step for the robot, however far it drifted meanwhile.
 // Memory: the QP (kTaskRows x columns), one solver per level, the machine; all inside the
 // object (allocate it once at configuration, e.g. static or make_unique).
 template <class Machine, class Context, int kTaskRows, int kLevels, class... Robots>
@@ -72,6 +82,12 @@ class Controller {
   static_assert(kRowsNeeded <= kTaskRows,
                 "concerto: the QP capacity is too small for the state machine (the sum over regions of each "
                 "region's largest state, plus couplings and always-active skills, plus one recovery row per joint)");
+  static_assert(wrench_slots_fit<Context::kInputs, Robots...>,
+                "concerto: a robot's wrench slot [slot, slot + 6) lies outside the context's inputs");
+  static_assert(wrench_slots_disjoint<Robots...>, "concerto: two robots' wrench slots overlap");
+  // A skill reading a sensor no robot provides would read zeros unchecked (a guarded motion
+  // pressing on): provided_inputs.hpp fails with the rule, naming skill, slot and robots.
+  static_assert(machine_reads_provided_inputs<Machine, Robots...>);
   static constexpr int kBlocks = Machine::kRegions + 2 + kRobots;  // regions, always, recovery, speed limits
 
   using Problem = qp::HierarchicalProblem<kColumns, kRobots, kTaskRows>;
@@ -81,8 +97,11 @@ class Controller {
   using Report = CycleReport<Machine::kRegions, kBlocks>;
   using Channels = std::tuple<RobotChannel<Robots>...>;
 
+  // Parameters that fail their check are not used (the defaults stand in) and nothing is
+  // commanded until a valid set arrives through the hand-off.
   explicit Controller(const ControllerParameters& parameters = {}, const Machine& machine = Machine{}) noexcept
-      : machine_(machine), handoff_(parameters), parameters_(parameters) {
+      : machine_(machine), handoff_(parameters), parameters_valid_(parameters.check() == ParametersCheck::kOk) {
+    if (parameters_valid_) parameters_ = parameters;
     place_columns(std::make_index_sequence<Space::kGroupCount>{});
   }
 
@@ -132,7 +151,8 @@ class Controller {
     const double dt = parameters_.cycle_time;
 
     if (!started_) {
-      if ((cycle_faults & (kJointStateInvalid | kWrenchInvalid)) != 0) {
+      if (!configuration_valid()) cycle_faults |= kConfigurationInvalid;
+      if ((cycle_faults & (kJointStateInvalid | kWrenchInvalid | kMeasurementJump | kConfigurationInvalid)) != 0) {
         for_each_robot([&]<int I>(auto& r) { r.command.mode = CommandMode::kNone; });
         report_.status = CycleStatus::kNotStarted;
         report_.faults = cycle_faults;
@@ -142,6 +162,10 @@ class Controller {
     }
     latched_ |= cycle_faults & kLatchedFaults;
 
+    if (latched_ == 0 && restart_pending_) {  // the first clean cycle after a reset
+      for_each_robot([&]<int I>(auto& r) { restart_from_robot(r); });
+      restart_pending_ = false;
+    }
     if (latched_ == 0) {
       load_measurements();
       cycle_faults |= compute_bounds(dt);
@@ -210,39 +234,80 @@ class Controller {
     const ControllerParameters& p = handoff_.current();
     if (p.check() != ParametersCheck::kOk) return;  // an invalid set is ignored, the old one stays
     if (p.fault_reset != parameters_.fault_reset) {
+      restart_pending_ = restart_pending_ || latched_ != 0;
       latched_ = 0;
       fallbacks_in_row_ = 0;
       overruns_in_row_ = 0;
     }
     parameters_ = p;
+    parameters_valid_ = true;
+  }
+
+  [[nodiscard]] bool configuration_valid() noexcept {
+    bool ok = parameters_valid_;
+    for_each_robot([&]<int I>(auto& r) { ok = ok && r.limits.check() == task::JointLimitsCheck::kOk; });
+    return ok;
   }
 
   // Input validation: a fault bit per kind of bad input (none when all are usable).
   std::uint32_t validate_inputs(std::int64_t now_ns) noexcept {
     std::uint32_t faults = 0;
     for_each_robot([&]<int I>(auto& r) {
-      if (r.measured.check(now_ns, parameters_.max_sample_age_ns) != SampleStatus::kOk) faults |= kJointStateInvalid;
+      if (r.measured.check(now_ns, parameters_.max_sample_age_ns) != SampleStatus::kOk) {
+        faults |= kJointStateInvalid;
+      } else {
+        if (r.has_last_reading && !reading_within_reach(r)) faults |= kMeasurementJump;
+        for (int j = 0; j < RobotAt<I>::kDof; ++j) r.last_reading[j] = r.measured.position[static_cast<std::size_t>(j)];
+        r.last_reading_stamp_ns = r.measured.stamp_ns;
+        r.has_last_reading = true;
+      }
       if constexpr (RobotAt<I>::kWrench != kNoWrench) {
         if (r.wrench.check(now_ns, parameters_.max_sample_age_ns) != SampleStatus::kOk)
           faults |= kWrenchInvalid;
-        else if (!(r.wrench.force.norm() <= parameters_.max_force))
-          faults |= kWrenchLimit;
+        else if (!(r.wrench.force.norm() <= parameters_.max_force) || !(r.wrench.torque.norm() <= parameters_.max_torque))
+          faults |= kWrenchLimit;  // an overflowing norm is infinite: above any finite limit
       }
     });
     return faults;
   }
 
-  // The first cycle with valid inputs: commands start at the measured positions at rest.
+  // The reading moved at most v_max (stamp difference + max_sample_delay) + reading_margin
+  // per joint since the last one (a stamp that went back counts as no time).
+  template <class R>
+  [[nodiscard]] bool reading_within_reach(const R& r) const noexcept {
+    const std::int64_t stamp = r.measured.stamp_ns;
+    const std::int64_t last = r.last_reading_stamp_ns;
+    const double between_ns =
+        stamp > last ? static_cast<double>(static_cast<std::uint64_t>(stamp) - static_cast<std::uint64_t>(last)) : 0.0;
+    const double window = 1e-9 * (between_ns + static_cast<double>(parameters_.max_sample_delay_ns));
+    for (int j = 0; j < R::Vector::RowsAtCompileTime; ++j) {
+      const double moved = std::abs(r.measured.position[static_cast<std::size_t>(j)] - r.last_reading[j]);
+      if (!(moved <= r.limits.velocity_max[j] * window + parameters_.reading_margin)) return false;
+    }
+    return true;
+  }
+
+  // The first cycle with valid inputs: commands start where the robot's own controller
+  // commands it, at rest.
   template <class Io>
   void start(Io& io) noexcept {
-    for_each_robot([&]<int I>(auto& r) {
-      for (int j = 0; j < RobotAt<I>::kDof; ++j) r.q_cmd[j] = r.measured.position[static_cast<std::size_t>(j)];
-      r.qdot.setZero();
-      r.flange_velocity.setZero();
-    });
+    for_each_robot([&]<int I>(auto& r) { restart_from_robot(r); });
     load_measurements();
     machine_.start(ctx_, io);
     started_ = true;
+  }
+
+  // q_cmd from the robot's own commanded position when its port reports one (else the
+  // reading), at rest: no step for the robot when commanding (re)starts.
+  template <class R>
+  static void restart_from_robot(R& r) noexcept {
+    const bool own = r.measured.has(kJointCommandedPosition);
+    for (int j = 0; j < R::Vector::RowsAtCompileTime; ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      r.q_cmd[j] = own ? r.measured.commanded_position[k] : r.measured.position[k];
+    }
+    r.qdot.setZero();
+    r.flange_velocity.setZero();
   }
 
   void load_measurements() noexcept {
@@ -392,8 +457,10 @@ class Controller {
   }
 
   // q_cmd += qdot dt, within max_tracking_error of the measurement when it is trusted (not
-  // in a safe stop: a corrupt reading must not pull the command), the flange velocity for
-  // the next cycle's speed row, and the port's command. A held robot (accepts_commands
+  // in a safe stop: a corrupt reading must not pull the command), never more than the
+  // joint's v_max dt from the last command (so a reading that moved does not drag the
+  // command in one step), the flange velocity for the next cycle's speed row, and the
+  // port's command. A held robot (accepts_commands
   // false) stands: qdot 0 whatever the solve or the ramp gave, so its command stays where
   // its robot holds it (the last one it took), within the tracking bound as always.
   void write_commands(std::int64_t now_ns, bool measurement_trusted) noexcept {
@@ -411,6 +478,8 @@ class Controller {
         double q = r.q_cmd[j] + r.qdot[j] * dt;
         const double measured = r.measured.position[static_cast<std::size_t>(j)];
         if (measurement_trusted) q = std::clamp(q, measured - delta, measured + delta);
+        const double step = r.limits.velocity_max[j] * dt;  // > 0: the limits passed their check
+        q = std::clamp(q, r.q_cmd[j] - step, r.q_cmd[j] + step);
         r.q_cmd[j] = q;
         r.command.position[static_cast<std::size_t>(j)] = q;
         r.command.velocity[static_cast<std::size_t>(j)] = r.qdot[j];
@@ -458,6 +527,8 @@ class Controller {
   std::uint32_t latched_ = 0;
   int fallbacks_in_row_ = 0;
   int overruns_in_row_ = 0;
+  bool parameters_valid_ = true;  // the parameters in use passed their check (false: constructed with invalid ones)
+  bool restart_pending_ = false;  // a reset cleared a latched fault: restart the commands from the robots
   bool started_ = false;
 };
 

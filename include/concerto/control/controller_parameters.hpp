@@ -7,14 +7,60 @@
 
 namespace concerto::control {
 
-enum class ParametersCheck : std::uint8_t { kOk, kInvalid };
+// The first parameter out of its range (check() tests them in declaration order), or kOk.
+enum class ParametersCheck : std::uint8_t {
+  kOk,
+  kCycleTime,
+  kFlangeSpeedLimit,
+  kMaxTrackingError,
+  kMaxSampleAge,
+  kMaxSampleDelay,
+  kReadingMargin,
+  kMaxForce,
+  kMaxTorque,
+  kComputeBudget,
+  kMaxOverrunsInRow,
+  kMaxFallbacksInRow,
+  kFeatureRateLimit,
+};
+
+[[nodiscard]] constexpr const char* to_string(ParametersCheck c) noexcept {
+  switch (c) {
+    case ParametersCheck::kOk: return "ok";
+    case ParametersCheck::kCycleTime: return "cycle_time outside [1e-5, 0.1] s";
+    case ParametersCheck::kFlangeSpeedLimit: return "flange_speed_limit not finite and positive";
+    case ParametersCheck::kMaxTrackingError: return "max_tracking_error outside (0, 0.5] rad";
+    case ParametersCheck::kMaxSampleAge: return "max_sample_age_ns outside (0, 1 s]";
+    case ParametersCheck::kMaxSampleDelay: return "max_sample_delay_ns outside [0, 1 s]";
+    case ParametersCheck::kReadingMargin: return "reading_margin outside [0, 0.1] rad";
+    case ParametersCheck::kMaxForce: return "max_force not positive (infinity switches the check off)";
+    case ParametersCheck::kMaxTorque: return "max_torque not positive (infinity switches the check off)";
+    case ParametersCheck::kComputeBudget: return "compute_budget_ns not finite and positive";
+    case ParametersCheck::kMaxOverrunsInRow: return "max_overruns_in_row not positive";
+    case ParametersCheck::kMaxFallbacksInRow: return "max_fallbacks_in_row not positive";
+    case ParametersCheck::kFeatureRateLimit: return "feature_rate_limit not finite and positive";
+  }
+  return "unknown";
+}
 
 struct ControllerParameters {
-  double cycle_time = 0.001;            // s, dt of integration (the driving clock's period)
+  // s, dt of integration (the driving clock's period). The cycle's model (a constant joint
+  // velocity over a cycle, acceleration limits as qdot_prev +- a_max dt) is one of servo
+  // rates: 10 us to 100 ms.
+  double cycle_time = 0.001;
   double flange_speed_limit = 0.25;     // m/s, each flange's linear speed (0.25: the T1 limit)
-  double max_tracking_error = 0.02;     // rad, |q_cmd - q_measured| per joint: no wind-up under a push
-  std::int64_t max_sample_age_ns = 3'000'000;  // a joint state or wrench older than this is stale
+  // rad, |q_cmd - q_measured| per joint: no wind-up under a push. At most 0.5 rad: beyond
+  // that it bounds nothing a joint's range would notice.
+  double max_tracking_error = 0.02;
+  std::int64_t max_sample_age_ns = 3'000'000;  // a joint state or wrench older than this is stale (at most 1 s)
+  // How long after it was measured a sample may arrive (its stamp is its arrival): a KUKA
+  // FRI sample can legitimately come 30 ms late. With reading_margin it bounds how far a
+  // joint's reading may move between two samples: v_max (stamp difference + this) + margin;
+  // further is a measurement fault (a glitch, a corrupt reading), never a command.
+  std::int64_t max_sample_delay_ns = 30'000'000;
+  double reading_margin = 0.001;        // rad (m), quantization and noise of one reading
   double max_force = 150.0;             // N, a measured force above it is a fault (a spike, a collision)
+  double max_torque = 40.0;             // N m, likewise for the measured torque about the flange
   double compute_budget_ns = 500'000.0; // one cycle's compute time above it is an overrun
   int max_overruns_in_row = 3;          // that many overruns in a row latch a fault
   int max_fallbacks_in_row = 20;        // that many failed solves in a row latch a fault (20 ms at 1 kHz)
@@ -22,11 +68,20 @@ struct ControllerParameters {
   std::uint32_t fault_reset = 0;        // a changed value clears the latched faults (an operator's reset)
 
   [[nodiscard]] ParametersCheck check() const noexcept {
-    const bool ok = cycle_time > 0.0 && std::isfinite(cycle_time) && flange_speed_limit > 0.0 &&
-                    std::isfinite(flange_speed_limit) && max_tracking_error > 0.0 && std::isfinite(max_tracking_error) &&
-                    max_sample_age_ns > 0 && max_force > 0.0 && !std::isnan(max_force) && compute_budget_ns > 0.0 &&
-                    max_overruns_in_row > 0 && max_fallbacks_in_row > 0 && feature_rate_limit > 0.0;
-    return ok ? ParametersCheck::kOk : ParametersCheck::kInvalid;
+    constexpr std::int64_t kSecond = 1'000'000'000;
+    if (!(cycle_time >= 1e-5 && cycle_time <= 0.1)) return ParametersCheck::kCycleTime;
+    if (!(flange_speed_limit > 0.0 && std::isfinite(flange_speed_limit))) return ParametersCheck::kFlangeSpeedLimit;
+    if (!(max_tracking_error > 0.0 && max_tracking_error <= 0.5)) return ParametersCheck::kMaxTrackingError;
+    if (!(max_sample_age_ns > 0 && max_sample_age_ns <= kSecond)) return ParametersCheck::kMaxSampleAge;
+    if (!(max_sample_delay_ns >= 0 && max_sample_delay_ns <= kSecond)) return ParametersCheck::kMaxSampleDelay;
+    if (!(reading_margin >= 0.0 && reading_margin <= 0.1)) return ParametersCheck::kReadingMargin;
+    if (!(max_force > 0.0)) return ParametersCheck::kMaxForce;  // NaN fails every comparison
+    if (!(max_torque > 0.0)) return ParametersCheck::kMaxTorque;
+    if (!(compute_budget_ns > 0.0 && std::isfinite(compute_budget_ns))) return ParametersCheck::kComputeBudget;
+    if (max_overruns_in_row <= 0) return ParametersCheck::kMaxOverrunsInRow;
+    if (max_fallbacks_in_row <= 0) return ParametersCheck::kMaxFallbacksInRow;
+    if (!(feature_rate_limit > 0.0 && std::isfinite(feature_rate_limit))) return ParametersCheck::kFeatureRateLimit;
+    return ParametersCheck::kOk;
   }
 };
 

@@ -8,7 +8,7 @@ namespace concerto::control {
 
 enum class CycleStatus : std::uint8_t {
   kOk,          // solved; the command follows the active skills
-  kNotStarted,  // no valid joint state yet: nothing is commanded (CommandMode::kNone)
+  kNotStarted,  // no valid joint state yet, or an invalid configuration: nothing is commanded (CommandMode::kNone)
   kFallback,    // this cycle's solve failed: the previous joint velocities, decelerating within the hard bounds
   kSafeStop,    // a latched fault: decelerating to standstill within the acceleration limits, then holding
 };
@@ -19,15 +19,17 @@ enum class CycleStatus : std::uint8_t {
 enum FaultBit : std::uint32_t {
   kJointStateInvalid = 1u << 0,  // latched: flagged invalid, a NaN or infinity, stale or missing
   kWrenchInvalid = 1u << 1,      // latched: likewise for a wrench a robot's skills read
-  kWrenchLimit = 1u << 2,        // latched: a force above the configured maximum (a spike or a collision)
+  kWrenchLimit = 1u << 2,        // latched: a force or torque above its configured maximum (a spike or a collision)
   kBeyondHardLimit = 1u << 3,    // latched: a joint measured beyond its limit plus the hard margin
   kSolveFailed = 1u << 4,        // this cycle: infeasible, iteration cap or numerical failure (fallback)
   kFallbackLimit = 1u << 5,      // latched: too many failed solves in a row
   kOverrunLimit = 1u << 6,       // latched: too many cycles in a row over the compute budget
   kCapacity = 1u << 7,           // latched: the rows did not fit the QP (a configuration error)
+  kMeasurementJump = 1u << 8,    // latched: a joint's reading moved further than the joint can between two samples
+  kConfigurationInvalid = 1u << 9,  // not started: the parameters or a robot's joint limits fail their check
 };
-inline constexpr std::uint32_t kLatchedFaults =
-    kJointStateInvalid | kWrenchInvalid | kWrenchLimit | kBeyondHardLimit | kFallbackLimit | kOverrunLimit | kCapacity;
+inline constexpr std::uint32_t kLatchedFaults = kJointStateInvalid | kWrenchInvalid | kWrenchLimit | kBeyondHardLimit |
+                                                kFallbackLimit | kOverrunLimit | kCapacity | kMeasurementJump;
 
 [[nodiscard]] constexpr const char* to_string(CycleStatus s) noexcept {
   switch (s) {
@@ -49,6 +51,8 @@ inline constexpr std::uint32_t kLatchedFaults =
   if (faults & kFallbackLimit) return "too many failed solves";
   if (faults & kOverrunLimit) return "too many overruns";
   if (faults & kCapacity) return "QP capacity exceeded";
+  if (faults & kMeasurementJump) return "joint reading jumped";
+  if (faults & kConfigurationInvalid) return "configuration invalid";
   return "";
 }
 

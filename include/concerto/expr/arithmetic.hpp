@@ -21,6 +21,7 @@ inline constexpr bool is_linear_kind = is_scalar_kind<K> || is_vector_kind<K>;
 template <class A, class B, bool kSubtract>
 struct Sum {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   using Kind = KindOf<A>;
   using Cols = Union<ColsOf<A>, ColsOf<B>>;
   A a;
@@ -45,6 +46,7 @@ struct Sum {
 template <class A>
 struct Negate {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = KindOf<A>;
   using Cols = ColsOf<A>;
   A a;
@@ -60,6 +62,7 @@ struct Negate {
 template <class S, class X>
 struct Scale {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<S, X>;
   using Kind = KindOf<X>;
   using Cols = Union<ColsOf<S>, ColsOf<X>>;
   S s;
@@ -82,6 +85,7 @@ struct Scale {
 template <class X, class S>
 struct Quotient {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<X, S>;
   using Kind = KindOf<X>;
   using Cols = Union<ColsOf<X>, ColsOf<S>>;
   X x;

@@ -10,6 +10,7 @@ namespace concerto::expr {
 template <class K>
 struct Constant {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<>;
   using Kind = K;
   using Cols = NoColumns;
   typename K::Value value;

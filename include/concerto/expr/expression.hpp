@@ -13,9 +13,16 @@
 
 namespace concerto::expr {
 
-// A node has a Kind (its value type), a column set Cols, and
+// A node has a Kind (its value type), a column set Cols, its Operands (the child nodes it
+// evaluates, Operands<> for a leaf), and
 //   template <class Context> Result<Kind, Cols> eval(const Context&) const noexcept;
 // evaluating value and Jacobian in one forward pass, on the stack.
+// What a node, a constraint, a monitor or a skill evaluates, declared once as a member
+// `using Operands = expr::Operands<...>;` so that compile-time checks can walk the tree from
+// a skill down to its leaves (e.g. the input slots it reads, expr/inputs_read.hpp).
+template <class... T>
+struct Operands {};
+
 template <class E>
 concept Expression = requires {
   typename std::remove_cvref_t<E>::Kind;

@@ -21,6 +21,7 @@ struct MakeFrame {
   static_assert(std::is_same_v<KindOf<R>, Rotation> && std::is_same_v<KindOf<P>, Vector3>,
                 "concerto: a frame is made of a rotation and a 3-vector origin");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<R, P>;
   using Kind = FrameKind;
   using Cols = Union<ColsOf<R>, ColsOf<P>>;
   R rotation;
@@ -42,6 +43,7 @@ struct MakeFrame {
 template <class A, class B>
 struct FrameCompose {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   using Kind = FrameKind;
   using Cols = Union<ColsOf<A>, ColsOf<B>>;
   A a;
@@ -70,6 +72,7 @@ struct FrameCompose {
 template <class A>
 struct FrameInverse {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = FrameKind;
   using Cols = ColsOf<A>;
   A a;
@@ -93,6 +96,7 @@ template <class A, class V>
 struct FrameApply {
   static_assert(std::is_same_v<KindOf<V>, Vector3>, "concerto: a frame applies to a 3-vector point");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, V>;
   using Kind = Vector3;
   using Cols = Union<ColsOf<A>, ColsOf<V>>;
   A a;
@@ -117,6 +121,7 @@ struct FrameApply {
 template <class A, bool kRotation>
 struct FramePart {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = std::conditional_t<kRotation, Rotation, Vector3>;
   using Cols = ColsOf<A>;
   A a;
@@ -188,6 +193,7 @@ template <class A>
 template <class A, class B>
 struct PoseDifference {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   using Kind = Vector6;
   using Cols = Union<ColsOf<A>, ColsOf<B>>;
   A a;

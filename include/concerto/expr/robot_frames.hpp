@@ -14,6 +14,7 @@ template <class G>
 struct RobotFrame {
   static_assert(G::kIsRobot, "concerto: robot frames belong to a JointGroup");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<>;
   static constexpr int kFlange = -1;
   using Kind = FrameKind;
   using Cols = Columns<typename G::BlockType>;

@@ -22,6 +22,7 @@ template <class A, int kAxis>
 struct PrincipalRotation {
   static_assert(is_scalar_kind<KindOf<A>>, "concerto: the angle of a rotation is a scalar");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = Rotation;
   using Cols = ColsOf<A>;
   A angle;
@@ -42,6 +43,7 @@ template <class A>
 struct ExpMap {
   static_assert(std::is_same_v<KindOf<A>, Vector3>, "concerto: the exponential map takes a 3-vector");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = Rotation;
   using Cols = ColsOf<A>;
   A phi;
@@ -60,6 +62,7 @@ struct ExpMap {
 template <class A, class B>
 struct RotationCompose {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   using Kind = Rotation;
   using Cols = Union<ColsOf<A>, ColsOf<B>>;
   A a;
@@ -81,6 +84,7 @@ struct RotationCompose {
 template <class A>
 struct RotationInverse {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = Rotation;
   using Cols = ColsOf<A>;
   A a;
@@ -100,6 +104,7 @@ template <class A, class V>
 struct RotationApply {
   static_assert(std::is_same_v<KindOf<V>, Vector3>, "concerto: a rotation applies to a 3-vector");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, V>;
   using Kind = Vector3;
   using Cols = Union<ColsOf<A>, ColsOf<V>>;
   A a;
@@ -122,6 +127,7 @@ struct RotationApply {
 template <class A, int kAxis>
 struct UnitAxis {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = Vector3;
   using Cols = ColsOf<A>;
   A a;
@@ -141,6 +147,7 @@ struct UnitAxis {
 template <class A, class B>
 struct OrientationDifference {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   using Kind = Vector3;
   using Cols = Union<ColsOf<A>, ColsOf<B>>;
   A a;

@@ -14,6 +14,7 @@ template <class Op, class A>
 struct ScalarFunction {
   static_assert(is_scalar_kind<KindOf<A>>, "concerto: this function takes a scalar expression");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = Scalar;
   using Cols = ColsOf<A>;
   A a;
@@ -101,6 +102,7 @@ template <class Y, class X>
 struct Atan2 {
   static_assert(is_scalar_kind<KindOf<Y>> && is_scalar_kind<KindOf<X>>, "concerto: atan2 takes two scalars");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<Y, X>;
   using Kind = Scalar;
   using Cols = Union<ColsOf<Y>, ColsOf<X>>;
   Y y;
@@ -131,6 +133,7 @@ template <class A, class B, bool kMax>
 struct Extremum {
   static_assert(is_scalar_kind<KindOf<A>> && is_scalar_kind<KindOf<B>>, "concerto: min and max take two scalars");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   using Kind = Scalar;
   using Cols = Union<ColsOf<A>, ColsOf<B>>;
   A a;

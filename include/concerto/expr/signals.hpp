@@ -50,6 +50,7 @@ template <class K, int kOffset, SlotSource kSource>
 struct Slot {
   static_assert(kOffset >= 0, "slot offsets are non-negative");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<>;
   using Kind = K;
   using Cols = NoColumns;
   static constexpr int kWidth = kSlotWidth<K>;

@@ -11,6 +11,7 @@ namespace concerto::expr {
 template <class G>
 struct GroupVariable {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<>;
   using Kind = Scalar;
   using Cols = Columns<typename G::BlockType>;
   int index = 0;
@@ -41,6 +42,7 @@ template <class G>
 // Time t (s); its Jacobian is the time column, so d/dt of any expression of it appears there.
 struct Time {
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<>;
   using Kind = Scalar;
   using Cols = Columns<TimeBlock>;
 

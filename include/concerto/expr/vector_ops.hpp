@@ -22,6 +22,7 @@ struct Dot {
   static_assert(std::is_same_v<KindOf<A>, KindOf<B>> && is_vector_kind<KindOf<A>>,
                 "concerto: dot takes two vectors of the same size");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   using Kind = Scalar;
   using Cols = Union<ColsOf<A>, ColsOf<B>>;
   A a;
@@ -45,6 +46,7 @@ struct Cross {
   static_assert(std::is_same_v<KindOf<A>, Vector3> && std::is_same_v<KindOf<B>, Vector3>,
                 "concerto: cross takes two 3-vectors");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   using Kind = Vector3;
   using Cols = Union<ColsOf<A>, ColsOf<B>>;
   A a;
@@ -68,6 +70,7 @@ template <class A, bool kSquared>
 struct Norm {
   static_assert(is_vector_kind<KindOf<A>>, "concerto: norm takes a vector");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = Scalar;
   using Cols = ColsOf<A>;
   A a;
@@ -93,6 +96,7 @@ template <class A>
 struct Normalized {
   static_assert(is_vector_kind<KindOf<A>>, "concerto: normalized takes a vector");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = KindOf<A>;
   using Cols = ColsOf<A>;
   A a;
@@ -116,6 +120,7 @@ template <class A>
 struct Coordinate {
   static_assert(is_vector_kind<KindOf<A>>, "concerto: coordinate takes a vector");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A>;
   using Kind = Scalar;
   using Cols = ColsOf<A>;
   A a;
@@ -139,6 +144,7 @@ struct Stack {
                     (is_scalar_kind<KindOf<B>> || is_vector_kind<KindOf<B>>),
                 "concerto: stack takes scalars or vectors");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   static constexpr int kTop = KindOf<A>::kRows;
   static constexpr int kBottom = KindOf<B>::kRows;
   using Kind = Vector<kTop + kBottom>;

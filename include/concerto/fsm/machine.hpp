@@ -8,6 +8,7 @@
 #include <tuple>
 #include <utility>
 
+#include "concerto/expr/inputs_read.hpp"
 #include "concerto/fsm/region.hpp"
 #include "concerto/skill/skill_type.hpp"
 
@@ -37,11 +38,17 @@ template <class... R, class... C, class... A>
 class Machine<Regions<R...>, Couplings<C...>, Always<A...>> {
   static_assert(sizeof...(R) > 0, "concerto: a state machine has at least one region");
   static_assert(sizeof...(R) < 64, "concerto: at most 63 regions");
+  static_assert((expr::DeclaresOperands<A> && ...),
+                "concerto: an always-active skill declares what it evaluates, using Operands = "
+                "expr::Operands<its constraints, monitors and expressions> (expr::Operands<> for none): the controller "
+                "checks the input slots they read");
 
  public:
   using Self = Machine<Regions<R...>, Couplings<C...>, Always<A...>>;
   static constexpr int kRegions = static_cast<int>(sizeof...(R));
   static constexpr int kRows = (0 + ... + R::kMaxRows) + (0 + ... + C::kRows) + (0 + ... + A::kRows);
+  // Every skill the machine can run: the always-active ones, then each region's states'.
+  using SkillTypes = decltype(std::tuple_cat(std::declval<std::tuple<A...>>(), std::declval<typename R::SkillTypes>()...));
 
   template <int kRegion, class Tag>
   static constexpr bool state_exists = [] {

@@ -44,6 +44,8 @@ class Region<Initial, StateList<S...>, TransitionTable<T...>> {
   static constexpr int index_of = find<Tag>(std::index_sequence_for<S...>{});
   // The most task rows one of its states writes (the region's share of the QP capacity).
   static constexpr int kMaxRows = std::max({S::skill_type::kRows...});
+  // Every state's skill type, in state order (for compile-time checks over the machine).
+  using SkillTypes = std::tuple<typename S::skill_type...>;
 
  private:
   template <class Tag>

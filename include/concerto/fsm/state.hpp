@@ -4,6 +4,7 @@
 
 #include <concepts>
 
+#include "concerto/expr/inputs_read.hpp"
 #include "concerto/skill/skill_concept.hpp"
 
 namespace concerto::fsm {
@@ -28,6 +29,11 @@ struct NoEntry {
 // the skill from the current pose.
 template <StateTag Tag, skill::Skill SkillType, class Entry = NoEntry>
 struct State {
+  // Not in skill::Skill, so that the message names the member (skill_concept.hpp).
+  static_assert(expr::DeclaresOperands<SkillType>,
+                "concerto: a state's skill declares what it evaluates, using Operands = expr::Operands<its "
+                "constraints, monitors and expressions> (expr::Operands<> for none): the controller checks the "
+                "input slots they read");
   using tag = Tag;
   using skill_type = SkillType;
   using entry = Entry;

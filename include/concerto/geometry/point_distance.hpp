@@ -21,6 +21,7 @@ struct PointDistance {
   static_assert(std::is_same_v<expr::KindOf<A>, expr::Vector3> && std::is_same_v<expr::KindOf<B>, expr::Vector3>,
                 "concerto: point_distance takes two 3-vector expressions");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<A, B>;
   using Kind = expr::Scalar;
   using Cols = expr::Union<expr::ColsOf<A>, expr::ColsOf<B>>;
   A a;

@@ -26,6 +26,7 @@ struct PointSegmentDistance {
                     std::is_same_v<expr::KindOf<Q1>, expr::Vector3>,
                 "concerto: point_segment_distance takes three 3-vector expressions");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<C, Q0, Q1>;
   using Kind = expr::Scalar;
   using Cols = typename expr::UnionOfAll<expr::ColsOf<C>, expr::ColsOf<Q0>, expr::ColsOf<Q1>>::type;
   C c;

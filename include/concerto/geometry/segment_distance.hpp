@@ -38,6 +38,7 @@ struct SegmentDistance {
                     std::is_same_v<expr::KindOf<Q0>, expr::Vector3> && std::is_same_v<expr::KindOf<Q1>, expr::Vector3>,
                 "concerto: segment_distance takes four 3-vector endpoint expressions");
   static constexpr bool kIsExpression = true;
+  using Operands = expr::Operands<P0, P1, Q0, Q1>;
   using Kind = expr::Scalar;
   using Cols = typename expr::UnionOfAll<expr::ColsOf<P0>, expr::ColsOf<P1>, expr::ColsOf<Q0>,
                                          expr::ColsOf<Q1>>::type;

@@ -23,9 +23,14 @@ enum class SampleStatus : std::uint8_t {
   return "unknown";
 }
 
-// Age check shared by all samples: `stamp_ns` and `now_ns` on one monotonic clock (ns).
+// Age check shared by all samples: `stamp_ns` and `now_ns` on one monotonic clock (ns); a
+// sample stamped in the future is not fresh, nor is any sample when max_age_ns < 0. The age
+// is taken in unsigned arithmetic: for stamp <= now it is exact over the whole int64 range
+// (a signed now - stamp overflows for a stamp such as INT64_MIN and wrapped to "fresh").
 [[nodiscard]] constexpr bool is_fresh(std::int64_t stamp_ns, std::int64_t now_ns, std::int64_t max_age_ns) noexcept {
-  return stamp_ns <= now_ns && now_ns - stamp_ns <= max_age_ns;
+  if (stamp_ns > now_ns || max_age_ns < 0) return false;
+  const std::uint64_t age = static_cast<std::uint64_t>(now_ns) - static_cast<std::uint64_t>(stamp_ns);
+  return age <= static_cast<std::uint64_t>(max_age_ns);
 }
 
 }  // namespace concerto

@@ -23,6 +23,7 @@ class Admittance : public ReactiveSkill {
   using Row = task::VelocityConstraint<expr::RobotFrame<G>, expr::Input<expr::Vector6, kWrenchSlot>>;
 
  public:
+  using Operands = expr::Operands<Row>;
   static constexpr int kRows = Row::kRows;
 
   AdmittanceParameters parameters{};

@@ -40,6 +40,7 @@ class CartesianMotion : public ProfiledMotion<CartesianMotion<G, F>, F> {
   using Task = task::PositionConstraint<expr::RobotFrame<G>, PathPose>;
 
  public:
+  using Operands = expr::Operands<Task>;  // the progress row reads only chi
   static constexpr int kRows = Task::kRows + 1;
 
   CartesianMotionParameters parameters{};

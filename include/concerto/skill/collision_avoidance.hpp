@@ -55,6 +55,7 @@ class CollisionAvoidance : public ReactiveSkill {
                 "concerto: each collision pair is a scalar distance expression");
 
  public:
+  using Operands = expr::Operands<Distances...>;
   static constexpr int kRows = static_cast<int>(sizeof...(Distances));
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
 

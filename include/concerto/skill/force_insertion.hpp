@@ -65,6 +65,7 @@ class ForceInsertion {
 
  public:
   static constexpr SkillType kType = SkillType::kI;
+  using Operands = expr::Operands<Lateral, Orientation, Force, Progress>;
   static constexpr int kRows = Lateral::kRows + Orientation::kRows + Force::kRows + Progress::kRows;
 
   ForceInsertionParameters parameters{};

@@ -56,6 +56,7 @@ class GuardedMotion {
   using ContactMonitor = decltype(make_monitor(std::declval<Eigen::Vector3d>(), 0.0));
 
  public:
+  using Operands = expr::Operands<Task, ContactMonitor>;
   static constexpr int kRows = Task::kRows;
 
   GuardedMotionParameters parameters{};

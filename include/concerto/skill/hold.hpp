@@ -22,6 +22,7 @@ class Hold : public ReactiveSkill {
   using Vector = Eigen::Matrix<double, kDof, 1>;
 
  public:
+  using Operands = expr::Operands<>;  // its rows are the joint columns themselves, no expression
   static constexpr int kRows = kDof;
 
   HoldParameters parameters{};

@@ -35,6 +35,7 @@ class JointMotion : public ProfiledMotion<JointMotion<G, F>, F> {
   using Rows = expr::Result<expr::Vector<kDof>, Cols>;
 
  public:
+  using Operands = expr::Operands<>;  // its rows are the joint and chi columns themselves, no expression
   static constexpr int kRows = kDof + 1;
 
   JointMotionParameters<kDof> parameters{};

@@ -11,6 +11,12 @@ namespace concerto::skill {
 // A skill S provides
 //   static constexpr SkillType kType;
 //   static constexpr int kRows;   // most rows it writes in one cycle (task, progress, couplings)
+//   using Operands = expr::Operands<...>;  // what it evaluates: its constraints, monitors and
+//                                          // expressions (inner skills for a composition);
+//                                          // expr::Operands<> for none. The controller finds
+//                                          // the input slots the skill reads through it (a
+//                                          // slot no robot provides does not compile), so a
+//                                          // skill reads inputs only through expr::input.
 //   SkillWeights weights;         // its w_t, w_p
 //   template <class Ctx, class W> bool write_task_rows(const Ctx&, W&, SkillWeights factors);
 //   template <class Ctx, class W> bool write_progress_rows(const Ctx&, W&, SkillWeights factors);

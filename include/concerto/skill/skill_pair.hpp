@@ -2,6 +2,7 @@
 // weights, activation and stepping of both, and progress taken from the first skill.
 #pragma once
 
+#include "concerto/expr/expression.hpp"
 #include "concerto/skill/skill_concept.hpp"
 
 namespace concerto::skill {
@@ -11,6 +12,7 @@ namespace concerto::skill {
 // coupling that tracks the composite's progress acts on the first skill.
 template <Skill First, Skill Second>
 struct SkillPair {
+  using Operands = expr::Operands<First, Second>;
   First first;
   Second second;
   SkillWeights weights{};

@@ -24,6 +24,7 @@ struct WeightScaling : SkillPair<Primary, Reactive> {
   static_assert(Reactive::kType == SkillType::kIII, "concerto: weight_scaling scales a Type III skill");
   static_assert(expr::is_scalar_kind<expr::KindOf<Activation>>, "concerto: a weight scaling's activation is a scalar");
   static constexpr SkillType kType = Primary::kType;
+  using Operands = expr::Operands<Primary, Reactive, Activation>;  // the activation reads a sensor, typically
   static constexpr int kRows = Primary::kRows + Reactive::kRows;
 
   Activation activation;

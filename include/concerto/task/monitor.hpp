@@ -27,6 +27,7 @@ class Monitor {
 
  public:
   using EventType = Event;
+  using Operands = expr::Operands<E>;
 
   // kBelow and kAbove read `first` as the threshold; kInside and kOutside read [first, second].
   Monitor(const E& expression, MonitorCondition condition, double first, double second = 0.0,

@@ -21,6 +21,7 @@ namespace concerto::task {
 template <class E>
 struct PositionBounds {
   using Kind = expr::KindOf<E>;
+  using Operands = expr::Operands<E>;
   static_assert(expr::is_scalar_kind<Kind> || expr::is_vector_kind<Kind>,
                 "concerto: position bounds take a scalar or vector expression");
   static constexpr int kRows = Kind::kRows;

@@ -13,7 +13,9 @@
 namespace concerto::task {
 
 // The Measured parameter of a PositionConstraint whose error comes from its model.
-struct FromModel {};
+struct FromModel {
+  using Operands = expr::Operands<>;
+};
 
 template <class Kind, class Measured>
 [[nodiscard]] constexpr bool measured_has_kind() noexcept {
@@ -35,6 +37,7 @@ template <class Kind, class Measured>
 template <class Model, class Target, class Measured = FromModel>
 struct PositionConstraint {
   using Kind = expr::KindOf<Model>;
+  using Operands = expr::Operands<Model, Target, Measured>;
   static_assert(std::is_same_v<Kind, expr::KindOf<Target>>,
                 "concerto: a position constraint's target has the kind of its expression");
   static constexpr bool kSplit = !std::is_same_v<Measured, FromModel>;

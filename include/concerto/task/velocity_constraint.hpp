@@ -20,6 +20,7 @@ namespace concerto::task {
 template <class E, class Desired>
 struct VelocityConstraint {
   using Kind = expr::KindOf<E>;
+  using Operands = expr::Operands<E, Desired>;
   static constexpr int kRows = Kind::kRows;
   static_assert((kRows == 1 && expr::is_scalar_kind<expr::KindOf<Desired>>) ||
                     std::is_same_v<expr::KindOf<Desired>, expr::Vector<kRows>>,

@@ -1,0 +1,75 @@
+// The input slots a controller provides (each robot's validated wrench) and the compile-time
+// check that every skill of its machine reads only those: a force sensor cannot be absent.
+#pragma once
+
+#include <tuple>
+
+#include "concerto/control/controlled_robot.hpp"
+#include "concerto/expr/inputs_read.hpp"
+
+namespace concerto::control {
+
+// Doubles of the context's inputs a robot's wrench takes: [F; tau], base coordinates.
+inline constexpr int kWrenchWidth = 6;
+
+// The slot lies inside the wrench slot of one of the robots.
+template <class Slot, class... Robots>
+inline constexpr bool is_provided_by =
+    ((Robots::kWrench != kNoWrench && Slot::offset >= Robots::kWrench &&
+      Slot::offset + Slot::width <= Robots::kWrench + kWrenchWidth) ||
+     ...);
+
+// Instantiated for each input slot a skill reads, so that the diagnostic names the skill (a
+// state's or an always-active one, compositions whole), the slot (expr::InputSlot<offset,
+// width>) and the controller's robots (control::Robot<group, wrench slot>, -1: none).
+template <class Skill, class Slot, class... Robots>
+struct SkillInputIsProvided {
+  static_assert(is_provided_by<Slot, Robots...>,
+                "concerto: a skill reads an input slot that no robot of the controller provides: declare the robot "
+                "whose sensor it reads as control::Robot<Group, slot> (the controller then validates its wrench "
+                "every cycle and writes it, base coordinates, at inputs [slot, slot + 6))");
+  static constexpr bool value = true;
+};
+
+namespace detail {
+
+template <class Skill, class Slots, class... Robots>
+struct SkillInputsAreProvided;
+template <class Skill, class... S, class... Robots>
+struct SkillInputsAreProvided<Skill, expr::InputSlots<S...>, Robots...> {
+  static constexpr bool value = (SkillInputIsProvided<Skill, S, Robots...>::value && ...);
+};
+
+template <class SkillTuple, class... Robots>
+struct AllInputsAreProvided;
+template <class... Skill, class... Robots>
+struct AllInputsAreProvided<std::tuple<Skill...>, Robots...> {
+  static constexpr bool value =
+      (SkillInputsAreProvided<Skill, expr::InputsRead<Skill>, Robots...>::value && ...);
+};
+
+}  // namespace detail
+
+// True; instantiating it fails, with the rule as the first error, when a skill of the
+// machine reads an input slot that none of the robots provides. Compile time only.
+template <class Machine, class... Robots>
+inline constexpr bool machine_reads_provided_inputs =
+    detail::AllInputsAreProvided<typename Machine::SkillTypes, Robots...>::value;
+
+// Each robot's wrench slot fits the context's inputs and no two robots share doubles.
+template <int kInputs, class... Robots>
+inline constexpr bool wrench_slots_fit = ((Robots::kWrench == kNoWrench ||
+                                           (Robots::kWrench >= 0 && Robots::kWrench + kWrenchWidth <= kInputs)) &&
+                                          ...);
+template <class... Robots>
+inline constexpr bool wrench_slots_disjoint = [] {
+  constexpr int slots[] = {Robots::kWrench...};
+  for (int a = 0; a < static_cast<int>(sizeof...(Robots)); ++a)
+    for (int b = a + 1; b < static_cast<int>(sizeof...(Robots)); ++b)
+      if (slots[a] != kNoWrench && slots[b] != kNoWrench && slots[a] < slots[b] + kWrenchWidth &&
+          slots[b] < slots[a] + kWrenchWidth)
+        return false;
+  return true;
+}();
+
+}  // namespace concerto::control
