@@ -17,3 +17,15 @@ gtest_discover_tests(concerto_board_fri_assembly_test DISCOVERY_MODE PRE_TEST DI
 # The real-time set-up of a control thread: done, or refused with a warning.
 concerto_add_test(concerto_board_realtime_setup_test realtime_setup_test.cpp)
 target_link_libraries(concerto_board_realtime_setup_test PRIVATE concerto_board_rt)
+
+# The golden trace of the in-process assembly (seed 1): every cycle's commands of both arms
+# within 1e-9 rad of the recorded ones (golden_trace_test.cpp says how it is regenerated).
+set(concerto_golden_archive ${CMAKE_CURRENT_SOURCE_DIR}/data/assembly_golden_seed1.tar.xz)
+set(concerto_golden_dir ${CMAKE_CURRENT_BINARY_DIR}/golden)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${concerto_golden_archive})
+file(ARCHIVE_EXTRACT INPUT ${concerto_golden_archive} DESTINATION ${concerto_golden_dir})
+add_executable(concerto_board_golden_trace_test golden_trace_test.cpp)
+target_link_libraries(concerto_board_golden_trace_test PRIVATE concerto_board_assembly concerto_test_support GTest::gtest)
+target_compile_definitions(concerto_board_golden_trace_test PRIVATE
+                           CONCERTO_GOLDEN_TRACE="${concerto_golden_dir}/assembly_golden_seed1.txt")
+gtest_discover_tests(concerto_board_golden_trace_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
