@@ -2,6 +2,7 @@
 // error messages of include/concerto/io/chain_file.hpp. Not RT.
 #include "concerto/io/chain_file.hpp"
 
+#include "concerto/kinematics/joint_axis.hpp"
 #include "text_file.hpp"
 
 #include <array>
@@ -65,6 +66,13 @@ std::string concat(const Parts&... parts) {
 }
 
 std::string quoted(std::string_view s) { return concat("'", s, "'"); }
+
+// The shortest text that reads back as `v` (1e-12, not 9.9999999999999998e-13).
+std::string shortest_text(double v) {
+  char buffer[32];
+  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return ec == std::errc{} ? std::string(buffer, ptr) : std::string("?");
+}
 
 ChainFileResult failure(ChainFileStatus status, const std::string& source, int line, const std::string& reason) {
   ChainFileResult r;
@@ -149,10 +157,13 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
     s.rpy = {v[5], v[6], v[7]};
     s.axis = {v[8], v[9], v[10]};
     if (s.type != JointType::kFixed) {
-      // The same threshold as ChainKinematics::configure, so a chain read here configures.
-      if (std::hypot(v[8], v[9], v[10]) < 1e-12) {
+      // The rule ChainKinematics::configure applies (the length computed without overflow),
+      // so a chain read here configures; the components are finite by the check above.
+      Eigen::Vector3d unit;
+      if (unit_joint_axis(s.axis, unit) != JointAxisStatus::kOk) {
         return failure(ChainFileStatus::kZeroAxis, source, line,
-                       concat("the axis of moving joint ", quoted(fields[0]), " is zero (length below 1e-12)"));
+                       concat("the axis of moving joint ", quoted(fields[0]), " is zero (length below ",
+                              shortest_text(kMinJointAxisLength), ")"));
       }
       // NaN would slip through every comparison below, so it is refused first.
       for (int k = continuous ? 13 : 11; k < kFieldsPerRow; ++k) {

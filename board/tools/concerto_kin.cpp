@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
@@ -95,6 +96,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   std::optional<concerto::SerialChain<concerto::io::kChainFileMaxSegments>> chain;
+  std::vector<std::string> names;  // the file's segment names; none for a built-in robot
   std::string_view source = args[0];
   std::size_t first_q = 1;
   if (args[0] == "--robot") {
@@ -119,6 +121,7 @@ int main(int argc, char** argv) {
       return kExitChainError;
     }
     chain = std::move(file.chain);
+    names = std::move(file.names);
   }
   const int joints = chain->joint_count();
   const int given = static_cast<int>(args.size() - first_q);
@@ -142,7 +145,21 @@ int main(int argc, char** argv) {
   concerto::ChainKinematics<kMaxDof> kinematics;
   const concerto::ChainStatus status = kinematics.configure(*chain);
   if (status != concerto::ChainStatus::kOk) {
-    std::fprintf(stderr, "concerto-kin: %.*s: %s\n", static_cast<int>(source.size()), source.data(),
+    // The refused segment, counted from 1 in chain order (the row among the file's rows),
+    // with its name when the chain came from a file.
+    const int segment = kinematics.failed_segment();
+    std::string where;
+    if (segment >= 0) {
+      where = "segment ";
+      where += std::to_string(segment + 1);
+      if (static_cast<std::size_t>(segment) < names.size()) {
+        where += " '";
+        where += names[static_cast<std::size_t>(segment)];
+        where += '\'';
+      }
+      where += ": ";
+    }
+    std::fprintf(stderr, "concerto-kin: %.*s: %s%s\n", static_cast<int>(source.size()), source.data(), where.c_str(),
                  concerto::to_string(status));
     return kExitChainError;
   }

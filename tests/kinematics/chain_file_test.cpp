@@ -11,6 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "concerto/kinematics/chain_kinematics.hpp"
 #include "support/shared_data.hpp"
 
 namespace concerto::io {
@@ -117,6 +118,26 @@ TEST(ChainFile, PrismaticAndInfiniteLimits) {
   EXPECT_EQ(s.velocity, kInf);
 }
 
+// Issue 15 A: a row's axis is kept as written and configures as its direction at any
+// length, also where its plain norm overflows (1e154 three times; DBL_MAX).
+TEST(ChainFile, HugeAxisConfiguresAsItsDirection) {
+  const ChainFileResult r = parse_chain_text(
+      "j1 revolute 0 0 0.1 0 0 0 1e154 1e154 1e154 -1 1 2\n"
+      "j2 prismatic 0 0.2 0 0 0 0 1.7976931348623157e308 0 0 -1 1 2\n"
+      "j3 revolute 0 0 0.1 0.3 0 0 0 -1e300 1e300 -1 1 2\n");
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.chain->segments[0].axis, (std::array<double, 3>{1e154, 1e154, 1e154}));
+  ChainKinematics<3> kin;
+  ASSERT_EQ(kin.configure(*r.chain), ChainStatus::kOk);
+  const double q[3] = {0.0, 0.0, 0.0};
+  kin.update(q);
+  // At q = 0 the base-frame axes are the rows' axes turned by the rows' rpy (j3: roll 0.3).
+  const Eigen::Vector3d j3 = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, -1, 1).normalized();
+  EXPECT_LE((kin.joint_axis(0) - Eigen::Vector3d(1, 1, 1).normalized()).cwiseAbs().maxCoeff(), 1e-16);
+  EXPECT_EQ(kin.joint_axis(1), Eigen::Vector3d(1, 0, 0));
+  EXPECT_LE((kin.joint_axis(2) - j3).cwiseAbs().maxCoeff(), 1e-16);
+}
+
 struct ErrorCase {
   const char* name;  // the test's name suffix
   const char* text;
@@ -170,6 +191,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "t.chain:1: velocity of moving joint 'j1' is NaN"},
         ErrorCase{"ZeroAxis", "j1 revolute 0 0 0.1 0 0 0 0 0 0 -1 1 2\n", ChainFileStatus::kZeroAxis, 1,
                   "t.chain:1: the axis of moving joint 'j1' is zero (length below 1e-12)"},
+        ErrorCase{"DenormalAxis", "j1 revolute 0 0 0.1 0 0 0 4.9e-324 0 -1e-310 -1 1 2\n", ChainFileStatus::kZeroAxis,
+                  1, "t.chain:1: the axis of moving joint 'j1' is zero (length below 1e-12)"},
         ErrorCase{"TinyAxisAfterFixedZeroAxis",
                   "j0 fixed 0 0 0 0 0 0 0 0 0 nan nan nan\nj1 prismatic 0 0 0.1 0 0 0 1e-13 0 0 -1 1 2\n",
                   ChainFileStatus::kZeroAxis, 2,

@@ -2,6 +2,7 @@
 // KDL itself at test time on seeded random configurations; configure() errors.
 #include "concerto/kinematics/chain_kinematics.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -343,6 +344,105 @@ TEST(ChainKinematicsConfigure, ZeroAxis) {
   c.segments[3].axis = {0, 0, 0};
   EXPECT_EQ(kin.configure(c), ChainStatus::kOk);
   EXPECT_EQ(kin.dof(), 6);
+}
+
+// Issue 15 A: an axis is a direction whatever its length. Huge axes, whose plain norm
+// overflows (1e154^2 * 3 > DBL_MAX: normalize() then gave zero and the joint turned about
+// -x), give the same kinematics as the axis written small; revolute and prismatic alike.
+TEST(ChainKinematicsConfigure, HugeAxesGiveTheirDirection) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  struct Case {
+    std::array<double, 3> huge;
+    std::array<double, 3> small;  // the same direction
+  };
+  const Case cases[] = {
+      {{1e154, 1e154, 1e154}, {1.0, 1.0, 1.0}},
+      {{kMax, 0.0, 0.0}, {1.0, 0.0, 0.0}},
+      {{0.0, -kMax, 0.0}, {0.0, -1.0, 0.0}},
+      {{-kMax, -kMax, -kMax}, {-1.0, -1.0, -1.0}},
+      {{0.0, 1e300, -1e300}, {0.0, 1.0, -1.0}},
+      {{3e200, 4e200, 0.0}, {3.0, 4.0, 0.0}},
+  };
+  const Eigen::VectorXd q = random_configurations(robots::kKukaLwr4, 1, 0x15a)[0];
+  for (const JointType type : {JointType::kRevolute, JointType::kPrismatic}) {
+    for (const Case& c : cases) {
+      SerialChain<7> huge = robots::kKukaLwr4;
+      huge.segments[3].type = type;
+      huge.segments[3].axis = c.huge;
+      SerialChain<7> small = huge;
+      small.segments[3].axis = c.small;
+      ChainKinematics<7> a;
+      ChainKinematics<7> b;
+      ASSERT_EQ(a.configure(huge), ChainStatus::kOk);
+      ASSERT_EQ(b.configure(small), ChainStatus::kOk);
+      EXPECT_EQ(a.failed_segment(), -1);
+      a.update(q.data());
+      b.update(q.data());
+      EXPECT_TRUE(all_near(a.joint_axis(3), b.joint_axis(3), 1e-15)) << c.huge[0] << " " << c.huge[1];
+      EXPECT_NEAR(a.joint_axis(3).norm(), 1.0, 1e-15);
+      EXPECT_TRUE(all_near(to_matrix(a.flange()), to_matrix(b.flange()), 1e-15));
+      EXPECT_TRUE(all_near(a.flange_jacobian(), b.flange_jacobian(), 1e-15));
+    }
+  }
+}
+
+// Axes too short to give a direction (zero, below 1e-12, denormal) and non-finite ones are
+// refused, and failed_segment() names the segment; fixed segments' axes are never read.
+TEST(ChainKinematicsConfigure, ShortAndNonFiniteAxesAreRefusedNamingTheSegment) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double denormal = std::numeric_limits<double>::denorm_min();
+  struct Case {
+    std::array<double, 3> axis;
+    ChainStatus status;
+  };
+  const Case cases[] = {
+      {{0.0, 0.0, 0.0}, ChainStatus::kBadAxis},
+      {{-0.0, 0.0, -0.0}, ChainStatus::kBadAxis},
+      {{9.9e-13, 0.0, 0.0}, ChainStatus::kBadAxis},
+      {{5e-13, 5e-13, 5e-13}, ChainStatus::kBadAxis},  // 8.7e-13 long
+      {{denormal, 0.0, 0.0}, ChainStatus::kBadAxis},
+      {{1e-310, -1e-310, 1e-310}, ChainStatus::kBadAxis},
+      {{1e-200, 1e-200, 0.0}, ChainStatus::kBadAxis},  // squares underflow to 0
+      {{nan, 0.0, 1.0}, ChainStatus::kNotFinite},
+      {{0.0, inf, 0.0}, ChainStatus::kNotFinite},
+      {{-inf, 0.0, 0.0}, ChainStatus::kNotFinite},
+  };
+  for (const Case& c : cases) {
+    SerialChain<8> chain = robots::kKukaIiwa14;
+    chain.segments[5].axis = c.axis;
+    ChainKinematics<7> kin;
+    EXPECT_EQ(kin.configure(chain), c.status) << c.axis[0] << " " << c.axis[1] << " " << c.axis[2];
+    EXPECT_EQ(kin.failed_segment(), 5);
+    EXPECT_EQ(kin.dof(), 0);
+  }
+  // Just long enough: kept, as its direction.
+  SerialChain<8> chain = robots::kKukaIiwa14;
+  chain.segments[5].axis = {1e-12, 0.0, 1e-12};
+  ChainKinematics<7> kin;
+  ASSERT_EQ(kin.configure(chain), ChainStatus::kOk);
+  EXPECT_EQ(kin.failed_segment(), -1);
+  chain.segments[5].axis = {1.0, 0.0, 1.0};
+  ChainKinematics<7> reference;
+  ASSERT_EQ(reference.configure(chain), ChainStatus::kOk);
+  EXPECT_TRUE(all_near(kin.joint_axis(5), reference.joint_axis(5), 1e-16));
+}
+
+// Every failure names its segment: the geometry, the capacity; none for an empty chain.
+TEST(ChainKinematicsConfigure, FailedSegmentOfEachFailure) {
+  ChainKinematics<7> kin;
+  SerialChain<8> c = robots::kKukaIiwa14;
+  c.segments[7].xyz[0] = std::numeric_limits<double>::infinity();  // the fixed tip
+  EXPECT_EQ(kin.configure(c), ChainStatus::kNotFinite);
+  EXPECT_EQ(kin.failed_segment(), 7);
+  ChainKinematics<6> six;
+  EXPECT_EQ(six.configure(robots::kKukaIiwa14), ChainStatus::kTooManyJoints);
+  EXPECT_EQ(six.failed_segment(), 6);  // the seventh moving joint
+  SerialChain<3> empty;
+  EXPECT_EQ(kin.configure(empty), ChainStatus::kEmpty);
+  EXPECT_EQ(kin.failed_segment(), -1);
+  EXPECT_EQ(kin.configure(robots::kKukaIiwa14), ChainStatus::kOk);
+  EXPECT_EQ(kin.failed_segment(), -1);
 }
 
 TEST(ChainKinematicsConfigure, TooManyJoints) {

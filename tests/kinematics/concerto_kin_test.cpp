@@ -1,6 +1,7 @@
 // The concerto-kin host tool run as a process: its printed pose and Jacobian against the KDL
 // reference tables, its error exits and its --help.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -159,6 +160,51 @@ TEST(ConcertoKin, MalformedChainFileNamesTheLine) {
   std::filesystem::remove(p);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr(p.string() + ":3: unknown joint type 'hinge'"));
+}
+
+// A chain the reader accepts but the tool's kinematics refuses (17 moving joints, above its
+// 16): the message names the refused segment, counted from 1, with its name from the file.
+TEST(ConcertoKin, RefusedSegmentIsNamed) {
+  const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / "concerto_kin_17.chain";
+  std::vector<std::string> args{p.string()};
+  {
+    std::ofstream out(p);
+    for (int i = 1; i <= 17; ++i) {
+      out << "j" << i << " revolute 0 0 0.1 0 0 0 0 0 1 -1 1 2\n";
+      args.emplace_back("0");
+    }
+  }
+  const RunResult r = run_tool(args);
+  std::filesystem::remove(p);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_THAT(r.err, HasSubstr(p.string() + ": segment 17 'j17': the chain has more moving joints than the kinematics' "
+                               "capacity"));
+}
+
+// The row: axis 1e154 1e154 1e154 turns about (1, 1, 1) / sqrt 3, as axis 1 1 1 does.
+TEST(ConcertoKin, HugeAxisIsItsDirection) {
+  const std::filesystem::path dir = ::testing::TempDir();
+  const std::filesystem::path huge = dir / "concerto_kin_huge.chain";
+  const std::filesystem::path unit = dir / "concerto_kin_unit.chain";
+  std::ofstream(huge) << "j1 revolute 0.1 0 0.2 0 0 0 1e154 1e154 1e154 -1 1 2\ntip fixed 0.3 0 0 0 0 0 1 0 0 0 0 0\n";
+  std::ofstream(unit) << "j1 revolute 0.1 0 0.2 0 0 0 1 1 1 -1 1 2\ntip fixed 0.3 0 0 0 0 0 1 0 0 0 0 0\n";
+  const RunResult a = run_tool({huge.string(), "0.7"});
+  const RunResult b = run_tool({unit.string(), "0.7"});
+  std::filesystem::remove(huge);
+  std::filesystem::remove(unit);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  Eigen::Matrix4d pose_a;
+  Eigen::Matrix4d pose_b;
+  Eigen::MatrixXd jacobian_a;
+  Eigen::MatrixXd jacobian_b;
+  ASSERT_TRUE(parse_output(a.out, 1, pose_a, jacobian_a)) << a.out;
+  ASSERT_TRUE(parse_output(b.out, 1, pose_b, jacobian_b)) << b.out;
+  EXPECT_LE((pose_a - pose_b).cwiseAbs().maxCoeff(), 1e-15) << a.out << "\nvs\n" << b.out;
+  EXPECT_LE((jacobian_a - jacobian_b).cwiseAbs().maxCoeff(), 1e-15) << a.out << "\nvs\n" << b.out;
+  // the angular part of the one column is the unit axis
+  EXPECT_NEAR(jacobian_a(3, 0), 1.0 / std::sqrt(3.0), 1e-15);
 }
 
 TEST(ConcertoKin, MalformedNumber) {

@@ -27,8 +27,10 @@ inline constexpr int kChainFileMaxSegments = 32;
 // Rx(roll) * Motion(axis, q). Lines whose first non-blank character is '#' and blank
 // lines are skipped. Numbers are decimal (from_chars syntax, an optional leading '+',
 // `inf` and `nan` accepted where the field allows them):
-//   - x..axis_z must be finite; a moving joint's axis must be at least 1e-12 long (it is stored as
-//     written, not normalised: the kinematics normalises it);
+//   - x..axis_z must be finite; a moving joint's axis must be at least kMinJointAxisLength
+//     (1e-12) long, measured as unit_joint_axis() does (without overflow: 1e154 or DBL_MAX
+//     components are a direction like any other); it is stored as written, not normalised:
+//     the kinematics normalises it by the same rule;
 //   - revolute and prismatic limits: lower <= upper (either may be infinite, not NaN),
 //     velocity >= 0 (may be infinite, not NaN);
 //   - continuous is stored as revolute with limits -inf, +inf (its lower and upper
@@ -44,7 +46,7 @@ enum class ChainFileStatus : std::uint8_t {
   kUnknownType,       // type is not revolute, prismatic, continuous or fixed
   kBadNumber,         // a field is not a number
   kNotFinite,         // a geometry field is NaN or infinite, or a limit is NaN
-  kZeroAxis,          // a moving joint's axis has zero length
+  kZeroAxis,          // a moving joint's axis is shorter than kMinJointAxisLength
   kLimitsReversed,    // lower > upper
   kNegativeVelocity,  // velocity < 0
   kDuplicateName,     // two segments share a name

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "concerto/kinematics/joint_axis.hpp"
 #include "concerto/kinematics/serial_chain.hpp"
 #include "concerto/math/frame.hpp"
 #include "concerto/math/so3.hpp"
@@ -19,9 +20,9 @@ enum class ChainStatus : std::uint8_t {
   kOk,
   kEmpty,           // no moving joint
   kTooManyJoints,   // more moving joints than the kinematics' capacity
-  kBadAxis,         // a moving joint's axis has zero length
+  kBadAxis,         // a moving joint's axis is shorter than kMinJointAxisLength (zero)
   kJointCountMismatch,  // the chain's joint count differs from the variable group's size
-  kNotFinite,       // a NaN or infinity in the geometry
+  kNotFinite,       // a NaN or infinity in the geometry or a moving joint's axis
 };
 
 [[nodiscard]] constexpr const char* to_string(ChainStatus s) noexcept {
@@ -29,7 +30,7 @@ enum class ChainStatus : std::uint8_t {
     case ChainStatus::kOk: return "ok";
     case ChainStatus::kEmpty: return "the chain has no moving joint";
     case ChainStatus::kTooManyJoints: return "the chain has more moving joints than the kinematics' capacity";
-    case ChainStatus::kBadAxis: return "a moving joint has a zero-length axis";
+    case ChainStatus::kBadAxis: return "a moving joint's axis is shorter than 1e-12 (zero)";
     case ChainStatus::kNotFinite: return "the chain geometry holds a NaN or an infinity";
     case ChainStatus::kJointCountMismatch: return "the chain's joint count differs from the joint group's size";
   }
@@ -37,7 +38,10 @@ enum class ChainStatus : std::uint8_t {
 }
 
 // Kinematics of a chain of at most kMaxDof moving joints. configure() (not RT, once)
-// folds the fixed segments into their neighbours and classifies each axis; update()
+// folds the fixed segments into their neighbours, turns each moving joint's axis into a
+// unit vector by unit_joint_axis() (any finite length at least kMinJointAxisLength, never
+// overflowing: the only way an axis enters) and classifies it; on failure
+// failed_segment() names the segment (its index in the chain) that was refused. update()
 // (RT) computes, from joint positions q (rad or m):
 //   link_frame(j)       pose of joint j's child link in the base frame,
 //   joint_axis(j)       the unit axis of joint j in base coordinates,
@@ -57,22 +61,29 @@ class ChainKinematics {
   template <int kMaxSegments>
   [[nodiscard]] ChainStatus configure(const SerialChain<kMaxSegments>& chain) noexcept {
     *this = ChainKinematics{};
+    const auto refuse = [this](ChainStatus status, int segment) {
+      *this = ChainKinematics{};
+      failed_segment_ = segment;
+      return status;
+    };
     Frame pending;  // fixed transforms not yet attached to a joint
     int n = 0;
     for (int i = 0; i < chain.segment_count; ++i) {
       const ChainSegment& s = chain.segments[i];
       for (double v : {s.xyz[0], s.xyz[1], s.xyz[2], s.rpy[0], s.rpy[1], s.rpy[2]})
-        if (!std::isfinite(v)) return ChainStatus::kNotFinite;
+        if (!std::isfinite(v)) return refuse(ChainStatus::kNotFinite, i);
       const Frame origin = segment_origin(s);
       if (s.type == JointType::kFixed) {
         pending = pending * origin;
         continue;
       }
-      if (n == kMaxDof) return ChainStatus::kTooManyJoints;
-      Eigen::Vector3d axis(s.axis[0], s.axis[1], s.axis[2]);
-      if (!axis.allFinite()) return ChainStatus::kNotFinite;
-      if (axis.norm() < 1e-12) return ChainStatus::kBadAxis;
-      axis.normalize();
+      if (n == kMaxDof) return refuse(ChainStatus::kTooManyJoints, i);
+      Eigen::Vector3d axis;
+      switch (unit_joint_axis(s.axis, axis)) {
+        case JointAxisStatus::kOk: break;
+        case JointAxisStatus::kNotFinite: return refuse(ChainStatus::kNotFinite, i);
+        case JointAxisStatus::kTooShort: return refuse(ChainStatus::kBadAxis, i);
+      }
       Joint& joint = joints_[n++];
       joint.origin = pending * origin;
       joint.origin_is_translation = joint.origin.rotation.isIdentity(0.0);
@@ -90,6 +101,9 @@ class ChainKinematics {
   }
 
   [[nodiscard]] int dof() const noexcept { return dof_; }
+  // The index in the chain (fixed segments counted) of the segment the last configure()
+  // refused, or -1 after a success or a failure that is no segment's (kEmpty).
+  [[nodiscard]] int failed_segment() const noexcept { return failed_segment_; }
 
   // q: dof() joint positions. Real-time: no heap, no branches on data beyond the axis kind.
   void update(const double* q) noexcept {
@@ -178,6 +192,7 @@ class ChainKinematics {
 
   // Principal only when the other two components are exactly zero: a nearly principal
   // axis such as (1, 1e-8, 0) normalizes to x = 1.0 but must keep its small components.
+  // `axis` is unit (unit_joint_axis), so the principal component is exactly +-1, never 0.
   static void classify_axis(const Eigen::Vector3d& axis, Joint& joint) noexcept {
     for (int k = 0; k < 3; ++k) {
       if (axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0) {
@@ -215,6 +230,7 @@ class ChainKinematics {
   std::array<Joint, kMaxDof> joints_{};
   Frame tip_;
   int dof_ = 0;
+  int failed_segment_ = -1;
   std::array<Frame, kMaxDof> links_{};
   std::array<Eigen::Vector3d, kMaxDof> axes_{};
   std::array<Eigen::Vector3d, kMaxDof> origins_{};
