@@ -3,6 +3,7 @@
 add_library(concerto STATIC
   chain_file.cpp
   qp_file.cpp
+  text_file.cpp
 )
 add_library(concerto::concerto ALIAS concerto)
 set_target_properties(concerto PROPERTIES EXPORT_NAME concerto)

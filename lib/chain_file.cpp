@@ -3,12 +3,12 @@
 #include "concerto/io/chain_file.hpp"
 
 #include "concerto/kinematics/joint_axis.hpp"
+#include "error_text.hpp"
 #include "text_file.hpp"
 
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <string_view>
@@ -22,20 +22,26 @@ constexpr int kFieldsPerRow = 14;
 constexpr std::array<const char*, kFieldsPerRow> kFieldNames{
     "name", "type", "x", "y", "z", "roll", "pitch", "yaw", "axis_x", "axis_y", "axis_z", "lower", "upper", "velocity"};
 constexpr int kFirstNumber = 2;  // fields before this are name and type
+constexpr TextCaps kCaps{kChainFileMaxBytes, kChainFileMaxLineBytes};
 
-// The blank-separated fields of one line; blanks are spaces, tabs and a trailing '\r'
-// (files written on Windows).
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
+using RowFields = std::array<std::string_view, kFieldsPerRow>;
+
+// The blank-separated fields of one line into `fields` (the first kFieldsPerRow of them)
+// and their count: a line of many fields costs no memory per field. Blanks are spaces,
+// tabs and a trailing '\r' (files written on Windows).
+std::size_t split_fields(std::string_view line, RowFields& fields) {
+  std::size_t count = 0;
   std::size_t i = 0;
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
   while (i < line.size()) {
     while (i < line.size() && blank(line[i])) ++i;
     const std::size_t start = i;
     while (i < line.size() && !blank(line[i])) ++i;
-    if (i > start) fields.push_back(line.substr(start, i - start));
+    if (i == start) break;
+    if (count < fields.size()) fields[count] = line.substr(start, i - start);
+    ++count;
   }
-  return fields;
+  return count;
 }
 
 // The whole field must be a number; from_chars takes no '+', so one is skipped here.
@@ -56,16 +62,6 @@ std::optional<JointType> parse_type(std::string_view field, bool& continuous) {
   return std::nullopt;
 }
 
-// Messages are built by appending: GCC 12 warns (-Wrestrict, a false positive) on
-// `"literal" + std::string` at -O3.
-template <class... Parts>
-std::string concat(const Parts&... parts) {
-  std::string s;
-  (s.append(std::string_view(parts)), ...);
-  return s;
-}
-
-std::string quoted(std::string_view s) { return concat("'", s, "'"); }
 
 // The shortest text that reads back as `v` (1e-12, not 9.9999999999999998e-13).
 std::string shortest_text(double v) {
@@ -82,6 +78,20 @@ ChainFileResult failure(ChainFileStatus status, const std::string& source, int l
   return r;
 }
 
+// The reading stopped before the end: a cap, or a read error (which belongs to no line).
+ChainFileResult reading_failure(const LineReader& lines, LineStatus stop, const std::string& source) {
+  switch (stop) {
+    case LineStatus::kLineTooLong:
+      return failure(ChainFileStatus::kLineTooLong, source, lines.line_number(), lines.stop_reason());
+    case LineStatus::kTooLarge:
+      return failure(ChainFileStatus::kFileTooLarge, source, lines.line_number(), lines.stop_reason());
+    case LineStatus::kLine:
+    case LineStatus::kEnd:
+    case LineStatus::kReadError: break;
+  }
+  return failure(ChainFileStatus::kFileUnreadable, source, 0, lines.stop_reason());
+}
+
 }  // namespace
 
 const char* to_string(ChainFileStatus status) noexcept {
@@ -89,6 +99,8 @@ const char* to_string(ChainFileStatus status) noexcept {
     case ChainFileStatus::kOk: return "ok";
     case ChainFileStatus::kFileNotFound: return "no such file";
     case ChainFileStatus::kFileUnreadable: return "the file cannot be read";
+    case ChainFileStatus::kFileTooLarge: return "the file is larger than the reader's cap";
+    case ChainFileStatus::kLineTooLong: return "a line is longer than the reader's cap";
     case ChainFileStatus::kFieldCount: return "a row does not have 14 fields";
     case ChainFileStatus::kUnknownType: return "unknown joint type";
     case ChainFileStatus::kBadNumber: return "a field is not a number";
@@ -106,17 +118,18 @@ const char* to_string(ChainFileStatus status) noexcept {
 ChainFileResult parse_chain(std::istream& in, const std::string& source) {
   SerialChain<kChainFileMaxSegments> chain;
   std::vector<std::string> names;
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    const std::vector<std::string_view> fields = split_fields(text);
-    if (fields.empty() || fields[0].front() == '#') continue;
-    if (fields.size() != kFieldsPerRow) {
+  LineReader lines(in, kCaps);
+  LineStatus got = LineStatus::kLine;
+  while ((got = lines.next()) == LineStatus::kLine) {
+    const int line = lines.line_number();
+    RowFields fields;
+    const std::size_t count = split_fields(lines.line(), fields);
+    if (count == 0 || fields[0].front() == '#') continue;
+    if (count != kFieldsPerRow) {
       return failure(ChainFileStatus::kFieldCount, source, line,
                      concat("expected 14 fields (name type x y z roll pitch yaw axis_x axis_y axis_z lower upper "
                             "velocity), found ",
-                            std::to_string(fields.size())));
+                            std::to_string(count)));
     }
     if (chain.segment_count == kChainFileMaxSegments) {
       return failure(ChainFileStatus::kTooManySegments, source, line,
@@ -125,14 +138,15 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
     for (const std::string& other : names) {
       if (other == fields[0]) {
         return failure(ChainFileStatus::kDuplicateName, source, line,
-                       concat("duplicate segment name ", quoted(fields[0])));
+                       concat("duplicate segment name ", quoted_excerpt(fields[0])));
       }
     }
     bool continuous = false;
     const std::optional<JointType> type = parse_type(fields[1], continuous);
     if (!type) {
       return failure(ChainFileStatus::kUnknownType, source, line,
-                     concat("unknown joint type ", quoted(fields[1]), " (revolute, prismatic, continuous or fixed)"));
+                     concat("unknown joint type ", quoted_excerpt(fields[1]),
+                            " (revolute, prismatic, continuous or fixed)"));
     }
     std::array<double, kFieldsPerRow> v{};
     for (int k = kFirstNumber; k < kFieldsPerRow; ++k) {
@@ -140,7 +154,7 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
       const std::optional<double> x = parse_number(fields[u]);
       if (!x) {
         return failure(ChainFileStatus::kBadNumber, source, line,
-                       concat(kFieldNames[u], " is not a number: ", quoted(fields[u])));
+                       concat(kFieldNames[u], " is not a number: ", quoted_excerpt(fields[u])));
       }
       v[u] = *x;
     }
@@ -148,7 +162,7 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
       const auto u = static_cast<std::size_t>(k);
       if (!std::isfinite(v[u])) {
         return failure(ChainFileStatus::kNotFinite, source, line,
-                       concat(kFieldNames[u], " must be finite, found ", quoted(fields[u])));
+                       concat(kFieldNames[u], " must be finite, found ", quoted_excerpt(fields[u])));
       }
     }
     ChainSegment s;
@@ -162,7 +176,7 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
       Eigen::Vector3d unit;
       if (unit_joint_axis(s.axis, unit) != JointAxisStatus::kOk) {
         return failure(ChainFileStatus::kZeroAxis, source, line,
-                       concat("the axis of moving joint ", quoted(fields[0]), " is zero (length below ",
+                       concat("the axis of moving joint ", quoted_excerpt(fields[0]), " is zero (length below ",
                               shortest_text(kMinJointAxisLength), ")"));
       }
       // NaN would slip through every comparison below, so it is refused first.
@@ -170,7 +184,7 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
         const auto u = static_cast<std::size_t>(k);
         if (std::isnan(v[u])) {
           return failure(ChainFileStatus::kNotFinite, source, line,
-                         concat(kFieldNames[u], " of moving joint ", quoted(fields[0]), " is NaN"));
+                         concat(kFieldNames[u], " of moving joint ", quoted_excerpt(fields[0]), " is NaN"));
         }
       }
       if (continuous) {
@@ -178,11 +192,12 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
         v[12] = std::numeric_limits<double>::infinity();
       } else if (v[11] > v[12]) {
         return failure(ChainFileStatus::kLimitsReversed, source, line,
-                       concat("lower limit ", quoted(fields[11]), " is above upper limit ", quoted(fields[12])));
+                       concat("lower limit ", quoted_excerpt(fields[11]), " is above upper limit ",
+                              quoted_excerpt(fields[12])));
       }
       if (v[13] < 0.0) {
         return failure(ChainFileStatus::kNegativeVelocity, source, line,
-                       concat("velocity limit ", quoted(fields[13]), " is negative"));
+                       concat("velocity limit ", quoted_excerpt(fields[13]), " is negative"));
       }
       s.lower = v[11];
       s.upper = v[12];
@@ -191,9 +206,7 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
     chain.segments[static_cast<std::size_t>(chain.segment_count++)] = s;
     names.emplace_back(fields[0]);
   }
-  if (in.bad()) {
-    return failure(ChainFileStatus::kFileUnreadable, source, 0, concat("read error after line ", std::to_string(line)));
-  }
+  if (got != LineStatus::kEnd) return reading_failure(lines, got, source);
   if (chain.joint_count() == 0) {
     return failure(ChainFileStatus::kNoMovingJoint, source, 0,
                    concat("no moving joint (revolute, prismatic or continuous row) in ",
@@ -211,12 +224,16 @@ ChainFileResult parse_chain_text(const std::string& text, const std::string& sou
 }
 
 ChainFileResult read_chain_file(const std::filesystem::path& path) {
-  std::ifstream in;
-  const OpenFailure f = open_text_file(path, in);
-  if (f != OpenFailure::kNone)
-    return failure(f == OpenFailure::kNotFound ? ChainFileStatus::kFileNotFound : ChainFileStatus::kFileUnreadable,
-                   path.string(), 0, to_string(f));
-  return parse_chain(in, path.string());
+  TextFile file(path, kCaps);
+  switch (file.failure()) {
+    case OpenFailure::kNone: return parse_chain(file.stream(), path.string());
+    case OpenFailure::kNotFound: return failure(ChainFileStatus::kFileNotFound, path.string(), 0, file.reason());
+    case OpenFailure::kTooLarge: return failure(ChainFileStatus::kFileTooLarge, path.string(), 0, file.reason());
+    case OpenFailure::kDirectory:
+    case OpenFailure::kNotRegular:
+    case OpenFailure::kUnreadable: break;
+  }
+  return failure(ChainFileStatus::kFileUnreadable, path.string(), 0, file.reason());
 }
 
 }  // namespace concerto::io

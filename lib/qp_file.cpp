@@ -2,6 +2,7 @@
 // and positioned error messages of include/concerto/io/qp_file.hpp. Not RT.
 #include "concerto/io/qp_file.hpp"
 
+#include "error_text.hpp"
 #include "text_file.hpp"
 
 #include <algorithm>
@@ -18,17 +19,7 @@ namespace concerto::io {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Messages are built by appending: GCC 12 warns (-Wrestrict, a false positive) on
-// `"literal" + std::string` at -O3.
-template <class... Parts>
-std::string concat(const Parts&... parts) {
-  std::string s;
-  (s.append(std::string_view(parts)), ...);
-  return s;
-}
-
-std::string quoted(std::string_view s) { return concat("'", s, "'"); }
+constexpr TextCaps kCaps{kQpFileMaxBytes, kQpFileMaxLineBytes};
 
 // A whitespace-separated field and where it starts (1-based line and column).
 struct Field {
@@ -37,35 +28,37 @@ struct Field {
   int column = 0;
 };
 
-// The fields of a stream in order, read line by line; a field's text lives until the next call.
+// The fields of a stream in order, read line by line under kCaps; a field's text lives
+// until the next call. After the last field, stop() says why: kEnd, or a cap or read error.
 class FieldReader {
  public:
-  explicit FieldReader(std::istream& in) : in_(in) {}
+  explicit FieldReader(std::istream& in) : lines_(in, kCaps) {}
 
   std::optional<Field> next() {
     for (;;) {
-      while (position_ < text_.size() && blank(text_[position_])) ++position_;
-      if (position_ < text_.size()) {
+      const std::string_view text = lines_.line();
+      while (position_ < text.size() && blank(text[position_])) ++position_;
+      if (position_ < text.size()) {
         const std::size_t start = position_;
-        while (position_ < text_.size() && !blank(text_[position_])) ++position_;
-        return Field{std::string_view(text_).substr(start, position_ - start), line_, static_cast<int>(start) + 1};
+        while (position_ < text.size() && !blank(text[position_])) ++position_;
+        return Field{text.substr(start, position_ - start), lines_.line_number(), static_cast<int>(start) + 1};
       }
-      if (!std::getline(in_, text_)) return std::nullopt;
-      ++line_;
+      stop_ = lines_.next();
+      if (stop_ != LineStatus::kLine) return std::nullopt;
       position_ = 0;
     }
   }
-  [[nodiscard]] int line() const noexcept { return line_; }
-  [[nodiscard]] bool bad() const { return in_.bad(); }
+  [[nodiscard]] int line() const noexcept { return lines_.line_number(); }
+  [[nodiscard]] LineStatus stop() const noexcept { return stop_; }
+  [[nodiscard]] const LineReader& lines() const noexcept { return lines_; }
 
  private:
   // '\r' included: files written on Windows.
   static bool blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-  std::istream& in_;
-  std::string text_;
+  LineReader lines_;
   std::size_t position_ = 0;
-  int line_ = 0;
+  LineStatus stop_ = LineStatus::kLine;
 };
 
 QpFileResult failure(QpFileStatus status, const std::string& source, int line, int column, const std::string& reason) {
@@ -164,14 +157,11 @@ class QpParser {
     }
     if (!read_bounds("l", "u", d.l, d.u) || !read_bounds("lb", "ub", d.lb, d.ub)) return std::move(error_);
     if (const std::optional<Field> extra = fields_.next()) {
-      return failure_at(
-          QpFileStatus::kTrailingGarbage, source_, *extra,
-          concat("unexpected ", quoted(extra->text), " after the last number (", index_name("ub", n - 1), ")"));
+      return failure_at(QpFileStatus::kTrailingGarbage, source_, *extra,
+                        concat("unexpected ", quoted_excerpt(extra->text), " after the last number (",
+                               index_name("ub", n - 1), ")"));
     }
-    if (fields_.bad()) {
-      return failure(QpFileStatus::kFileUnreadable, source_, 0, 0,
-                     concat("read error after line ", std::to_string(fields_.line())));
-    }
+    if (fields_.stop() != LineStatus::kEnd) return reading_failure();
     QpFileResult r;
     r.data = std::move(d);
     return r;
@@ -182,14 +172,30 @@ class QpParser {
     return std::abs(a - b) <= kQpFileSymmetryTolerance * std::max({1.0, std::abs(a), std::abs(b)});
   }
 
+  // The reading stopped before the end: a line or the text above its cap (the line too
+  // long at the column just past the cap), or a read error (which belongs to no place).
+  [[nodiscard]] QpFileResult reading_failure() const {
+    const LineReader& lines = fields_.lines();
+    switch (fields_.stop()) {
+      case LineStatus::kLineTooLong:
+        return failure(QpFileStatus::kLineTooLong, source_, lines.line_number(),
+                       static_cast<int>(lines.caps().max_line_bytes) + 1, lines.stop_reason());
+      case LineStatus::kTooLarge:
+        return failure(QpFileStatus::kFileTooLarge, source_, lines.line_number(), 0, lines.stop_reason());
+      case LineStatus::kLine:
+      case LineStatus::kEnd:
+      case LineStatus::kReadError: break;
+    }
+    return failure(QpFileStatus::kFileUnreadable, source_, 0, 0, lines.stop_reason());
+  }
+
   // The next field, or false with a missing-number error naming `name`.
   bool next_field(const std::string& name) {
     const std::optional<Field> f = fields_.next();
     if (!f) {
-      error_ = fields_.bad() ? failure(QpFileStatus::kFileUnreadable, source_, 0, 0,
-                                       concat("read error after line ", std::to_string(fields_.line())))
-                             : failure(QpFileStatus::kMissingNumber, source_, fields_.line(), 0,
-                                       concat("the file ends where ", name, " should be"));
+      error_ = fields_.stop() != LineStatus::kEnd ? reading_failure()
+                                                  : failure(QpFileStatus::kMissingNumber, source_, fields_.line(), 0,
+                                                            concat("the file ends where ", name, " should be"));
       return false;
     }
     last_ = *f;
@@ -204,13 +210,13 @@ class QpParser {
     const char* end = text.data() + text.size();
     const auto [ptr, ec] = std::from_chars(text.data(), end, value);
     if (ec == std::errc::result_out_of_range && ptr == end) {
-      error_ =
-          failure_at(QpFileStatus::kBadSize, source_, last_, concat(name, " is out of range: ", quoted(last_.text)));
+      error_ = failure_at(QpFileStatus::kBadSize, source_, last_,
+                          concat(name, " is out of range: ", quoted_excerpt(last_.text)));
       return false;
     }
     if (ec != std::errc{} || ptr != end) {
       error_ = failure_at(QpFileStatus::kBadNumber, source_, last_,
-                          concat(name, " is not an integer: ", quoted(last_.text)));
+                          concat(name, " is not an integer: ", quoted_excerpt(last_.text)));
       return false;
     }
     return true;
@@ -227,12 +233,13 @@ class QpParser {
     if (!next_field(name)) return false;
     const std::optional<double> v = parse_number(last_.text);
     if (!v) {
-      error_ =
-          failure_at(QpFileStatus::kBadNumber, source_, last_, concat(name, " is not a number: ", quoted(last_.text)));
+      error_ = failure_at(QpFileStatus::kBadNumber, source_, last_,
+                          concat(name, " is not a number: ", quoted_excerpt(last_.text)));
       return false;
     }
     if (std::isnan(*v)) {
-      error_ = failure_at(QpFileStatus::kNan, source_, last_, concat(name, " is NaN: ", quoted(last_.text)));
+      error_ =
+          failure_at(QpFileStatus::kNan, source_, last_, concat(name, " is NaN: ", quoted_excerpt(last_.text)));
       return false;
     }
     const bool infinite_ok =
@@ -241,7 +248,8 @@ class QpParser {
       const char* rule = allowed == Allowed::kFinite          ? " must be finite, found "
                          : allowed == Allowed::kMinusInfinity ? " is a lower bound: finite or -inf, found "
                                                               : " is an upper bound: finite or +inf, found ";
-      error_ = failure_at(QpFileStatus::kNotFinite, source_, last_, concat(name, rule, quoted(last_.text)));
+      error_ =
+          failure_at(QpFileStatus::kNotFinite, source_, last_, concat(name, rule, quoted_excerpt(last_.text)));
       return false;
     }
     value = *v;
@@ -289,6 +297,8 @@ const char* to_string(QpFileStatus status) noexcept {
     case QpFileStatus::kOk: return "ok";
     case QpFileStatus::kFileNotFound: return "no such file";
     case QpFileStatus::kFileUnreadable: return "the file cannot be read";
+    case QpFileStatus::kFileTooLarge: return "the file is larger than the reader's cap";
+    case QpFileStatus::kLineTooLong: return "a line is longer than the reader's cap";
     case QpFileStatus::kMissingNumber: return "the file ends before the last number";
     case QpFileStatus::kBadNumber: return "a field is not a number";
     case QpFileStatus::kBadSize: return "bad problem size";
@@ -309,12 +319,16 @@ QpFileResult parse_qp_text(const std::string& text, const std::string& source) {
 }
 
 QpFileResult read_qp_file(const std::filesystem::path& path) {
-  std::ifstream in;
-  const OpenFailure f = open_text_file(path, in);
-  if (f != OpenFailure::kNone)
-    return failure(f == OpenFailure::kNotFound ? QpFileStatus::kFileNotFound : QpFileStatus::kFileUnreadable,
-                   path.string(), 0, 0, to_string(f));
-  return parse_qp(in, path.string());
+  TextFile file(path, kCaps);
+  switch (file.failure()) {
+    case OpenFailure::kNone: return parse_qp(file.stream(), path.string());
+    case OpenFailure::kNotFound: return failure(QpFileStatus::kFileNotFound, path.string(), 0, 0, file.reason());
+    case OpenFailure::kTooLarge: return failure(QpFileStatus::kFileTooLarge, path.string(), 0, 0, file.reason());
+    case OpenFailure::kDirectory:
+    case OpenFailure::kNotRegular:
+    case OpenFailure::kUnreadable: break;
+  }
+  return failure(QpFileStatus::kFileUnreadable, path.string(), 0, 0, file.reason());
 }
 
 bool write_qp(std::ostream& out, const QpData& data) {

@@ -5,7 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +17,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/allocation_counter.hpp"
+#include "support/hostile_input.hpp"
 #include "support/shared_data.hpp"
 
 namespace concerto::io {
@@ -398,9 +402,125 @@ TEST(QpFile, CopyToProblem) {
   EXPECT_FALSE(copy_to_problem(broken, problem));
 }
 
+// ---------------------------------------------------------------------------------------
+// Issue 15 B: what the reader takes in is bounded. Regular files only, refused without
+// blocking or reading otherwise; kQpFileMaxBytes and kQpFileMaxLineBytes; errors quote a
+// short excerpt of a field.
+
+TEST(QpFileLimits, DevZeroIsRefusedWithoutReading) {
+  if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+  const QpFileResult r = read_qp_file("/dev/zero");
+  EXPECT_EQ(r.status, QpFileStatus::kFileUnreadable);
+  EXPECT_EQ(r.line, 0);
+  EXPECT_EQ(r.column, 0);
+  EXPECT_EQ(r.error, "/dev/zero: is not a regular file (a character device)");
+}
+
+TEST(QpFileLimits, FifoReturnsAtOnce) {
+  const test::TemporaryFifo fifo;
+  ASSERT_TRUE(fifo.created());
+  const auto [in_time, r] = fifo.run_with_deadline([&] { return read_qp_file(fifo.path()); }, std::chrono::seconds(5));
+  EXPECT_TRUE(in_time) << "read_qp_file blocked on a FIFO";
+  EXPECT_EQ(r.status, QpFileStatus::kFileUnreadable);
+  EXPECT_EQ(r.error, fifo.path().string() + ": is not a regular file (a FIFO)");
+}
+
+TEST(QpFileLimits, FileAboveTheSizeCapIsRefusedBeforeReading) {
+  const test::SparseFile big(kQpFileMaxBytes + 1);
+  ASSERT_TRUE(big.created());
+  const QpFileResult r = read_qp_file(big.path());
+  EXPECT_EQ(r.status, QpFileStatus::kFileTooLarge);
+  EXPECT_EQ(r.line, 0);
+  EXPECT_EQ(r.error, big.path().string() + ": the file is 67108865 bytes, above the reader's cap of 67108864 bytes");
+}
+
+// A line of exactly kQpFileMaxLineBytes reads; one byte more stops at the column past the cap.
+TEST(QpFileLimits, LineAtAndAboveTheLineCap) {
+  std::string first = "1 0";
+  first.resize(static_cast<std::size_t>(kQpFileMaxLineBytes), ' ');
+  const QpFileResult at = parse_qp_text(first + "\n2\n1\n-inf\ninf\n", "t.qp");
+  ASSERT_TRUE(at.ok()) << at.error.substr(0, 200);
+  EXPECT_EQ(at.data->P(0, 0), 2.0);
+  const QpFileResult above = parse_qp_text(first + " \n2\n1\n-inf\ninf\n", "t.qp");
+  EXPECT_EQ(above.status, QpFileStatus::kLineTooLong);
+  EXPECT_EQ(above.line, 1);
+  EXPECT_EQ(above.column, 1048577);
+  EXPECT_EQ(above.error, "t.qp:1:1048577: the line is longer than the reader's cap of 1048576 bytes");
+}
+
+// A stream has no size to check first: reading stops at the cap (blank lines that would go
+// on for 128 MiB; 1001 bytes a line, so line 67042 passes 64 MiB).
+TEST(QpFileLimits, EndlessStreamStopsAtTheSizeCap) {
+  test::RepeatingText endless(std::string(1000, ' ') + "\n", 2 * static_cast<std::uint64_t>(kQpFileMaxBytes));
+  std::istream in(&endless);
+  const QpFileResult r = parse_qp(in, "t.qp");
+  EXPECT_EQ(r.status, QpFileStatus::kFileTooLarge);
+  EXPECT_EQ(r.line, 67042);
+  EXPECT_EQ(r.column, 0);
+  EXPECT_EQ(r.error, "t.qp:67042: the text passes the reader's cap of 67108864 bytes at this line");
+}
+
+TEST(QpFileLimits, LongFieldsAreQuotedAsAShortExcerpt) {
+  const QpFileResult p = parse_qp_text("1 0\n" + std::string(5000, 'x') + "\n", "t.qp");
+  EXPECT_EQ(p.status, QpFileStatus::kBadNumber);
+  EXPECT_EQ(p.error, "t.qp:2:1: P(1,1) is not a number: 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...' (5000 bytes)");
+  const QpFileResult n = parse_qp_text(std::string(40, '9') + " 1\n", "t.qp");
+  EXPECT_EQ(n.status, QpFileStatus::kBadSize);
+  EXPECT_EQ(n.error, "t.qp:1:1: n is out of range: '99999999999999999999999999999999...' (40 bytes)");
+  const QpFileResult tail = parse_qp_text(std::string(kHs21) + std::string(3000, '#') + "\n", "t.qp");
+  EXPECT_EQ(tail.status, QpFileStatus::kTrailingGarbage);
+  EXPECT_EQ(tail.error,
+            "t.qp:10:1: unexpected '################################...' (3000 bytes) after the last number (ub(2))");
+  // Bytes a terminal would act on are shown escaped.
+  const QpFileResult control = parse_qp_text("1 0\n2\x07\x7f\n", "t.qp");
+  EXPECT_EQ(control.error, "t.qp:2:1: P(1,1) is not a number: '2\\x07\\x7f'");
+  // A field as long as a line may be is still quoted short.
+  const QpFileResult widest =
+      parse_qp_text("1 0\n" + std::string(static_cast<std::size_t>(kQpFileMaxLineBytes), 'x') + "\n", "t.qp");
+  EXPECT_EQ(widest.error, "t.qp:2:1: P(1,1) is not a number: 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...' (1048576 bytes)");
+}
+
+// The issue's 50 MB field, in a file (below the file cap, above the line cap): the error
+// names the place and stays short.
+TEST(QpFileLimits, FiftyMegabyteFieldGivesAShortError) {
+  const test::TemporaryPath file(".qp");
+  std::ofstream(file.path(), std::ios::binary) << "1 0\n" << std::string(50'000'000, 'x') << "\n1\n-1\n1\n";
+  const QpFileResult r = read_qp_file(file.path());
+  EXPECT_EQ(r.status, QpFileStatus::kLineTooLong);
+  EXPECT_EQ(r.line, 2);
+  EXPECT_EQ(r.column, 1048577);
+  EXPECT_EQ(r.error, file.path().string() + ":2:1048577: the line is longer than the reader's cap of 1048576 bytes");
+}
+
+// The issue's 40 MB line of 20 M fields: the reader holds one line of at most the cap and
+// a file buffer, whatever the line (the whole line was held before, and grown to it).
+TEST(QpFileLimits, LineOfManyFieldsCostsBoundedMemory) {
+  const test::TemporaryPath file(".qp");
+  {
+    std::string line;
+    line.reserve(40'000'001);
+    for (int i = 0; i < 20'000'000; ++i) line += "0 ";
+    line += '\n';
+    std::ofstream(file.path(), std::ios::binary) << line;
+  }
+  QpFileResult r;
+  std::uint64_t bytes = 0;
+  {
+    test::CountingScope scope;
+    r = read_qp_file(file.path());
+    bytes = scope.bytes_requested();
+  }
+  EXPECT_EQ(r.status, QpFileStatus::kLineTooLong);
+  EXPECT_EQ(r.line, 1);
+  // The line buffer (the cap plus its terminator), the 16 KiB file buffer, the message.
+  EXPECT_LE(bytes, static_cast<std::uint64_t>(kQpFileMaxLineBytes) + 32u * 1024u);
+}
+
 TEST(QpFile, StatusStrings) {
   EXPECT_STREQ(to_string(QpFileStatus::kOk), "ok");
   EXPECT_STREQ(to_string(QpFileStatus::kNotSymmetric), "P is not symmetric");
+  EXPECT_STREQ(to_string(QpFileStatus::kFileTooLarge), "the file is larger than the reader's cap");
+  EXPECT_STREQ(to_string(QpFileStatus::kLineTooLong), "a line is longer than the reader's cap");
   EXPECT_THAT(to_string(QpFileStatus::kTrailingGarbage), HasSubstr("after the last number"));
 }
 

@@ -7,6 +7,7 @@ target_include_directories(chain_kinematics_test SYSTEM PRIVATE ${orocos_kdl_INC
 target_link_libraries(chain_kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
 
 concerto_add_test(chain_file_test chain_file_test.cpp)
+target_link_libraries(chain_file_test PRIVATE concerto_allocation_counter)  # the reader's memory, bounded
 
 if(TARGET concerto-kin)
   concerto_add_test(concerto_kin_test concerto_kin_test.cpp)

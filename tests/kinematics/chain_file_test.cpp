@@ -2,16 +2,21 @@
 // with its status, line number and message.
 #include "concerto/io/chain_file.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "concerto/kinematics/chain_kinematics.hpp"
+#include "support/allocation_counter.hpp"
+#include "support/hostile_input.hpp"
 #include "support/shared_data.hpp"
 
 namespace concerto::io {
@@ -257,9 +262,158 @@ TEST(ChainFile, ErrorsNameTheFileRead) {
   EXPECT_THAT(r.error, ::testing::StartsWith(p.string() + ":2: expected 14 fields"));
 }
 
+// ---------------------------------------------------------------------------------------
+// Issue 15 B: what the reader takes in is bounded. Regular files only, refused without
+// blocking or reading otherwise; kChainFileMaxBytes and kChainFileMaxLineBytes; errors
+// quote a short excerpt of a field.
+
+TEST(ChainFileLimits, DevZeroIsRefusedWithoutReading) {
+  if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+  const ChainFileResult r = read_chain_file("/dev/zero");
+  EXPECT_EQ(r.status, ChainFileStatus::kFileUnreadable);
+  EXPECT_EQ(r.line, 0);
+  EXPECT_EQ(r.error, "/dev/zero: is not a regular file (a character device)");
+}
+
+TEST(ChainFileLimits, FifoReturnsAtOnce) {
+  const test::TemporaryFifo fifo;
+  ASSERT_TRUE(fifo.created());
+  const auto [in_time, r] =
+      fifo.run_with_deadline([&] { return read_chain_file(fifo.path()); }, std::chrono::seconds(5));
+  EXPECT_TRUE(in_time) << "read_chain_file blocked on a FIFO";
+  EXPECT_EQ(r.status, ChainFileStatus::kFileUnreadable);
+  EXPECT_EQ(r.error, fifo.path().string() + ": is not a regular file (a FIFO)");
+}
+
+TEST(ChainFileLimits, FileAboveTheSizeCapIsRefusedBeforeReading) {
+  const test::SparseFile big(kChainFileMaxBytes + 1);
+  ASSERT_TRUE(big.created());
+  const ChainFileResult r = read_chain_file(big.path());
+  EXPECT_EQ(r.status, ChainFileStatus::kFileTooLarge);
+  EXPECT_EQ(r.line, 0);
+  EXPECT_EQ(r.error, big.path().string() + ": the file is 1048577 bytes, above the reader's cap of 1048576 bytes");
+}
+
+// The caps are inclusive: a file of exactly kChainFileMaxBytes, with lines of exactly
+// kChainFileMaxLineBytes (plus their '\n'), reads.
+TEST(ChainFileLimits, FileAndLinesAtTheCapsRead) {
+  const test::TemporaryPath file(".chain");
+  std::string comment(static_cast<std::size_t>(kChainFileMaxLineBytes), ' ');
+  comment[0] = '#';
+  std::string text = kGoodRow;
+  while (text.size() + comment.size() + 1 <= static_cast<std::size_t>(kChainFileMaxBytes)) (text += comment) += '\n';
+  text.append(static_cast<std::size_t>(kChainFileMaxBytes) - text.size() - 1, '#') += '\n';
+  ASSERT_EQ(text.size(), static_cast<std::size_t>(kChainFileMaxBytes));
+  std::ofstream(file.path(), std::ios::binary) << text;
+  const ChainFileResult r = read_chain_file(file.path());
+  ASSERT_TRUE(r.ok()) << r.error.substr(0, 200);
+  EXPECT_EQ(r.chain->joint_count(), 1);
+  // One byte more than the file cap, then one more than the line cap.
+  std::ofstream(file.path(), std::ios::binary) << text << '#';
+  EXPECT_EQ(read_chain_file(file.path()).status, ChainFileStatus::kFileTooLarge);
+  const ChainFileResult line = parse_chain_text(std::string(kGoodRow) + comment + " \n", "t.chain");
+  EXPECT_EQ(line.status, ChainFileStatus::kLineTooLong);
+  EXPECT_EQ(line.line, 2);
+  EXPECT_EQ(line.error, "t.chain:2: the line is longer than the reader's cap of 4096 bytes");
+}
+
+// A stream has no size to check first: reading stops at the cap (here a stream of comment
+// lines that would go on for 4 MiB; 64 bytes a line, so line 16385 passes 1 MiB).
+TEST(ChainFileLimits, EndlessStreamStopsAtTheSizeCap) {
+  test::RepeatingText endless("# " + std::string(61, '-') + "\n", 4 * static_cast<std::uint64_t>(kChainFileMaxBytes));
+  std::istream in(&endless);
+  const ChainFileResult r = parse_chain(in, "t.chain");
+  EXPECT_EQ(r.status, ChainFileStatus::kFileTooLarge);
+  EXPECT_EQ(r.line, 16385);
+  EXPECT_EQ(r.error, "t.chain:16385: the text passes the reader's cap of 1048576 bytes at this line");
+}
+
+TEST(ChainFileLimits, LongFieldsAreQuotedAsAShortExcerpt) {
+  const std::string long_field(4000, 'x');
+  const ChainFileResult r = parse_chain_text("j1 revolute 0 0 " + long_field + " 0 0 0 0 0 1 -1 1 2\n", "t.chain");
+  EXPECT_EQ(r.status, ChainFileStatus::kBadNumber);
+  EXPECT_EQ(r.error, "t.chain:1: z is not a number: 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...' (4000 bytes)");
+  const ChainFileResult name = parse_chain_text(
+      std::string(3000, 'n') + " revolute 0 0 0 0 0 0 0 0 0 -1 1 2\n", "t.chain");
+  EXPECT_EQ(name.status, ChainFileStatus::kZeroAxis);
+  EXPECT_EQ(name.error,
+            "t.chain:1: the axis of moving joint 'nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnn...' (3000 bytes) is zero (length "
+            "below 1e-12)");
+  // Bytes a terminal would act on are shown escaped.
+  const ChainFileResult control = parse_chain_text("j1 revolute 0 0 0.1\x1b[2J 0 0 0 0 0 1 -1 1 2\n", "t.chain");
+  EXPECT_EQ(control.error, "t.chain:1: z is not a number: '0.1\\x1b[2J'");
+}
+
+// The issue's 50 MB field: a file that size is above the file cap, refused before reading;
+// as a stream it is above the line cap. The error stays short either way.
+TEST(ChainFileLimits, FiftyMegabyteFieldGivesAShortError) {
+  const std::string row = "j1 revolute 0 0 " + std::string(50'000'000, '7') + " 0 0 0 0 0 1 -1 1 2\n";
+  const test::TemporaryPath file(".chain");
+  std::ofstream(file.path(), std::ios::binary) << row;
+  const ChainFileResult r = read_chain_file(file.path());
+  EXPECT_EQ(r.status, ChainFileStatus::kFileTooLarge);
+  EXPECT_EQ(r.error, file.path().string() + ": the file is 50000036 bytes, above the reader's cap of 1048576 bytes");
+  std::istringstream in(row);
+  const ChainFileResult s = parse_chain(in, "t.chain");
+  EXPECT_EQ(s.status, ChainFileStatus::kLineTooLong);
+  EXPECT_EQ(s.error, "t.chain:1: the line is longer than the reader's cap of 4096 bytes");
+}
+
+// The issue's 40 MB line of 20 M fields cost 900 MB (1.2 GB requested in all): now a file
+// that size is refused by its size, and as a stream the reader holds one capped line and
+// counts fields without storing them, so what it allocates is bounded by the caps (the
+// line buffer, the file buffer, the message), whatever the line.
+TEST(ChainFileLimits, LineOfManyFieldsCostsBoundedMemory) {
+  const test::TemporaryPath file(".chain");
+  {
+    std::string line;
+    line.reserve(40'000'001);
+    for (int i = 0; i < 20'000'000; ++i) line += "0 ";
+    line += '\n';
+    std::ofstream(file.path(), std::ios::binary) << line;
+  }
+  test::RepeatingText fields_without_end("0 ", 40'000'000);  // one line of 20 M fields
+  std::istream stream(&fields_without_end);
+  ChainFileResult from_file;
+  ChainFileResult from_stream;
+  std::uint64_t file_bytes = 0;
+  std::uint64_t stream_bytes = 0;
+  {
+    test::CountingScope scope;
+    from_file = read_chain_file(file.path());
+    file_bytes = scope.bytes_requested();
+  }
+  {
+    test::CountingScope scope;
+    from_stream = parse_chain(stream, "t.chain");
+    stream_bytes = scope.bytes_requested();
+  }
+  EXPECT_EQ(from_file.status, ChainFileStatus::kFileTooLarge);
+  EXPECT_LE(file_bytes, 4u * 1024u);
+  EXPECT_EQ(from_stream.status, ChainFileStatus::kLineTooLong);
+  EXPECT_LE(stream_bytes, 8u * 1024u);
+  // Within the line cap: 2048 fields on one line are counted, not stored.
+  std::string fields;
+  for (int i = 0; i < 2048; ++i) fields += "f ";
+  std::istringstream in(fields);  // built outside the scope: its copy of the text is not the reader's
+  ChainFileResult r;
+  std::uint64_t bytes = 0;
+  {
+    test::CountingScope scope;
+    r = parse_chain(in, "t.chain");
+    bytes = scope.bytes_requested();
+  }
+  EXPECT_EQ(r.error,
+            "t.chain:1: expected 14 fields (name type x y z roll pitch yaw axis_x axis_y axis_z lower upper velocity), "
+            "found 2048");
+  EXPECT_LE(bytes, 8u * 1024u);
+}
+
 TEST(ChainFile, StatusStrings) {
   EXPECT_STREQ(to_string(ChainFileStatus::kOk), "ok");
   EXPECT_STREQ(to_string(ChainFileStatus::kZeroAxis), "a moving joint has a zero axis");
+  EXPECT_STREQ(to_string(ChainFileStatus::kFileTooLarge), "the file is larger than the reader's cap");
+  EXPECT_STREQ(to_string(ChainFileStatus::kLineTooLong), "a line is longer than the reader's cap");
   EXPECT_THAT(to_string(ChainFileStatus::kTooManySegments), HasSubstr("too many"));
 }
 

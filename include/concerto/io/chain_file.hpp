@@ -19,6 +19,24 @@ namespace concerto::io {
 // moving joint.
 inline constexpr int kChainFileMaxSegments = 32;
 
+// What the reader takes in is capped, so that no file or stream can make it read without
+// end or hold memory out of proportion to a chain (issue 15: /dev/zero read until memory
+// ran out, a FIFO blocked it, a 40 MB line of 20 M fields cost 900 MB):
+//   - read_chain_file opens regular files only: a directory, FIFO, socket or device is
+//     refused (kFileUnreadable) without blocking and without reading a byte;
+//   - at most kChainFileMaxBytes in all (a file above it is refused before reading, a
+//     stream stops there: kFileTooLarge) and kChainFileMaxLineBytes a line, not counting
+//     its '\n' (kLineTooLong; comment lines too);
+//   - memory is the one line buffer (and, reading a file, a 16 KiB read buffer) plus the
+//     chain, whatever the input: fields beyond the fourteenth are counted, not stored;
+//   - an error quotes at most 32 bytes of a field (then "..." and the field's length),
+//     bytes outside printable ASCII written as \xNN.
+// A row is 14 fields, under 400 bytes with 17-digit numbers, and 32 rows at the line cap are
+// 128 KiB, so the caps leave room for long names and comments while keeping the worst case
+// small. They apply to parse_chain and parse_chain_text as well.
+inline constexpr std::int64_t kChainFileMaxBytes = std::int64_t{1} << 20;  // 1 MiB
+inline constexpr std::int64_t kChainFileMaxLineBytes = 4096;
+
 // The format, one row per segment from the base to the flange, fields separated by
 // blanks or tabs:
 //   name type x y z roll pitch yaw axis_x axis_y axis_z lower upper velocity
@@ -41,7 +59,9 @@ inline constexpr int kChainFileMaxSegments = 32;
 enum class ChainFileStatus : std::uint8_t {
   kOk,
   kFileNotFound,      // no file at the path
-  kFileUnreadable,    // the path is a directory or reading it failed
+  kFileUnreadable,    // not a regular file (a directory, FIFO, socket, device) or reading it failed
+  kFileTooLarge,      // the file or stream holds more than kChainFileMaxBytes
+  kLineTooLong,       // a line holds more than kChainFileMaxLineBytes
   kFieldCount,        // a row does not have 14 fields
   kUnknownType,       // type is not revolute, prismatic, continuous or fixed
   kBadNumber,         // a field is not a number

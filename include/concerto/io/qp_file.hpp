@@ -34,6 +34,28 @@ namespace concerto::io {
 // A QP of at most kQpFileMaxNumbers matrix entries, n (n + m): dense P and A are held in full,
 // so a larger size is a corrupt header rather than a problem worth 128 MiB of doubles.
 inline constexpr std::int64_t kQpFileMaxNumbers = std::int64_t{1} << 24;
+
+// What the reader takes in is capped, so that no file or stream can make it read without
+// end or hold memory out of proportion to a QP (issue 15: /dev/zero read until memory ran
+// out, a FIFO blocked it, a 50 MB field was echoed whole into the error):
+//   - read_qp_file opens regular files only: a directory, FIFO, socket or device is refused
+//     (kFileUnreadable) without blocking and without reading a byte;
+//   - at most kQpFileMaxBytes in all (a file above it is refused before reading, a stream
+//     stops there: kFileTooLarge) and kQpFileMaxLineBytes a line, not counting its '\n'
+//     (kLineTooLong, at the column just past the cap);
+//   - beyond the matrices (bounded by kQpFileMaxNumbers) the reader holds one line (and,
+//     reading a file, a 16 KiB read buffer), whatever the input;
+//   - an error quotes at most 32 bytes of a field (then "..." and the field's length),
+//     bytes outside printable ASCII written as \xNN.
+// The largest QP a solver in this tree holds (concerto-qp: 128 variables, 512 rows) is
+// about 83,000 numbers, 2 MB at 25 bytes a number, its longest line (a row of l or u)
+// 13 KB: the caps leave a factor of 30 and 80 while keeping the worst case at a line
+// buffer of 1 MiB and a read of 64 MiB. write_qp puts a vector on one line, so a problem
+// with more than about 40,000 rows (or variables) at 17 digits writes lines this reader
+// refuses. The caps apply to parse_qp and parse_qp_text as well.
+inline constexpr std::int64_t kQpFileMaxBytes = std::int64_t{64} << 20;     // 64 MiB
+inline constexpr std::int64_t kQpFileMaxLineBytes = std::int64_t{1} << 20;  // 1 MiB
+
 // |P(i,j) - P(j,i)| may be at most this times max(1, |P(i,j)|, |P(j,i)|): converters write
 // the two halves of a symmetric matrix with rounding differences of a few units in the
 // last place (bench/a_task16.txt does), while a real asymmetry is far larger.
@@ -64,7 +86,9 @@ struct QpData {
 enum class QpFileStatus : std::uint8_t {
   kOk,
   kFileNotFound,     // no file at the path
-  kFileUnreadable,   // the path is a directory or reading it failed
+  kFileUnreadable,   // not a regular file (a directory, FIFO, socket, device) or reading it failed
+  kFileTooLarge,     // the file or stream holds more than kQpFileMaxBytes
+  kLineTooLong,      // a line holds more than kQpFileMaxLineBytes
   kMissingNumber,    // the file ends before the last number of ub
   kBadNumber,        // a field is not a number (or n, m not an integer)
   kBadSize,          // n < 1, m < 0, or n (n + m) above kQpFileMaxNumbers

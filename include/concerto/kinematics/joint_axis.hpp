@@ -38,7 +38,8 @@ enum class JointAxisStatus : std::uint8_t {
 // is only compared with kMinJointAxisLength (an overflow to inf there is harmless). A
 // principal axis written at any length, (c, 0, 0), gives exactly (+-1, 0, 0). Not RT
 // (configuration), though it allocates nothing and cannot fail other than by its status.
-[[nodiscard]] inline JointAxisStatus unit_joint_axis(const std::array<double, 3>& axis, Eigen::Vector3d& unit) noexcept {
+[[nodiscard]] inline JointAxisStatus unit_joint_axis(const std::array<double, 3>& axis,
+                                                     Eigen::Vector3d& unit) noexcept {
   double largest = 0.0;
   for (const double c : axis) {
     if (!std::isfinite(c)) return JointAxisStatus::kNotFinite;
