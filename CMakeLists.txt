@@ -14,6 +14,9 @@ option(CONCERTO_BUILD_BOARD "Build the board targets and host tools" ON)
 # (CONCERTO_WARNINGS_AS_ERRORS=ON in the environment of scripts/test and scripts/firmware).
 option(CONCERTO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(CONCERTO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (no recover)" OFF)
+# ThreadSanitizer cannot share a binary with ASan; ./scripts/test --tsan builds with it only
+# the suites labelled `threaded` (tests/CMakeLists.txt).
+option(CONCERTO_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 set(CONCERTO_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared reference folder (DESIGN.md, refdata/, fri/, can/); tests that need it skip where it is absent")
 
@@ -27,9 +30,16 @@ find_package(Threads REQUIRED)
 add_library(concerto_warnings INTERFACE)
 target_compile_options(concerto_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<BOOL:${CONCERTO_WARNINGS_AS_ERRORS}>:-Werror>)
+if(CONCERTO_SANITIZE AND CONCERTO_SANITIZE_THREAD)
+  message(FATAL_ERROR "CONCERTO_SANITIZE (ASan + UBSan) and CONCERTO_SANITIZE_THREAD (TSan) exclude each other")
+endif()
 if(CONCERTO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(CONCERTO_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # concerto::core: the header-only control path (core, math, kinematics, expr, port data).

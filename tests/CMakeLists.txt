@@ -12,11 +12,25 @@ target_include_directories(concerto_test_support INTERFACE ${CMAKE_CURRENT_SOURC
 target_compile_definitions(concerto_test_support INTERFACE CONCERTO_SHARED_DIR="${CONCERTO_SHARED_DIR_ABS}")
 target_link_libraries(concerto_test_support INTERFACE concerto concerto_robots concerto_warnings GTest::gtest GTest::gmock)
 
-# concerto_add_test(NAME source...): one GoogleTest binary, its tests registered with CTest.
+# The suites that run threads (the FRI link and endpoint, the simulated controllers, the
+# parameter hand-off, the trace ring, the allocation counter across threads) carry the CTest
+# label `threaded`, and this target builds exactly them: the set ThreadSanitizer checks
+# (./scripts/test --tsan builds it and runs `ctest -L threaded`). A suite joins the set
+# where it is registered, with THREADED below.
+add_custom_target(concerto_threaded_tests)
+
+# concerto_add_test(NAME [THREADED] source...): one GoogleTest binary, its tests registered
+# with CTest; THREADED labels them `threaded` and adds the binary to concerto_threaded_tests.
 function(concerto_add_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "THREADED" "" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE concerto_test_support GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+  if(arg_THREADED)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threaded)
+    add_dependencies(concerto_threaded_tests ${name})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_subdirectory(kinematics)
@@ -28,6 +42,9 @@ add_subdirectory(install)
 add_subdirectory(port)
 if(CONCERTO_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   add_subdirectory(fuzz)  # libFuzzer needs clang; runs under the sanitizers
+endif()
+if(CONCERTO_SANITIZE_THREAD)
+  add_subdirectory(tsan)  # the positive control: a deliberate race ThreadSanitizer must report
 endif()
 add_subdirectory(qp)
 add_subdirectory(io)

@@ -10,5 +10,10 @@ add_library(concerto_allocation_counter OBJECT ${PROJECT_SOURCE_DIR}/tests/suppo
 target_include_directories(concerto_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(concerto_allocation_counter PRIVATE concerto_warnings)
 
+# The counter's own positive controls: each entry point counted exactly once, other
+# threads' allocations, nesting, the abort switch; also in the ThreadSanitizer build.
+concerto_add_test(allocation_counter_test THREADED allocation_counter_test.cpp)
+target_link_libraries(allocation_counter_test PRIVATE concerto_allocation_counter Threads::Threads)
+
 concerto_add_test(expression_allocation_test expression_allocation_test.cpp)
 target_link_libraries(expression_allocation_test PRIVATE concerto_allocation_counter)

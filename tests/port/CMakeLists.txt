@@ -13,7 +13,7 @@ concerto_add_test(fri_iiwa_codec_test fri_iiwa_codec_test.cpp)
 target_link_libraries(fri_iiwa_codec_test PRIVATE concerto_fri)
 
 # The FRI UDP endpoint on loopback: controller only, replies, timeout, oversized datagrams.
-concerto_add_test(fri_udp_endpoint_test fri_udp_endpoint_test.cpp)
+concerto_add_test(fri_udp_endpoint_test THREADED fri_udp_endpoint_test.cpp)
 target_link_libraries(fri_udp_endpoint_test PRIVATE concerto_fri)
 
 # A robot answered on arrival: the command carried forward, the overdue check at its bound.
@@ -36,20 +36,20 @@ target_compile_definitions(fri_iiwa_oracle_test PRIVATE
 # Full Sunrise FRI sessions on loopback against the simulated controller, with loss,
 # bursts, duplicates, reordering, garbled datagrams and a stranger.
 find_package(Threads REQUIRED)
-concerto_add_test(fri_iiwa_simulation_test fri_iiwa_simulation_test.cpp)
+concerto_add_test(fri_iiwa_simulation_test THREADED fri_iiwa_simulation_test.cpp)
 target_link_libraries(fri_iiwa_simulation_test PRIVATE concerto_fri Threads::Threads)
 
 # Full FRI 1.0 (LWR4) sessions on loopback against the simulated KRC: the quality ramp,
 # command mode, drops and re-entries, with loss, bursts, duplicates, reordering, delay,
 # garbled datagrams and a stranger; the KRC's checks shown to catch broken remote sides.
-concerto_add_test(fri_lwr4_simulation_test fri_lwr4_simulation_test.cpp)
+concerto_add_test(fri_lwr4_simulation_test THREADED fri_lwr4_simulation_test.cpp)
 target_link_libraries(fri_lwr4_simulation_test PRIVATE concerto_fri Threads::Threads)
 
 # The concerto-fri tool as a process: golden datagrams decoded field by field and re-encoded
 # byte for byte, LWR4 datagrams with the reorder shown, bad input (exit 2), --help, and sim
 # against clients in the test process.
 if(TARGET concerto-fri)
-  concerto_add_test(concerto_fri_tool_test concerto_fri_tool_test.cpp)
+  concerto_add_test(concerto_fri_tool_test THREADED concerto_fri_tool_test.cpp)
   target_link_libraries(concerto_fri_tool_test PRIVATE concerto_fri Threads::Threads)
   target_compile_definitions(concerto_fri_tool_test PRIVATE CONCERTO_FRI_PATH="$<TARGET_FILE:concerto-fri>")
   add_dependencies(concerto_fri_tool_test concerto-fri)

@@ -1,5 +1,6 @@
 // The global allocation entry points of a test binary, replaced by counting versions that
-// forward to glibc's allocator (or, under AddressSanitizer, ASan's allocation hooks).
+// forward to glibc's allocator (or, under AddressSanitizer and ThreadSanitizer, the
+// sanitizer's allocation hooks).
 #include "support/allocation_counter.hpp"
 
 #include <atomic>
@@ -11,13 +12,20 @@
 
 #if defined(__SANITIZE_ADDRESS__)  // g++
 #define CONCERTO_COUNTER_UNDER_ASAN 1
+#elif defined(__SANITIZE_THREAD__)
+#define CONCERTO_COUNTER_UNDER_TSAN 1
 #elif defined(__has_feature)  // clang++
 #if __has_feature(address_sanitizer)
 #define CONCERTO_COUNTER_UNDER_ASAN 1
+#elif __has_feature(thread_sanitizer)
+#define CONCERTO_COUNTER_UNDER_TSAN 1
 #endif
 #endif
 #ifndef CONCERTO_COUNTER_UNDER_ASAN
 #define CONCERTO_COUNTER_UNDER_ASAN 0
+#endif
+#ifndef CONCERTO_COUNTER_UNDER_TSAN
+#define CONCERTO_COUNTER_UNDER_TSAN 0
 #endif
 
 namespace concerto::test {
@@ -78,17 +86,21 @@ const char* to_string(CounterBackend backend) noexcept {
   switch (backend) {
     case CounterBackend::kReplacedEntryPoints: return "replaced operator new/delete and malloc family";
     case CounterBackend::kSanitizerHooks: return "AddressSanitizer allocation hooks";
+    case CounterBackend::kThreadSanitizerHooks:
+      return "ThreadSanitizer allocation hooks, its aligned allocators counted on the way in";
   }
   return "unknown";
 }
 
 }  // namespace concerto::test
 
-#if CONCERTO_COUNTER_UNDER_ASAN
+#if CONCERTO_COUNTER_UNDER_ASAN || CONCERTO_COUNTER_UNDER_TSAN
 
-// Under ASan the entry points stay ASan's (replacing them would take the program's heap
-// away from ASan, or clash with its definitions), and its allocator calls these hooks for
-// every allocation and deallocation it serves: malloc family and operator new alike.
+// Under ASan and TSan the entry points stay the sanitizer's (replacing them would take the
+// program's heap away from it, or clash with its definitions: TSan's runtime defines every
+// operator new and delete), and its allocator calls these hooks for the allocations and
+// deallocations it serves: under ASan every one, malloc family and operator new alike;
+// under TSan all but the aligned C allocators' (see below).
 extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
                                                           void (*free_hook)(const volatile void*));
 
@@ -106,10 +118,60 @@ void sanitizer_free_hook(const volatile void* p) { note_deallocation(p); }
 }();
 }  // namespace
 
-CounterBackend counter_backend() noexcept { return CounterBackend::kSanitizerHooks; }
+CounterBackend counter_backend() noexcept {
+  return CONCERTO_COUNTER_UNDER_TSAN ? CounterBackend::kThreadSanitizerHooks : CounterBackend::kSanitizerHooks;
+}
 }  // namespace concerto::test
 
-#else  // not ASan: replace the entry points
+#if CONCERTO_COUNTER_UNDER_TSAN
+
+// clang 14's TSan calls the malloc hook from its malloc, calloc, realloc and operator new
+// interceptors (and the free hook from free and operator delete), but not from those of
+// posix_memalign, aligned_alloc, memalign, valloc and pvalloc. Its interceptors are weak
+// aliases of __interceptor_<name>: these strong definitions count and forward to exactly
+// that implementation, so the memory is still TSan's (tracked, and released by its free).
+// A runtime without these symbols fails to link rather than count blind; one that called
+// the hook itself would count twice, which the counter's exact-count test catches.
+extern "C" {
+int __interceptor_posix_memalign(void** out, std::size_t alignment, std::size_t size);
+void* __interceptor_aligned_alloc(std::size_t alignment, std::size_t size);
+void* __interceptor_memalign(std::size_t alignment, std::size_t size);
+void* __interceptor_valloc(std::size_t size);
+void* __interceptor_pvalloc(std::size_t size);
+
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  // POSIX: a power of two that is a multiple of sizeof(void*); nothing is allocated otherwise.
+  if (alignment % sizeof(void*) == 0 && (alignment & (alignment - 1)) == 0 && alignment != 0) {
+    concerto::test::note_allocation(size);
+  }
+  return __interceptor_posix_memalign(out, alignment, size);
+}
+
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  concerto::test::note_allocation(size);
+  return __interceptor_aligned_alloc(alignment, size);
+}
+
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  concerto::test::note_allocation(size);
+  return __interceptor_memalign(alignment, size);
+}
+
+void* valloc(std::size_t size) noexcept {
+  concerto::test::note_allocation(size);
+  return __interceptor_valloc(size);
+}
+
+void* pvalloc(std::size_t size) noexcept {
+  concerto::test::note_allocation(size);
+  return __interceptor_pvalloc(size);
+}
+
+}  // extern "C"
+
+#endif  // CONCERTO_COUNTER_UNDER_TSAN
+
+#else  // neither ASan nor TSan: replace the entry points
 
 // glibc's allocator under its exported internal names, so the replacements can forward to
 // it without recursing into themselves.
@@ -262,4 +324,4 @@ void* pvalloc(std::size_t size) noexcept {
 
 }  // extern "C"
 
-#endif  // CONCERTO_COUNTER_UNDER_ASAN
+#endif  // CONCERTO_COUNTER_UNDER_ASAN || CONCERTO_COUNTER_UNDER_TSAN

@@ -7,14 +7,21 @@
 
 namespace concerto::test {
 
-// How the counter sees allocations. Without AddressSanitizer the binary replaces every
-// global entry point (all operator new / delete forms, malloc, calloc, realloc,
-// reallocarray, free, posix_memalign, aligned_alloc, memalign, valloc, pvalloc) and
-// forwards to glibc's allocator. ASan interposes those same symbols, so a second
-// replacement would either clash with it or blind it; there the counter registers
-// ASan's own allocation hooks instead, which fire for every allocation the program makes
-// through any of these entry points, so the same tests run and count under both.
-enum class CounterBackend : std::uint8_t { kReplacedEntryPoints, kSanitizerHooks };
+// How the counter sees allocations. Without a sanitizer the binary replaces every global
+// entry point (all operator new / delete forms, malloc, calloc, realloc, reallocarray,
+// free, posix_memalign, aligned_alloc, memalign, valloc, pvalloc) and forwards to glibc's
+// allocator. AddressSanitizer and ThreadSanitizer interpose those same symbols (TSan's
+// runtime even defines every operator new and delete, so the replacements would not
+// link), and a second replacement would clash with them or blind them; there the counter
+// registers the sanitizer's own allocation hooks instead:
+//   - kSanitizerHooks (ASan): the hooks fire for every allocation the program makes
+//     through any of these entry points;
+//   - kThreadSanitizerHooks (TSan): the hooks fire for operator new and delete in every
+//     form, malloc, calloc, realloc and free (so also for libc's own allocations), but
+//     TSan's posix_memalign, aligned_alloc, memalign, valloc and pvalloc skip them; those
+//     five are replaced by counting versions that forward to TSan's implementation.
+// So the same tests, positive controls included, run and count exactly under all three.
+enum class CounterBackend : std::uint8_t { kReplacedEntryPoints, kSanitizerHooks, kThreadSanitizerHooks };
 
 [[nodiscard]] CounterBackend counter_backend() noexcept;
 [[nodiscard]] const char* to_string(CounterBackend backend) noexcept;
