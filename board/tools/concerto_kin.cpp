@@ -47,8 +47,9 @@ void print_usage(std::FILE* out) {
                "              coordinates.\n"
                "\n"
                "Exit status: 0 success; 1 the chain file cannot be read or is malformed (the\n"
-               "message names the line); 2 usage error (wrong joint count, a q that is not a\n"
-               "finite number, an unknown option). Errors go to stderr.\n",
+               "message names the line), or the kinematics refuses a segment (the message names\n"
+               "it, counted from 1); 2 usage error (wrong joint count, a q that is not a finite\n"
+               "number, an unknown option). Errors go to stderr.\n",
                kMaxDof);
 }
 
