@@ -62,7 +62,6 @@ std::optional<JointType> parse_type(std::string_view field, bool& continuous) {
   return std::nullopt;
 }
 
-
 // The shortest text that reads back as `v` (1e-12, not 9.9999999999999998e-13).
 std::string shortest_text(double v) {
   char buffer[32];

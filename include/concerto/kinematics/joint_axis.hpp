@@ -29,6 +29,7 @@ enum class JointAxisStatus : std::uint8_t {
   }
   return "unknown";
 }
+static_assert(kMinJointAxisLength == 1e-12, "to_string(JointAxisStatus::kTooShort) and ChainStatus::kBadAxis quote it");
 
 // The unit vector along `axis` into `unit` (left unchanged unless kOk). The plain
 // `v / v.norm()` squares the components: above about 1.3e154 the sum overflows to inf and
