@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
@@ -46,8 +47,9 @@ void print_usage(std::FILE* out) {
                "              coordinates.\n"
                "\n"
                "Exit status: 0 success; 1 the chain file cannot be read or is malformed (the\n"
-               "message names the line); 2 usage error (wrong joint count, a q that is not a\n"
-               "finite number, an unknown option). Errors go to stderr.\n",
+               "message names the line), or the kinematics refuses a segment (the message names\n"
+               "it, counted from 1); 2 usage error (wrong joint count, a q that is not a finite\n"
+               "number, an unknown option). Errors go to stderr.\n",
                kMaxDof);
 }
 
@@ -95,6 +97,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   std::optional<concerto::SerialChain<concerto::io::kChainFileMaxSegments>> chain;
+  std::vector<std::string> names;  // the file's segment names; none for a built-in robot
   std::string_view source = args[0];
   std::size_t first_q = 1;
   if (args[0] == "--robot") {
@@ -119,6 +122,7 @@ int main(int argc, char** argv) {
       return kExitChainError;
     }
     chain = std::move(file.chain);
+    names = std::move(file.names);
   }
   const int joints = chain->joint_count();
   const int given = static_cast<int>(args.size() - first_q);
@@ -142,7 +146,21 @@ int main(int argc, char** argv) {
   concerto::ChainKinematics<kMaxDof> kinematics;
   const concerto::ChainStatus status = kinematics.configure(*chain);
   if (status != concerto::ChainStatus::kOk) {
-    std::fprintf(stderr, "concerto-kin: %.*s: %s\n", static_cast<int>(source.size()), source.data(),
+    // The refused segment, counted from 1 in chain order (the row among the file's rows),
+    // with its name when the chain came from a file.
+    const int segment = kinematics.failed_segment();
+    std::string where;
+    if (segment >= 0) {
+      where = "segment ";
+      where += std::to_string(segment + 1);
+      if (static_cast<std::size_t>(segment) < names.size()) {
+        where += " '";
+        where += names[static_cast<std::size_t>(segment)];
+        where += '\'';
+      }
+      where += ": ";
+    }
+    std::fprintf(stderr, "concerto-kin: %.*s: %s%s\n", static_cast<int>(source.size()), source.data(), where.c_str(),
                  concerto::to_string(status));
     return kExitChainError;
   }
