@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace concerto::board {
 namespace {
@@ -34,22 +35,40 @@ double active_nominal_duration(const Region& region) {
   return d;
 }
 
-double percentile(std::vector<double> v, double p) {  // not RT
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(p * static_cast<double>(v.size()))));
-  return v[k];
-}
-
 }  // namespace
 
-AssemblyRecorder::AssemblyRecorder(const PushProfile<2>& push, std::size_t cycles, double dt)
-    : push_(push), dt_(dt) {
-  compute_us_.reserve(cycles);
-  iterations_.reserve(cycles);
+BinnedDistribution::BinnedDistribution(double per_unit, std::size_t bins) : per_unit_(per_unit), counts_(std::max<std::size_t>(bins, 2), 0) {}
+
+void BinnedDistribution::add(double value) noexcept {
+  const std::size_t open = counts_.size() - 1;
+  const double scaled = value * per_unit_;
+  std::size_t bin = open;  // NaN and the values above the resolved range
+  if (scaled <= 0.0)
+    bin = 0;
+  else if (scaled < static_cast<double>(open) - 0.5)
+    bin = static_cast<std::size_t>(scaled + 0.5);  // to the nearest, within [0, open)
+  ++counts_[bin];
+  if (count_ == 0 || value > max_) max_ = value;
+  ++count_;
 }
 
+double BinnedDistribution::quantile(double p) const noexcept {
+  if (count_ == 0) return 0.0;
+  // The rank the sorted sample would be read at: floor(p n), at most n - 1.
+  const double n = static_cast<double>(count_);
+  const std::uint64_t rank = p <= 0.0 ? 0 : p >= 1.0 ? count_ - 1 : std::min(count_ - 1, static_cast<std::uint64_t>(std::floor(p * n)));
+  std::uint64_t below = 0;
+  for (std::size_t bin = 0; bin + 1 < counts_.size(); ++bin) {
+    below += counts_[bin];
+    if (below > rank) return static_cast<double>(bin) / per_unit_;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+AssemblyRecorder::AssemblyRecorder(const PushProfile<2>& push, double dt) : push_(push), dt_(dt) {}
+
 void AssemblyRecorder::released(int arm, double depth) noexcept {
+  summary_.released[static_cast<std::size_t>(arm)] = true;
   summary_.insertion_depth[static_cast<std::size_t>(arm)] = depth;
   summary_.inserted[static_cast<std::size_t>(arm)] = depth > 0.0;
 }
@@ -100,10 +119,8 @@ void AssemblyRecorder::record(const cell::Controller& controller, double t, cons
   s.fallbacks = report.fallbacks;
   s.overruns = report.overruns;
   if (report.status == control::CycleStatus::kSafeStop) ++s.safe_stop_cycles;
-  if (compute_us_.size() < compute_us_.capacity()) {
-    compute_us_.push_back(r.compute_us);
-    iterations_.push_back(r.qp_iterations);
-  }
+  compute_us_.add(r.compute_us);
+  iterations_.add(r.qp_iterations);
   s.min_distance = std::min(s.min_distance, r.min_distance);
 
   // Phases: the first started cycle enters the initial states; then every transition.
@@ -135,20 +152,27 @@ void AssemblyRecorder::record(const cell::Controller& controller, double t, cons
     for (std::size_t w = 0; w < 2; ++w) {
       const PushWindow& window = push_.windows[w];
       if (crossed(window.start)) {
+        s.push_began[w] = true;
         s.push_s_start[w] = pre_pick.progress();
         s.push_s_nominal_start[w] = pre_pick.first.profile().chi(t - pre_pick_entered_);  // the motion's own time
       }
       if (crossed(window.end)) {
+        s.push_ended[w] = true;
         s.push_s_end[w] = pre_pick.progress();
         s.push_nominal_advance[w] = s.pre_pick_cruise_rate * (window.end - window.start);
       }
-      if (crossed(window.end + 1.5)) s.resume_rate[w] = pre_pick.progress_rate();
+      if (crossed(window.end + 1.5)) {
+        s.resume_measured[w] = true;
+        s.resume_rate[w] = pre_pick.progress_rate();
+      }
     }
   }
   last_push_clock_ = push_clock;
   // Synchronization.
   if (r.coupled) {
     if (s.sync_start < 0.0) s.sync_start = t;
+    s.sync_end = t;
+    s.sync_settled = r.sync_error < 0.02;
     s.max_sync_error = std::max(s.max_sync_error, r.sync_error);
     if (t - s.sync_start >= 1.0) s.max_sync_error_after_1s = std::max(s.max_sync_error_after_1s, r.sync_error);
     if (r.sync_error >= 0.02) s.sync_below_002 = t - s.sync_start;
@@ -158,12 +182,15 @@ void AssemblyRecorder::record(const cell::Controller& controller, double t, cons
 
 AssemblySummary AssemblyRecorder::summary(const cell::Controller& controller) const {
   AssemblySummary s = summary_;
-  s.compute_median_us = percentile(compute_us_, 0.5);
-  s.compute_p99_us = percentile(compute_us_, 0.99);
-  s.compute_max_us = compute_us_.empty() ? 0.0 : *std::max_element(compute_us_.begin(), compute_us_.end());
-  std::vector<double> iterations(iterations_.begin(), iterations_.end());
-  s.iterations_median = static_cast<int>(percentile(iterations, 0.5));
-  s.iterations_max = iterations_.empty() ? 0 : *std::max_element(iterations_.begin(), iterations_.end());
+  s.compute_median_us = compute_us_.quantile(0.5);
+  s.compute_p99_us = compute_us_.quantile(0.99);
+  s.compute_max_us = compute_us_.max();
+  // Iterations are counts: exact below the open bin, which no cycle of the cell reaches (its
+  // two levels at QpSettings' default cap of 1,000 each: 2,000 at most); the median reads as
+  // the open bin's start should one ever lie there.
+  const double iterations_median = iterations_.quantile(0.5);
+  s.iterations_median = static_cast<int>(std::min(iterations_median, static_cast<double>(AssemblySummary::kIterationBins - 1)));
+  s.iterations_max = static_cast<int>(iterations_.max());
   // The iiwa's nominal time: its motions' profiles, the two gripper strokes, the guarded
   // approach's 5 cm at its speed and the insertion's depth at its nominal speed.
   double nominal = 0.0;

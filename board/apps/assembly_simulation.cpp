@@ -22,7 +22,7 @@ AssemblySimulation::AssemblySimulation(const AssemblyOptions& options)
                 WrenchSensor(options.seed * 2 + 2, (Vector6() << -0.6, 0.9, -0.7, -0.01, 0.02, 0.03).finished(), 0.5, 0.02),
                 WrenchTare(100)}},
       push_(pre_pick_pushes()),
-      recorder_(push_, static_cast<std::size_t>(options.duration / kDt) + 16, kDt) {
+      recorder_(push_, kDt) {
   control::ControllerParameters parameters;
   parameters.cycle_time = kDt;
   parameters.compute_budget_ns = options.compute_budget_ns;

@@ -18,7 +18,10 @@
 namespace concerto::board {
 
 struct AssemblyOptions {
-  double duration = 120.0;     // s of simulated time at most (the run ends earlier when both arms finished)
+  // s of simulated time at most (the run ends earlier when both arms finished); only
+  // compared with the time, never turned into a count, so any value above 0 (+infinity:
+  // no limit) takes the same memory.
+  double duration = 120.0;
   bool disturbance = true;     // the two 25 N pushes on the iiwa during its pre-pick
   std::uint64_t seed = 1;      // of the sensors' noise
   double compute_budget_ns = 1e6;  // the controller's overrun budget: the 1 ms period

@@ -102,8 +102,7 @@ void FriArmWorld::step(const fri::SimulatedJointArray& commanded, std::uint16_t 
 
 FriAssembly::FriAssembly(const FriAssemblyOptions& options)
     : options_(options),
-      recorder_(pre_pick_pushes(), static_cast<std::size_t>(options.duration / (1e-3 * options.period_ms)) + 16,
-                1e-3 * options.period_ms) {
+      recorder_(pre_pick_pushes(), 1e-3 * options.period_ms) {
   const double dt = 1e-3 * options.period_ms;
   control::ControllerParameters parameters;
   parameters.cycle_time = dt;

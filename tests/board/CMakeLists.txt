@@ -17,3 +17,18 @@ gtest_discover_tests(concerto_board_fri_assembly_test DISCOVERY_MODE PRE_TEST DI
 # The real-time set-up of a control thread: done, or refused with a warning.
 concerto_add_test(concerto_board_realtime_setup_test realtime_setup_test.cpp)
 target_link_libraries(concerto_board_realtime_setup_test PRIVATE concerto_board_rt)
+
+# The run's record in memory fixed at construction, whatever the duration (1 s to endless).
+concerto_add_test(concerto_board_assembly_recorder_test assembly_recorder_test.cpp)
+target_link_libraries(concerto_board_assembly_recorder_test PRIVATE concerto_board_fri_assembly
+                      concerto_allocation_counter)
+
+# concerto-demo as a process: refused durations, a short run's summary, lost outputs (a QP
+# dump that never came, RLIMIT_FSIZE, /dev/full, gnuplot failing or absent), a second demo
+# on one folder, and one whole run (--duration 1e9) in bounded memory.
+if(TARGET concerto-demo)
+  concerto_add_test(concerto_demo_cli_test demo_cli_test.cpp)
+  target_link_libraries(concerto_demo_cli_test PRIVATE concerto_allocation_counter)
+  target_compile_definitions(concerto_demo_cli_test PRIVATE CONCERTO_DEMO_PATH="$<TARGET_FILE:concerto-demo>")
+  add_dependencies(concerto_demo_cli_test concerto-demo)
+endif()
