@@ -7,7 +7,7 @@ target_link_libraries(concerto_robots INTERFACE concerto_core)
 # The dual-arm compressor assembly cell (board/README.md) and its simulation: the library
 # the demo, its integration test and the latency tool share.
 add_library(concerto_board_assembly STATIC cell/dual_arm_cell.cpp sim/assembly_arm.cpp apps/assembly_recorder.cpp
-            apps/assembly_simulation.cpp apps/qp_dump.cpp)
+            apps/assembly_simulation.cpp apps/output_folder.cpp apps/qp_dump.cpp)
 target_include_directories(concerto_board_assembly PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(concerto_board_assembly PUBLIC concerto concerto_robots PRIVATE concerto_warnings)
 

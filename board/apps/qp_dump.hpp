@@ -1,11 +1,17 @@
 // --dump-qp: one cycle's prioritized QP written level by level in the solver's dense text
 // format (io/qp_file.hpp), each soft row turned into a slack variable so that any QP solver
-// (concerto-qp among them) can solve the file as it stands. Not RT.
+// (concerto-qp among them) can solve the file as it stands. The levels are captured in the
+// cycle (copied into storage allocated beforehand: the control thread may do it) and
+// written after the run (not RT).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "cell/dual_arm_cell.hpp"
 #include "concerto/io/qp_file.hpp"
@@ -45,8 +51,50 @@ io::QpData to_plain_qp(const LevelQp& level) {
   return d;
 }
 
-// Writes qp_cycle<N>_level<L>.txt into `dir` for every level of the controller's last QP;
-// prints what it wrote. False when a file could not be written.
-bool dump_cycle_qp(const cell::Controller& controller, const std::filesystem::path& dir, long cycle);
+// How many priority levels a HierarchicalSolver holds (its last template argument).
+template <class Solver>
+struct SolverLevels;
+template <int kVariables, int kHardRows, int kTaskRows, int kLevels>
+struct SolverLevels<qp::HierarchicalSolver<kVariables, kHardRows, kTaskRows, kLevels>> {
+  static constexpr int value = kLevels;
+};
+
+// The QP levels of one cycle of the cell's controller, asked for before the run.
+class CycleQpDump {
+ public:
+  using Solver = cell::Controller::Solver;
+  using LevelQp = Solver::LevelQp;
+  static constexpr int kMaxLevels = SolverLevels<Solver>::value;
+
+  enum class Outcome : std::uint8_t {
+    kPending,   // the cycle asked for has not run (yet)
+    kCaptured,  // it ran and solved its QP: levels() levels held
+    kNoQp,      // it ran but solved no QP (cycle_status() says why: not started, or a safe stop)
+  };
+
+  explicit CycleQpDump(std::uint64_t cycle);  // not RT: the storage of every level
+
+  // After each cycle of the controller, `cycle` the index of the one that just ran (from
+  // 0): that cycle's levels copied when it is the one asked for. No allocation, no I/O.
+  void after_cycle(const cell::Controller& controller, std::uint64_t cycle) noexcept;
+
+  [[nodiscard]] std::uint64_t cycle() const noexcept { return cycle_; }
+  [[nodiscard]] Outcome outcome() const noexcept { return outcome_; }
+  [[nodiscard]] control::CycleStatus cycle_status() const noexcept { return cycle_status_; }
+  [[nodiscard]] int levels() const noexcept { return levels_; }
+  [[nodiscard]] const LevelQp& level(int l) const noexcept { return (*storage_)[static_cast<std::size_t>(l - 1)]; }
+
+  // Writes qp_cycle<N>_level<L>.txt into `dir` for every level captured (each written
+  // beside its name and renamed once whole) and prints each file written. Returns one
+  // message per file that could not be written. not RT.
+  [[nodiscard]] std::vector<std::string> write(const std::filesystem::path& dir) const;
+
+ private:
+  std::uint64_t cycle_;
+  Outcome outcome_ = Outcome::kPending;
+  control::CycleStatus cycle_status_ = control::CycleStatus::kNotStarted;
+  int levels_ = 0;
+  std::unique_ptr<std::array<LevelQp, kMaxLevels>> storage_;
+};
 
 }  // namespace concerto::board

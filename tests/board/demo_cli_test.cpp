@@ -279,8 +279,8 @@ TEST_F(DemoCli, GnuplotFailingIsReported) {
   EXPECT_EQ(line_count(out_ / "trace.csv"), 4501u) << "the trace itself was written";
 }
 
-// --duration is "at most": 1e9 runs the assembly to its end (both arms finish after about
-// 54 s of simulated time) in memory that does not depend on it, and replaces the previous
+// --duration is "at most": 1e9 runs the assembly to its end (both arms finished after about
+// 48 s of simulated time without the pushes) in memory that does not depend on it, and replaces the previous
 // trace only once the new one is whole. Without gnuplot on PATH the figures are said to be
 // not drawn, and that is not a failure.
 TEST_F(DemoCli, AHugeDurationRunsToTheEndInBoundedMemory) {
@@ -295,10 +295,16 @@ TEST_F(DemoCli, AHugeDurationRunsToTheEndInBoundedMemory) {
   EXPECT_THAT(r.out, HasSubstr("iiwa: finished at"));
   EXPECT_THAT(r.out, HasSubstr("lwr4: finished at"));
   EXPECT_THAT(r.out, HasSubstr("gnuplot is not installed"));
+  EXPECT_THAT(r.out, HasSubstr("run: both arms finished"));
+  // Ended by the arms (the LWR4 finishes last, at 48.25 s without the pushes), long before
+  // even the default 120 s: the trace's last row has both arms finished.
+  const std::string trace = read_file(out_ / "trace.csv");
   const std::size_t rows = line_count(out_ / "trace.csv") - 1;
-  EXPECT_GT(rows, 50'000u);
-  EXPECT_LT(rows, 60'000u);
+  EXPECT_GT(rows, 40'000u);
+  EXPECT_LT(rows, 120'000u);
   EXPECT_THAT(r.out, HasSubstr("(" + std::to_string(rows) + " rows)"));
+  const std::size_t last_row = trace.rfind('\n', trace.size() - 2) + 1;
+  EXPECT_THAT(trace.substr(last_row, 40), HasSubstr(",finished,finished,"));
   EXPECT_FALSE(fs::exists(out_ / "fig7_pre_pick.png"));
   // The ring (8192 records of 0.3 kB), the controller and the recorder's histograms: tens of
   // MB, where keeping every cycle of 1e9 s would take terabytes (ASan's shadow memory aside).
