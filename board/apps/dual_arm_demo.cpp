@@ -650,17 +650,35 @@ void print_fri_report(const concerto::board::FriAssembly& run, bool real_control
 }
 
 
-// The loop of both runs: state changes printed, the trace through the ring to the writer
-// thread (the only one that touches the file), the requested QP captured in its cycle.
-// before_loop: called in this thread once the writer runs (the real-time set-up, so that
-// the writer does not inherit SCHED_FIFO). rows: the rows the writer wrote.
+// A state change of one arm, printed by the writer thread (the loop prints nothing).
+struct StateChange {
+  double t = 0.0;  // s
+  int arm = 0;
+  int state = 0;
+  const char* event = "";  // static strings: the event's and the fault's names
+  const char* fault = "";
+};
+
+void print_state_change(const StateChange& c) {
+  std::printf("%8.3f s  %-4s -> %-16s (on %s%s%s)\n", c.t, c.arm == 0 ? "iiwa" : "lwr4", state_name(c.arm, c.state),
+              c.event, c.fault[0] != '\0' ? ": " : "", c.fault);
+}
+
+// The loop of both runs: the trace and the state changes through rings to the writer
+// thread (the only one that touches the file and standard output while the loop runs),
+// the requested QP captured in its cycle. before_loop: called in this thread once the
+// writer runs (the real-time set-up, so that the writer does not inherit SCHED_FIFO).
+// rows: the rows the writer wrote.
 template <class Run, class BeforeLoop>
 AssemblySummary run_assembly(Run& run, StagedFile& trace, std::uint64_t& rows, CycleQpDump* dump,
                              BeforeLoop&& before_loop) {
   auto ring = std::make_unique<concerto::control::SpscRing<TraceRecord, 8192>>();
+  // A run has a few dozen state changes; the writer prints them as they come.
+  auto changes = std::make_unique<concerto::control::SpscRing<StateChange, 256>>();
   std::atomic<bool> running{true};
   std::thread writer([&] {
     TraceRecord r;
+    StateChange c;
     char line[kRowCapacity];
     // Once a write failed the rest is drained unwritten (the file will not be published,
     // and the simulated run waits for the ring).
@@ -668,9 +686,11 @@ AssemblySummary run_assembly(Run& run, StagedFile& trace, std::uint64_t& rows, C
       if (trace.write(std::string_view(line, format_row(r, line)))) ++rows;
     };
     for (;;) {
+      while (changes->pop(c)) print_state_change(c);
       if (ring->pop(r)) {
         write();
       } else if (!running.load(std::memory_order_acquire)) {
+        while (changes->pop(c)) print_state_change(c);
         if (!ring->pop(r)) break;
         write();
       } else {
@@ -690,18 +710,19 @@ AssemblySummary run_assembly(Run& run, StagedFile& trace, std::uint64_t& rows, C
     } else {
       while (!ring->push(run.record())) std::this_thread::yield();
     }
-    const std::uint64_t changed = run.transitions();
+    const auto& report = run.controller().report();
     for (int a = 0; a < 2; ++a)
-      if ((changed >> a) & 1u)
-        std::printf("%8.3f s  %-4s -> %-16s (on %s%s%s)\n", run.time(), a == 0 ? "iiwa" : "lwr4",
-                    state_name(a, run.record().state[static_cast<std::size_t>(a)]),
-                    run.controller().report().event[static_cast<std::size_t>(a)],
-                    run.controller().report().faults ? ": " : "",
-                    run.controller().report().faults ? concerto::control::fault_name(run.controller().report().faults) : "");
+      if ((report.transitions >> a) & 1u)
+        (void)changes->push({run.time(), a, run.record().state[static_cast<std::size_t>(a)],
+                             report.event[static_cast<std::size_t>(a)],
+                             report.faults ? concerto::control::fault_name(report.faults) : ""});
     if (dump != nullptr) dump->after_cycle(run.controller(), run.cycle() - 1);
   }
   running.store(false, std::memory_order_release);
   writer.join();
+  if (changes->dropped() > 0)
+    std::printf("(%zu state changes not printed: more than %zu waited for the writer)\n", changes->dropped(),
+                changes->capacity());
   return run.summary();
 }
 

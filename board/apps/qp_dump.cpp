@@ -1,6 +1,7 @@
 // Capturing the levels of one cycle's QP, and writing them (not RT).
 #include "apps/qp_dump.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "apps/output_folder.hpp"
@@ -19,7 +20,8 @@ void CycleQpDump::after_cycle(const cell::Controller& controller, std::uint64_t 
     outcome_ = Outcome::kNoQp;
     return;
   }
-  levels_ = problem.level_count();
+  // A failed solve built the levels up to the one that failed (level_problem's validity).
+  levels_ = std::min(problem.level_count(), controller.solver().levels_solved() + 1);
   for (int l = 1; l <= levels_; ++l) controller.solver().level_problem(problem, l, (*storage_)[static_cast<std::size_t>(l - 1)]);
   outcome_ = Outcome::kCaptured;
 }
