@@ -306,10 +306,11 @@ TEST_F(DemoCli, AHugeDurationRunsToTheEndInBoundedMemory) {
   const std::size_t last_row = trace.rfind('\n', trace.size() - 2) + 1;
   EXPECT_THAT(trace.substr(last_row, 40), HasSubstr(",finished,finished,"));
   EXPECT_FALSE(fs::exists(out_ / "fig7_pre_pick.png"));
-  // The ring (8192 records of 0.3 kB), the controller and the recorder's histograms: tens of
-  // MB, where keeping every cycle of 1e9 s would take terabytes (ASan's shadow memory aside).
+  // The ring (8192 records of 0.3 kB), the controller and the recorder's histograms: 7.5 MB
+  // measured, for a 5 s run as for this one, where keeping every cycle of 1e9 s would take
+  // terabytes (ASan's shadow memory aside).
   if (counter_backend() != CounterBackend::kSanitizerHooks) {
-    EXPECT_LT(r.max_rss_kb, 200 * 1024) << "peak resident memory (kB)";
+    EXPECT_LT(r.max_rss_kb, 64 * 1024) << "peak resident memory (kB)";
   }
 }
 
