@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -74,13 +75,17 @@ class DemoCli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::path(::testing::TempDir()) / "concerto_demo_cli" / info->name();
+    // The process id in the name: another build tree may run the same tests at once.
+    root_ = fs::path(::testing::TempDir()) / ("concerto_demo_cli_" + std::to_string(getpid())) / info->name();
     fs::remove_all(root_);
     fs::create_directories(root_);
     out_ = root_ / "out";
   }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(root_);
+  void TearDown() override {  // a failed test's folder stays, to look at
+    if (HasFailure()) return;
+    fs::remove_all(root_);
+    std::error_code ec;
+    fs::remove(root_.parent_path(), ec);  // once empty
   }
 
   // A started demo: its pid and the folder of its stdout.txt and stderr.txt.
@@ -238,14 +243,18 @@ TEST_F(DemoCli, AFullStandardOutputIsAFailure) {
 TEST_F(DemoCli, ASecondDemoOnTheSameFolderIsRefused) {
   fs::create_directories(out_);
   write_file(out_ / "trace.csv", "the previous run's trace\n");
-  const Child first = start(DemoLaunch{{"--duration", "3", "--no-disturbance", "--out", out_.string()}}, root_ / "first");
+  const Child first = start(DemoLaunch{{"--duration", "10", "--no-disturbance", "--out", out_.string()}}, root_ / "first");
   // Stopped once it runs (its first line is printed after it holds the folder), so that
-  // the second one certainly meets it.
+  // the second one certainly meets it: 10 s of simulated time leave it a second of CPU
+  // time or more to be caught in.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (read_file(first.io_folder / "stdout.txt").find("concerto demo:") == std::string::npos &&
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_EQ(kill(first.pid, SIGSTOP), 0);
+  int stopped = 0;
+  ASSERT_EQ(waitpid(first.pid, &stopped, WUNTRACED), first.pid);
+  ASSERT_TRUE(WIFSTOPPED(stopped)) << "the first demo ended before it was stopped (a host too slow for this test)";
   EXPECT_EQ(read_file(out_ / "trace.csv").substr(0, 80), "the previous run's trace\n")
       << "not truncated while the new one is written";
 
@@ -259,8 +268,8 @@ TEST_F(DemoCli, ASecondDemoOnTheSameFolderIsRefused) {
   ASSERT_EQ(kill(first.pid, SIGCONT), 0);
   const DemoRun r = wait_for(first);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("(3000 rows)"));
-  EXPECT_EQ(line_count(out_ / "trace.csv"), 3001u);
+  EXPECT_THAT(r.out, HasSubstr("(10000 rows)"));
+  EXPECT_EQ(line_count(out_ / "trace.csv"), 10001u);
 }
 
 // gnuplot that fails: its exit status reported, the figure not claimed, a failure exit.
