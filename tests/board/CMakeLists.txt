@@ -29,3 +29,18 @@ target_link_libraries(concerto_board_golden_trace_test PRIVATE concerto_board_as
 target_compile_definitions(concerto_board_golden_trace_test PRIVATE
                            CONCERTO_GOLDEN_TRACE="${concerto_golden_dir}/assembly_golden_seed1.txt")
 gtest_discover_tests(concerto_board_golden_trace_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+
+# The run's record in memory fixed at construction, whatever the duration (1 s to endless).
+concerto_add_test(concerto_board_assembly_recorder_test assembly_recorder_test.cpp)
+target_link_libraries(concerto_board_assembly_recorder_test PRIVATE concerto_board_fri_assembly
+                      concerto_allocation_counter)
+
+# concerto-demo as a process: refused durations, a short run's summary, lost outputs (a QP
+# dump that never came, RLIMIT_FSIZE, /dev/full, gnuplot failing or absent), a second demo
+# on one folder, and one whole run (--duration 1e9) in bounded memory.
+if(TARGET concerto-demo)
+  concerto_add_test(concerto_demo_cli_test demo_cli_test.cpp)
+  target_link_libraries(concerto_demo_cli_test PRIVATE concerto_allocation_counter)
+  target_compile_definitions(concerto_demo_cli_test PRIVATE CONCERTO_DEMO_PATH="$<TARGET_FILE:concerto-demo>")
+  add_dependencies(concerto_demo_cli_test concerto-demo)
+endif()
