@@ -337,14 +337,14 @@ void print_fri_report(const concerto::board::FriAssembly& run, bool real_control
               static_cast<unsigned long long>(c.iiwa_overdue_cycles), static_cast<unsigned long long>(c.lwr_overdue_cycles));
   if (real_controllers) return;
   std::printf("  simulated Sunrise: %u messages, %u replies in COMMANDING_ACTIVE, %u late, %u missing, %u contract "
-              "violations%s%s, largest step %.3f mrad\n",
+              "violations%s%s, %u observations, largest step %.3f mrad\n",
               sunrise.messages, sunrise.active_replies, sunrise.late_replies, sunrise.missing_replies,
               sunrise.violations(), sunrise.violations() ? ": " : "", sunrise.first_violation.data(),
-              1e3 * sunrise.max_active_delta);
+              sunrise.observations(), 1e3 * sunrise.max_active_delta);
   std::printf("  simulated KRC: %u measurements, %u command replies, %u late, %u missing, %u drops from command mode, "
-              "%u contract violations%s%s, largest step %.3f mrad\n",
+              "%u contract violations%s%s, %u observations, largest step %.3f mrad\n",
               krc.messages, krc.command_replies, krc.late_replies, krc.missing_replies, krc.command_drops, krc.violations(),
-              krc.violations() ? ": " : "", krc.first_violation.data(), 1e3 * krc.max_command_delta);
+              krc.violations() ? ": " : "", krc.first_violation.data(), krc.observations(), 1e3 * krc.max_command_delta);
 }
 
 // The loop of both runs: state changes printed, the trace through the ring, the summary.

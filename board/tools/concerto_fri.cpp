@@ -66,7 +66,10 @@ void print_usage(std::FILE* out) {
                "sim        runs a simulated robot controller on 127.0.0.1 that sends to the client\n"
                "           at 127.0.0.1:P (from an ephemeral port; the client replies to the sender),\n"
                "           walks its session states, checks every reply against the client\n"
-               "           contract and prints a report:\n"
+               "           contract and prints a report: violations (what a real controller\n"
+               "           would refuse or drop out of commanding on) and observations (what\n"
+               "           it runs with but concerto's client never does, e.g. answers to\n"
+               "           duplicates as KUKA's SDK and FRILibrary give them):\n"
                "  iiwa     Sunrise FRI: MONITORING_WAIT, MONITORING_READY, COMMANDING_WAIT (10 %%\n"
                "           of the messages each), COMMANDING_ACTIVE (60 %%), IDLE (10 %%); position\n"
                "           mode, receiveMultiplier 1; default port 30200.\n"
@@ -638,6 +641,8 @@ int sim(const std::vector<std::string_view>& args) {
     violations = r.violations();
     field("violations", std::to_string(violations));
     if (violations > 0) field("first violation", r.first_violation.data());
+    field("observations", std::to_string(r.observations()));
+    if (r.observations() > 0) field("first observation", r.first_observation.data());
   } else {
     lwr4::SimulatedKrcConfig c;
     c.client_port = static_cast<std::uint16_t>(port);
@@ -667,6 +672,8 @@ int sim(const std::vector<std::string_view>& args) {
     violations = r.violations();
     field("violations", std::to_string(violations));
     if (violations > 0) field("first violation", r.first_violation.data());
+    field("observations", std::to_string(r.observations()));
+    if (r.observations() > 0) field("first observation", r.first_observation.data());
   }
   return violations > 0 ? kExitViolations : 0;
 }

@@ -42,6 +42,15 @@ void SimulatedKrc::violation(std::uint32_t& counter, const char* what, std::uint
   record_violation(counter, report_.first_violation, "measurement", sequence, what);
 }
 
+void SimulatedKrc::observation(std::uint32_t& counter, const char* what, std::uint16_t sequence) noexcept {
+  record_violation(counter, report_.first_observation, "measurement", sequence, what);
+}
+
+void SimulatedKrc::settle(Sent& record) noexcept {
+  if (record.valid && !record.replied) ++report_.missing_replies;
+  record.valid = false;
+}
+
 void SimulatedKrc::build(std::uint16_t sequence, State state, std::int64_t now_ns) noexcept {
   message_ = Measurement{};
   message_.header.send_sequence = sequence;
@@ -60,9 +69,9 @@ void SimulatedKrc::build(std::uint16_t sequence, State state, std::int64_t now_n
   message_.safety_limits = 1.0F;
   const std::uint32_t due = report_.messages > 2 ? report_.messages - 2 : 0;
   message_.statistics.answer_rate =
-      due > 0 ? 1.0F - static_cast<float>(report_.missing_replies) / static_cast<float>(due) : 1.0F;
+      due > 0 ? 1.0F - static_cast<float>(unanswered_in_time_) / static_cast<float>(due) : 1.0F;
   message_.statistics.miss_rate = 1.0F - message_.statistics.answer_rate;
-  message_.statistics.miss_counter = report_.missing_replies;
+  message_.statistics.miss_counter = unanswered_in_time_;
   message_.power = kAllDrives;
   message_.control = ControlStrategy::kPosition;
   message_.temperature.fill(30.0F);
@@ -141,13 +150,14 @@ void SimulatedKrc::check_reply(const std::uint8_t* data, std::size_t size, std::
     return violation(report_.reflect_violations, "reflects no measurement sent", reflected);
   }
   if (has_reflected_ && !newer(reflected, last_reflected_)) {
-    return violation(report_.reflect_violations, "reflects a measurement not newer than the last reflected (a second answer)",
-                     reflected);
+    observation(report_.stale_replies, "reflects a measurement not newer than the last reflected (a second answer)",
+                reflected);
+  } else {
+    last_reflected_ = reflected;
+    has_reflected_ = true;
   }
-  last_reflected_ = reflected;
-  has_reflected_ = true;
   if (!record.delivered) {
-    return violation(report_.reflect_violations, "answers a measurement that only arrived garbled", reflected);
+    observation(report_.garbled_answers, "answers a measurement that only arrived garbled", reflected);
   }
   record.replied = true;
   krl_outputs_ = reply_.krl.boolean;  // $FRI_FRM_BOOL: the KRL program sets the arm's outputs from it
@@ -156,19 +166,14 @@ void SimulatedKrc::check_reply(const std::uint8_t* data, std::size_t size, std::
   if (!all_finite(reply_.joint_position)) {
     return violation(report_.field_violations, "a non-finite jntPos", reflected);
   }
-  if (record.state == State::kCommand) {
-    if (has_monitor_flags_ && reply_.flags != monitor_flags_) {
-      return violation(report_.field_violations, "cmdFlags changed in command mode", reflected);
-    }
-  }
-  if (reply_.flags != config_.required_flags) {
-    return violation(report_.field_violations, "cmdFlags are not the ones the control strategy needs", reflected);
-  }
   if (record.state != State::kCommand) {
-    monitor_flags_ = reply_.flags;
-    has_monitor_flags_ = true;
+    // Monitor mode commands nothing: what the remote side sends is noted, not checked.
+    if (reply_.flags != config_.required_flags) {
+      observation(report_.monitor_flag_differences, "monitor mode: cmdFlags are not the ones command mode needs",
+                  reflected);
+    }
     if (reply_.joint_position != record.mirror) {
-      violation(report_.position_violations, "monitor mode: jntPos is not cmdJntPos + cmdJntPosFriOffset", reflected);
+      observation(report_.inexact_positions, "monitor mode: jntPos is not cmdJntPos + cmdJntPosFriOffset", reflected);
     }
     return;
   }
@@ -177,6 +182,10 @@ void SimulatedKrc::check_reply(const std::uint8_t* data, std::size_t size, std::
   // nor checks it; the remote side sees monitor mode in the next measurement and restarts
   // from the mirror.
   if (state_ != State::kCommand) return;
+  if (reply_.flags != config_.required_flags) {
+    return violation(report_.field_violations, "command mode: cmdFlags are not the ones the control strategy needs",
+                     reflected);
+  }
   // Command mode: the KRC's limit check against the position it commands; a jump is not
   // applied and ends command mode.
   double delta = 0.0;
@@ -205,7 +214,7 @@ SimulatedKrcReport SimulatedKrc::run() noexcept {
   jump_in_command_ = false;
   has_reply_ = false;
   has_reflected_ = false;
-  has_monitor_flags_ = false;
+  unanswered_in_time_ = 0;
   last_client_sequence_ = 0;
   last_reflected_ = 0;
 
@@ -231,7 +240,7 @@ SimulatedKrcReport SimulatedKrc::run() noexcept {
         if (before.replied) {
           score_ = std::min(max_score, score_ + 1);
         } else {
-          ++report_.missing_replies;
+          ++unanswered_in_time_;
           score_ = std::max(0, score_ - model.miss_penalty);
         }
       }
@@ -272,6 +281,7 @@ SimulatedKrcReport SimulatedKrc::run() noexcept {
       config_.arm->step(commanded_, krl_outputs_, static_cast<double>(config_.send_period_ms) * 1e-3, arm_sample_);
     build(sequence, state_, due_ns);
     Sent& record = history_[sequence % kHistory];
+    settle(record);
     record = Sent{};
     record.sequence = sequence;
     record.valid = true;
@@ -302,6 +312,7 @@ SimulatedKrcReport SimulatedKrc::run() noexcept {
   }
   link_.flush();
   drain_replies(start_ns + (index + 1) * period_ns);
+  for (Sent& record : history_) settle(record);
   static_cast<NetworkCounters&>(report_) = link_.counters();
   report_.final_position = commanded_;
   return report_;

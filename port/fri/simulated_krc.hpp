@@ -5,6 +5,34 @@
 // checks every reply against the client contract of ../shared/fri/WIRE.md section 2,
 // integrates the commanded positions and injects network faults. Not RT: it runs in a
 // test's or tool's own thread and blocks on the socket; it does not allocate.
+//
+// As strict as a real KRC and no stricter: a reply is a contract violation only where a
+// real KRC would drop out of command mode or refuse the datagram; what a real KRC runs with
+// but concerto's remote side never does is an observation, counted apart. The rules and
+// their sources (WIRE.md; Stanford's FRILibrary, a remote side that runs real KRCs, as
+// published; facts, not code):
+//  violations
+//  - not a 376-byte datagram with id 0x1005 (WIRE.md: the KRC accepts only those);
+//  - sendSeqCount not the last reply's + 1 (WIRE.md; FRILibrary's counter, from 1);
+//  - reflects no measurement this KRC sent;
+//  - a non-finite jntPos;
+//  - command mode: cmdFlags other than the ones the control strategy needs (WIRE.md:
+//    cmdFlags change only in monitor mode; the KRC commands what they select), or an axis
+//    more than max_axis_delta from the commanded position (the KRC's limit check; it drops
+//    back to monitor mode); not applied;
+//  observations (what FRILibrary does; the KRC runs with it)
+//  - a reply reflecting a measurement not newer than the last one reflected: FRILibrary
+//    answers every datagram it receives, duplicates and reordered ones too; checked and
+//    applied like any other;
+//  - monitor mode: jntPos other than cmdJntPos + cmdJntPosFriOffset (the KRC commands
+//    nothing in monitor mode; FRILibrary sends the measured position), or cmdFlags other
+//    than the required ones (FRILibrary's first reply carries 0: it sets the control
+//    scheme, in monitor mode, when the application starts the robot);
+//  - an answer to a measurement that only arrived garbled (the KRC cannot know).
+// Timing: a reply that arrives after the next measurement was due is late; a measurement
+// never answered by the end of the walk (or kHistory measurements later) is missing. The
+// quality counts a reply not in within two periods as a miss (WIRE.md: the KRC drops back
+// to monitor mode on timing violations).
 #pragma once
 
 #include <array>
@@ -57,16 +85,16 @@ struct SimulatedKrcConfig {
   // check allows kWireQuantization on top.
   double max_axis_delta = 0.002;
   std::uint16_t first_sequence = 0;  // sendSeqCount of the first measurement (wraps at 2^16)
-  // cmdFlags the remote side must send (and may change only in monitor mode); the
-  // simulated arm is position controlled.
+  // cmdFlags the remote side must send in command mode (it may change them in monitor
+  // mode only); the simulated arm is position controlled.
   std::uint32_t required_flags = command_flags::kJointPosition;
   SimulatedKrcFaults faults;
   // The robot behind the KRC (not owned); nullptr: a perfect servo with fixed loads.
   SimulatedArm* arm = nullptr;
 };
 
-// What happened, and the contract violations seen in the replies, by kind (the network's
-// faults: sent, lost, ..., burst_end_ns, from NetworkCounters).
+// What happened, and the contract violations and observations seen in the replies, by kind
+// (the rules above; the network's faults: sent, lost, ..., burst_end_ns, from NetworkCounters).
 struct SimulatedKrcReport : NetworkCounters {
   std::uint32_t messages = 0;   // measurements the walk made (each sequence counter once)
   std::uint32_t delayed = 0;
@@ -76,22 +104,29 @@ struct SimulatedKrcReport : NetworkCounters {
   std::uint32_t command_entries = 0;  // switches from monitor to command mode
   std::uint32_t command_drops = 0;    // returns to monitor mode forced by the quality or a jump
   std::uint32_t late_replies = 0;     // arrived after the next measurement was due (quality only)
-  std::uint32_t missing_replies = 0;  // measurements without a reply one period after they were due
+  std::uint32_t missing_replies = 0;  // measurements never answered
   std::uint32_t messages_before_command = 0;  // measurements sent before the first command mode
   // Violations:
   std::uint32_t undecodable_replies = 0;  // not a 376-byte command datagram with id 0x1005
   std::uint32_t counter_violations = 0;   // sendSeqCount not the last reply's + 1
-  std::uint32_t reflect_violations = 0;   // reflects no measurement delivered, or not newer than the last reflected
-  std::uint32_t field_violations = 0;     // cmdFlags not the required ones, changed in command mode, or a non-finite jntPos
-  std::uint32_t position_violations = 0;  // monitor mode: jntPos not cmdJntPos + cmdJntPosFriOffset
+  std::uint32_t reflect_violations = 0;   // reflects no measurement sent
+  std::uint32_t field_violations = 0;     // a non-finite jntPos; in command mode cmdFlags not the required ones
   std::uint32_t jump_violations = 0;      // command mode: an axis moved more than max_axis_delta
+  // Observations:
+  std::uint32_t stale_replies = 0;        // reflects a measurement not newer than the last reflected
+  std::uint32_t inexact_positions = 0;    // monitor mode: jntPos not cmdJntPos + cmdJntPosFriOffset
+  std::uint32_t monitor_flag_differences = 0;  // monitor mode: cmdFlags not the required ones
+  std::uint32_t garbled_answers = 0;      // answers a measurement that only arrived garbled
   double max_command_delta = 0.0;         // rad, the largest axis step seen in command mode
   std::array<double, kJoints> final_position{};  // rad, the KRC's commanded position at the end
-  std::array<char, 200> first_violation{};  // a description of the first violation, NUL-terminated
+  std::array<char, 200> first_violation{};    // a description of the first violation, NUL-terminated
+  std::array<char, 200> first_observation{};  // and of the first observation
 
   [[nodiscard]] std::uint32_t violations() const noexcept {
-    return undecodable_replies + counter_violations + reflect_violations + field_violations + position_violations +
-           jump_violations;
+    return undecodable_replies + counter_violations + reflect_violations + field_violations + jump_violations;
+  }
+  [[nodiscard]] std::uint32_t observations() const noexcept {
+    return stale_replies + inexact_positions + monitor_flag_differences + garbled_answers;
   }
 };
 
@@ -137,6 +172,9 @@ class SimulatedKrc {
   // data is nullptr for a datagram too large to receive.
   void check_reply(const std::uint8_t* data, std::size_t size, std::int64_t now_ns) noexcept;
   void violation(std::uint32_t& counter, const char* what, std::uint16_t sequence) noexcept;
+  void observation(std::uint32_t& counter, const char* what, std::uint16_t sequence) noexcept;
+  // A record about to be overwritten, or left at the end: missing if never answered.
+  void settle(Sent& record) noexcept;
 
   SimulatedKrcConfig config_;
   FaultyLink link_;
@@ -154,8 +192,7 @@ class SimulatedKrc {
   std::uint16_t last_client_sequence_ = 0;
   std::uint16_t last_reflected_ = 0;
   bool has_reflected_ = false;
-  std::uint32_t monitor_flags_ = 0;  // cmdFlags of the last monitor-mode reply
-  bool has_monitor_flags_ = false;
+  std::uint32_t unanswered_in_time_ = 0;  // measurements not answered within two periods (the quality's misses)
   SimulatedArmSample arm_sample_;
   std::uint16_t krl_outputs_ = 0;  // $FRI_FRM_BOOL of the last accepted reply
   std::atomic<bool> stop_{false};

@@ -66,9 +66,9 @@ void SimulatedSunrise::add_io(MessageMonitorData& data) const noexcept {
     add(config_.boolean_outputs[i], IODirection::kOutput, ((outputs_ >> i) & 1u) != 0);
 }
 
-bool SimulatedSunrise::apply_io(const MessageCommandData& command, SessionState state) noexcept {
-  if (command.write_io_request_count == 0) return true;
-  if (state != SessionState::kCommandingActive) return false;
+SimulatedSunrise::IoWrites SimulatedSunrise::apply_io(const MessageCommandData& command, SessionState state) noexcept {
+  if (command.write_io_request_count == 0) return IoWrites::kApplied;
+  if (state != SessionState::kCommandingActive) return IoWrites::kIgnored;
   std::uint16_t outputs = outputs_;
   for (std::size_t k = 0; k < command.write_io_request_count && k < command.write_io_request.size(); ++k) {
     const FriIOValue& io = command.write_io_request[k];
@@ -78,11 +78,32 @@ bool SimulatedSunrise::apply_io(const MessageCommandData& command, SessionState 
       ++i;
     if (i == config_.boolean_outputs.size() || io.type != IOType::kBoolean || io.direction != IODirection::kOutput ||
         !io.has_digital_value || io.digital_value > 1)
-      return false;
+      return IoWrites::kRefused;
     outputs = static_cast<std::uint16_t>(io.digital_value ? outputs | (1u << i) : outputs & ~(1u << i));
   }
   outputs_ = outputs;
-  return true;
+  return IoWrites::kApplied;
+}
+
+bool SimulatedSunrise::due(const Sent& record) const noexcept {
+  if (!record.valid || record.state == SessionState::kIdle || origin_index_ < 0 || record.index < origin_index_)
+    return false;
+  const auto n = static_cast<std::int64_t>(config_.receive_multiplier);
+  return (record.index - origin_index_) % n == n - 1;
+}
+
+std::int64_t SimulatedSunrise::window_of(const Sent& record) const noexcept {
+  if (origin_index_ < 0 || record.index < origin_index_) return -1;
+  return (record.index - origin_index_) / static_cast<std::int64_t>(config_.receive_multiplier);
+}
+
+bool SimulatedSunrise::window_answered(std::int64_t window) const noexcept {
+  return window >= 0 && answered_windows_[static_cast<std::size_t>(window) % kHistory] == window + 1;
+}
+
+void SimulatedSunrise::settle(Sent& record) noexcept {
+  if (due(record) && !window_answered(window_of(record))) ++report_.missing_replies;
+  record.valid = false;
 }
 
 UdpStatus SimulatedSunrise::open(const SimulatedSunriseConfig& config) noexcept {
@@ -92,6 +113,10 @@ UdpStatus SimulatedSunrise::open(const SimulatedSunriseConfig& config) noexcept 
 
 void SimulatedSunrise::violation(std::uint32_t& counter, const char* what, std::uint32_t sequence) noexcept {
   record_violation(counter, report_.first_violation, "monitoring message", sequence, what);
+}
+
+void SimulatedSunrise::observation(std::uint32_t& counter, const char* what, std::uint32_t sequence) noexcept {
+  record_violation(counter, report_.first_observation, "monitoring message", sequence, what);
 }
 
 void SimulatedSunrise::build(std::uint32_t sequence, SessionState state) noexcept {
@@ -121,12 +146,13 @@ void SimulatedSunrise::build(std::uint32_t sequence, SessionState state) noexcep
   message_.has_connection_info = true;
   ConnectionInfo& info = message_.connection_info;
   info.session_state = state;
-  // A late or missing reply lowers the quality: one missed reply in a row GOOD, two FAIR,
-  // three or more POOR (the simulation's model of the controller's supervision).
-  info.quality = consecutive_missing_ == 0   ? ConnectionQuality::kExcellent
-                 : consecutive_missing_ == 1 ? ConnectionQuality::kGood
-                 : consecutive_missing_ == 2 ? ConnectionQuality::kFair
-                                             : ConnectionQuality::kPoor;
+  // A late or missing reply lowers the quality: one due message in a row not answered
+  // within two periods GOOD, two FAIR, three or more POOR (the simulation's model of the
+  // controller's supervision).
+  info.quality = consecutive_unanswered_ == 0   ? ConnectionQuality::kExcellent
+                 : consecutive_unanswered_ == 1 ? ConnectionQuality::kGood
+                 : consecutive_unanswered_ == 2 ? ConnectionQuality::kFair
+                                                : ConnectionQuality::kPoor;
   info.has_send_period = info.has_receive_multiplier = true;
   info.send_period = config_.send_period_ms;
   info.receive_multiplier = config_.receive_multiplier;
@@ -180,22 +206,28 @@ void SimulatedSunrise::check_reply(const std::uint8_t* data, std::size_t size, s
     violation(report_.counter_violations, "sequenceCounter is not the last reply's + 1 (from 0)", reflected);
   }
   last_client_sequence_ = reply_.header.sequence_counter;
-  const bool first = !has_reply_;
   has_reply_ = true;
 
   Sent& record = history_[reflected % kHistory];
   if (!record.valid || record.sequence != reflected) {
     return violation(report_.reflect_violations, "reflects no message sent", reflected);
   }
-  if (!first && static_cast<std::int32_t>(reflected - last_reflected_) <= 0) {
-    return violation(report_.reflect_violations, "reflects a message older than or equal to the last reflected",
-                     reflected);
+  if (has_reflected_ && static_cast<std::int32_t>(reflected - last_reflected_) <= 0) {
+    observation(report_.stale_replies, "reflects a message older than or equal to the last reflected", reflected);
+  } else {
+    last_reflected_ = reflected;
+    has_reflected_ = true;
   }
-  last_reflected_ = reflected;
   if (!record.delivered) {
-    return violation(report_.reflect_violations, "answers a message that only arrived garbled", reflected);
+    observation(report_.garbled_answers, "answers a message that only arrived garbled", reflected);
   }
   record.replied = true;
+  if (const std::int64_t window = window_of(record); window >= 0) {
+    answered_windows_[static_cast<std::size_t>(window) % kHistory] = window + 1;
+    if (config_.receive_multiplier > 1 && !due(record)) {
+      observation(report_.off_phase_replies, "not the last message of its receiveMultiplier window", reflected);
+    }
+  }
   if (now_ns > record.sent_ns + static_cast<std::int64_t>(config_.send_period_ms) * 1'000'000) {
     ++report_.late_replies;
   }
@@ -216,30 +248,40 @@ void SimulatedSunrise::check_reply(const std::uint8_t* data, std::size_t size, s
       return violation(report_.field_violations, "WRENCH mode without a six-element wrench", reflected);
     }
   }
-  if (!apply_io(command, record.state)) {
-    return violation(report_.field_violations,
-                     "writes IO outside COMMANDING_ACTIVE, or to no configured boolean output, or a non-boolean value",
-                     reflected);
+  switch (apply_io(command, record.state)) {
+    case IoWrites::kApplied: break;
+    case IoWrites::kIgnored:
+      observation(report_.ignored_io_writes, "writes IO outside COMMANDING_ACTIVE (not applied)", reflected);
+      break;
+    case IoWrites::kRefused:
+      return violation(report_.field_violations, "writes IO to no configured boolean output, or a non-boolean value",
+                       reflected);
   }
+  // The largest axis distance of the reply's position from `to`, rad.
+  const auto distance = [&command](const std::array<double, kIiwaJointCount>& to) {
+    double delta = 0.0;
+    for (std::size_t k = 0; k < kIiwaJointCount; ++k) delta = std::fmax(delta, std::abs(command.joint_position[k] - to[k]));
+    return delta;
+  };
   switch (record.state) {
     case SessionState::kMonitoringWait:
     case SessionState::kMonitoringReady:
       if (command.joint_position != record.mirror) {
-        violation(report_.position_violations, "monitoring: not the mirrored commandedJointPosition", reflected);
+        observation(report_.inexact_positions, "monitoring: not the mirrored commandedJointPosition", reflected);
       }
       break;
     case SessionState::kCommandingWait:
-      if (command.joint_position != record.ipo) {
-        violation(report_.position_violations, "COMMANDING_WAIT: not exactly ipoData.jointPosition", reflected);
+      if (distance(record.ipo) > config_.max_axis_delta) {
+        violation(report_.position_violations, "COMMANDING_WAIT: further than max_axis_delta from ipoData.jointPosition",
+                  reflected);
+      } else if (command.joint_position != record.ipo) {
+        observation(report_.inexact_positions, "COMMANDING_WAIT: not exactly ipoData.jointPosition", reflected);
       }
       break;
     case SessionState::kCommandingActive: {
       // The controller's jump check ("illegal axis delta") against its commanded position:
       // a command that fails it is not applied.
-      double delta = 0.0;
-      for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
-        delta = std::fmax(delta, std::abs(command.joint_position[k] - commanded_[k]));
-      }
+      const double delta = distance(commanded_);
       report_.max_active_delta = std::fmax(report_.max_active_delta, delta);
       if (delta > config_.max_axis_delta) {
         violation(report_.jump_violations, "COMMANDING_ACTIVE: an axis moved more than max_axis_delta", reflected);
@@ -258,10 +300,13 @@ SimulatedSunriseReport SimulatedSunrise::run() noexcept {
   history_ = {};
   commanded_ = config_.start_position;
   ipo_ = config_.start_position;
+  answered_windows_ = {};
+  origin_index_ = -1;
   has_reply_ = false;
   last_client_sequence_ = 0;
   last_reflected_ = 0;
-  consecutive_missing_ = 0;
+  has_reflected_ = false;
+  consecutive_unanswered_ = 0;
   outputs_ = 0;
 
   const std::int64_t period_ns = static_cast<std::int64_t>(config_.send_period_ms) * 1'000'000;
@@ -281,26 +326,22 @@ SimulatedSunriseReport SimulatedSunrise::run() noexcept {
         ipo_ = commanded_;
       }
       previous_state = state;
-      // Missing replies, one period late (so a late reply is not counted missing), when
-      // every message is due one (receiveMultiplier 1).
-      if (config_.receive_multiplier == 1 && index >= 2) {
+      // The quality: the message before the last was due a reply two periods ago.
+      if (index >= 2) {
         const Sent& before = history_[(sequence - 2) % kHistory];
-        if (before.valid && before.sequence == sequence - 2 && before.state != SessionState::kIdle) {
-          if (before.replied) {
-            consecutive_missing_ = 0;
-          } else {
-            ++report_.missing_replies;
-            ++consecutive_missing_;
-          }
+        if (before.valid && before.sequence == sequence - 2 && due(before)) {
+          consecutive_unanswered_ = window_answered(window_of(before)) ? 0 : consecutive_unanswered_ + 1;
         }
       }
       ++report_.messages;
-        if (config_.arm)
+      if (config_.arm)
         config_.arm->step(commanded_, outputs_, static_cast<double>(config_.send_period_ms) * 1e-3, arm_sample_);
       build(sequence, state);
       Sent& record = history_[sequence % kHistory];
+      settle(record);
       record = Sent{};
       record.sequence = sequence;
+      record.index = index;
       record.valid = true;
       record.state = state;
       record.mirror = message_.monitor_data.commanded_joint_position;
@@ -310,6 +351,7 @@ SimulatedSunriseReport SimulatedSunrise::run() noexcept {
       if (!link_.lose(index)) {
         send_message(record);
         link_.mark_sent(record.sent_ns);
+        if (origin_index_ < 0 && record.delivered) origin_index_ = index;
       }
       if (link_.chance(config_.faults.foreign)) {
         build(sequence + kStrangerSequenceOffset, SessionState::kCommandingWait);
@@ -321,6 +363,7 @@ SimulatedSunriseReport SimulatedSunrise::run() noexcept {
   }
   link_.flush();
   drain_replies(start_ns + (index + 1) * period_ns);
+  for (Sent& record : history_) settle(record);
   static_cast<NetworkCounters&>(report_) = link_.counters();
   report_.final_position = commanded_;
   return report_;

@@ -109,7 +109,9 @@ TEST(FriAssembly, PrePickUnderAPushOverFri) {
 
   // Both controllers saw a conforming client all along.
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
   // The controller planned within the sessions' step guard: no command was clamped.
   EXPECT_EQ(run.link().iiwa().faults(), 0u);
@@ -201,7 +203,9 @@ TEST(FriAssembly, ASilentLwr4IsAFaultAtTheAgeLimit) {
   // The iiwa was answered all along, never with a jump; the KRC saw no contract breach
   // (its lost messages were answered by nobody, as they must be).
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
   EXPECT_GE(run.krc_report().lost, 400u);
   // Standstill at the end: the last commanded velocities are zero.
@@ -245,7 +249,9 @@ TEST(FriAssembly, ALateLwr4IsHeldNotClamped) {
   EXPECT_GE(run.holds()[cell::kLwrArm], 4u);
   EXPECT_EQ(c.iiwa_overdue_cycles, 0u);  // the clock is never overdue
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_LE(run.krc_report().max_command_delta, 0.002 + fri::lwr4::SimulatedKrc::kWireQuantization);
   EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
   EXPECT_EQ(s.fallbacks, 0u);
@@ -290,7 +296,9 @@ TEST(FriAssembly, ASilentIiwaStopsBothArmsOnTheFallbackTimer) {
   EXPECT_LE(age_before, 0.050);
   EXPECT_GE(timer_cycles_at_fault, 1u) << "the fault came on the fallback timer";
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_LE(run.krc_report().max_command_delta, 0.002 + fri::lwr4::SimulatedKrc::kWireQuantization);
   EXPECT_GE(run.sunrise_report().lost, 400u);
   EXPECT_LT(run.controller().robot<cell::kIiwaArm>().qdot.norm(), 1e-9);
@@ -315,7 +323,9 @@ TEST(FriAssembly, ALocalTimerClocksBothArms) {
   const AssemblySummary s = run.summary();
   EXPECT_EQ(run.link_status(), fri::DualArmLinkStatus::kOk);
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_EQ(run.link().counters().timer_cycles, 0u);  // under kLocalTimer every cycle is the timer's, none a fallback
   EXPECT_GT(cycles, 2'000u);
   EXPECT_GT(run.sunrise_report().active_replies, 1'500u);
@@ -375,7 +385,10 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   krc_thread.join();
 
   EXPECT_EQ(sunrise_report.violations(), 0u) << sunrise_report.first_violation.data();
+
+  EXPECT_EQ(sunrise_report.observations(), 0u) << sunrise_report.first_observation.data();
   EXPECT_EQ(krc_report.violations(), 0u) << krc_report.first_violation.data();
+  EXPECT_EQ(krc_report.observations(), 0u) << krc_report.first_observation.data();
   EXPECT_GT(sunrise_report.active_replies, 2'000u);
   EXPECT_GT(krc_report.command_replies, 2'000u);
   EXPECT_EQ(run.summary().faults_seen, 0u) << control::fault_name(run.summary().faults_seen);

@@ -332,9 +332,13 @@ TEST(ConcertoFriTool, HelpDocumentsEveryCommandAndOption) {
 }
 
 // sim lwr4 against a conforming remote side (UdpEndpoint + lwr4::Session in a thread here):
-// no violation, command mode entered once, every measurement answered; against one that
-// sends the measured position back in monitor mode: exit code 1 and the violation named.
-int serve_lwr4(UdpEndpoint& endpoint, const std::atomic<bool>& stop, bool broken) {
+// no violation, no observation, command mode entered once, every measurement answered;
+// against one that sends the measured position back in monitor mode (as FRILibrary does):
+// no violation, the observation named; against one that jumps in command mode: exit code 1
+// and the violation named.
+enum class RemoteSide { kConforming, kMirrorsMeasured, kJumps };
+
+int serve_lwr4(UdpEndpoint& endpoint, const std::atomic<bool>& stop, RemoteSide how) {
   lwr4::SessionConfig config;
   config.lower_limit.fill(-2.9);
   config.upper_limit.fill(2.9);
@@ -352,9 +356,10 @@ int serve_lwr4(UdpEndpoint& endpoint, const std::atomic<bool>& stop, bool broken
     if (!session.reply_due()) continue;
     JointCommand<7> hold;  // CommandMode::kNone: the session mirrors
     (void)session.make_reply(hold, reply);
-    if (broken) {
+    if (how == RemoteSide::kMirrorsMeasured && m.state != lwr4::State::kCommand) {
       for (std::size_t k = 0; k < 7; ++k) reply.joint_position[k] = m.measured_joint_position[k];
     }
+    if (how == RemoteSide::kJumps && m.state == lwr4::State::kCommand) reply.joint_position[0] += 0.3F;
     if (lwr4::encode_command(reply, out.data(), out.size()) == lwr4::CodecStatus::kOk &&
         endpoint.reply(out.data(), out.size()) == UdpStatus::kOk) {
       ++replies;
@@ -371,13 +376,13 @@ UdpStatus open_client(UdpEndpoint& endpoint) {
 }
 
 TEST(ConcertoFriTool, SimLwr4ChecksARemoteSide) {
-  for (const bool broken : {false, true}) {
-    SCOPED_TRACE(broken ? "broken" : "conforming");
+  for (const RemoteSide how : {RemoteSide::kConforming, RemoteSide::kMirrorsMeasured, RemoteSide::kJumps}) {
+    SCOPED_TRACE(static_cast<int>(how));
     UdpEndpoint endpoint;
     ASSERT_EQ(open_client(endpoint), UdpStatus::kOk);
     std::atomic<bool> stop{false};
     int replies = 0;
-    std::thread client([&] { replies = serve_lwr4(endpoint, stop, broken); });
+    std::thread client([&] { replies = serve_lwr4(endpoint, stop, how); });
     // 10 ms: well above a busy machine's scheduling jitter, so the ramp and command mode
     // go as on an idle one.
     const test::ToolRun r = run({"sim", "lwr4", "--port", std::to_string(endpoint.bound_port()), "--period-ms", "10",
@@ -392,14 +397,24 @@ TEST(ConcertoFriTool, SimLwr4ChecksARemoteSide) {
     const int read = std::stoi(printed(r.out, "replies"));
     EXPECT_LE(read, replies);
     EXPECT_GE(read, 58);
-    if (!broken) {
-      EXPECT_EQ(r.exit_code, 0) << r.err;
-      EXPECT_EQ(printed(r.out, "violations"), "0");
-      EXPECT_EQ(printed(r.out, "command mode entries"), "1");
-    } else {
-      EXPECT_EQ(r.exit_code, 1) << r.err;
-      EXPECT_NE(printed(r.out, "violations"), "0");
-      EXPECT_THAT(printed(r.out, "first violation"), HasSubstr("monitor mode: jntPos is not cmdJntPos + cmdJntPosFriOffset"));
+    switch (how) {
+      case RemoteSide::kConforming:
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_EQ(printed(r.out, "violations"), "0");
+        EXPECT_EQ(printed(r.out, "observations"), "0");
+        EXPECT_EQ(printed(r.out, "command mode entries"), "1");
+        break;
+      case RemoteSide::kMirrorsMeasured:
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_EQ(printed(r.out, "violations"), "0");
+        EXPECT_NE(printed(r.out, "observations"), "0");
+        EXPECT_THAT(printed(r.out, "first observation"), HasSubstr("monitor mode: jntPos is not cmdJntPos + cmdJntPosFriOffset"));
+        break;
+      case RemoteSide::kJumps:
+        EXPECT_EQ(r.exit_code, 1) << r.err;
+        EXPECT_NE(printed(r.out, "violations"), "0");
+        EXPECT_THAT(printed(r.out, "first violation"), HasSubstr("command mode: an axis moved more than max_axis_delta"));
+        break;
     }
   }
 }
@@ -435,6 +450,7 @@ TEST(ConcertoFriTool, SimIiwaChecksAClient) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(printed(r.out, "messages"), "100");
   EXPECT_EQ(printed(r.out, "violations"), "0");
+  EXPECT_EQ(printed(r.out, "observations"), "0");
   EXPECT_EQ(printed(r.out, "replies"), "90");  // all but the 10 in IDLE
 }
 

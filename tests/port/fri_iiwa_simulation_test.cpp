@@ -190,6 +190,8 @@ void expect_no_violation(const SimulatedSunriseReport& r) {
   EXPECT_EQ(r.position_violations, 0u);
   EXPECT_EQ(r.jump_violations, 0u);
   EXPECT_LE(r.max_active_delta, kMaxStep);
+  // Nor anything a real controller runs with but concerto's client never does.
+  EXPECT_EQ(r.observations(), 0u) << "first: " << r.first_observation.data();
 }
 
 TEST(IiwaSimulation, ACleanSessionWalksEveryStateAndReachesTheTarget) {
@@ -310,7 +312,8 @@ TEST(IiwaSimulation, AnswersEveryReceiveMultiplierthMessage) {
 }
 
 // The simulator's checks can fail: a client that answers without the session (replying in
-// IDLE, echoing the measured position, jumping to its target, counting from 1) is caught.
+// IDLE, jumping to its target, counting from 1) is caught; what it does that a real
+// controller runs with (echoing the measured position while not commanding) is noted.
 TEST(IiwaSimulation, TheSimulatorCatchesABrokenClient) {
   UdpEndpoint endpoint;
   UdpConfig u;
@@ -351,8 +354,11 @@ TEST(IiwaSimulation, TheSimulatorCatchesABrokenClient) {
   EXPECT_EQ(r.replies, 30u);
   EXPECT_EQ(r.counter_violations, 1u);    // the first reply counts from 1; later ones +1 from it
   EXPECT_EQ(r.idle_replies, 5u);
-  EXPECT_EQ(r.position_violations, 15u);  // 10 monitoring replies echo the measured, 5 waiting too
+  EXPECT_EQ(r.position_violations, 0u);  // 1e-4 rad from the IPO position in COMMANDING_WAIT: within the delta
   EXPECT_EQ(r.jump_violations, 10u);
+  EXPECT_EQ(r.violations(), 16u);
+  EXPECT_EQ(r.inexact_positions, 15u);  // 10 monitoring replies echo the measured, 5 waiting too
+  EXPECT_EQ(r.observations(), 15u);
   EXPECT_EQ(r.active_replies, 0u);
   EXPECT_NE(std::string(r.first_violation.data()).find("sequenceCounter"), std::string::npos)
       << r.first_violation.data();
@@ -432,6 +438,193 @@ TEST(IiwaSimulation, BooleanIoTravelsBothWaysAndIsCheckedAgainstTheConfiguration
       EXPECT_NE(std::string(r.first_violation.data()).find("IO"), std::string::npos) << r.first_violation.data();
     }
   }
+}
+
+// ---- Clients written the way KUKA's SDK and its example apps behave -------------------------
+
+// A client as KUKA's FRI client SDK 1.15 behaves (its ClientApplication::step() and the
+// LBRJointSineOverlay example, facts from the SDK as published, code written here): every
+// datagram that decodes is processed, duplicates and reordered ones included (the SDK keeps
+// no sequence state); IDLE gets nothing; each other message counts towards the receive
+// multiplier and the receiveMultiplier-th since the last reply is answered, own counter
+// from 0 and +1, reflecting that message; monitoring mirrors commandedJointPosition,
+// COMMANDING_WAIT sends the IPO position, COMMANDING_ACTIVE the IPO position plus a sine
+// offset on joint 2 advanced by every command() call. A datagram that does not decode ends
+// the SDK's step loop: the tests feed it none.
+class SdkLikeClient {
+ public:
+  UdpStatus open() {
+    UdpConfig u;
+    u.bind_address = "127.0.0.1";
+    u.controller_address = "127.0.0.1";
+    return endpoint_.open(u);
+  }
+  void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
+  [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
+  [[nodiscard]] int replies() const { return replies_; }
+  [[nodiscard]] int undecodable() const { return undecodable_; }
+
+  void run(const std::atomic<bool>& stop) {
+    std::array<std::uint8_t, kMaxDatagramSize> in{};
+    std::array<std::uint8_t, kMaxDatagramSize> out{};
+    auto m = std::make_unique<MonitoringMessage>();
+    auto reply = std::make_unique<CommandMessage>();
+    std::uint32_t since_send = 0;
+    std::uint32_t counter = 0;
+    double phi = 0.0;
+    while (!stop.load()) {
+      std::size_t size = 0;
+      if (endpoint_.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+      if (decode_monitoring(in.data(), size, *m) != DecodeStatus::kOk) {
+        ++undecodable_;
+        continue;
+      }
+      *reply = CommandMessage{};
+      reply->header.message_identifier = kCommandMessageId;
+      reply->has_command_data = true;
+      MessageCommandData& data = reply->command_data;
+      data.has_joint_position = true;
+      const SessionState state = m->connection_info.session_state;
+      if (state == SessionState::kIdle) continue;
+      if (state == SessionState::kCommandingActive) {
+        data.joint_position = m->ipo_data.joint_position;
+        data.joint_position[2] += kSineAmplitude * std::sin(phi);
+        phi += kSineStep;
+      } else if (state == SessionState::kCommandingWait) {
+        data.joint_position = m->ipo_data.joint_position;
+        phi = 0.0;
+      } else {
+        data.joint_position = m->monitor_data.commanded_joint_position;
+      }
+      if (++since_send < m->connection_info.receive_multiplier) continue;
+      since_send = 0;
+      reply->header.sequence_counter = counter++;
+      reply->header.reflected_sequence_counter = m->header.sequence_counter;
+      const EncodeResult e = encode_command(*reply, out.data(), out.size());
+      if (e.ok() && endpoint_.reply(out.data(), e.size) == UdpStatus::kOk) ++replies_;
+    }
+  }
+
+  // rad and rad per command() call: 0.8 mrad at most between two replies, inside 2 mrad.
+  static constexpr double kSineAmplitude = 0.02;
+  static constexpr double kSineStep = 0.04;
+
+ private:
+  UdpEndpoint endpoint_;
+  int replies_ = 0;
+  int undecodable_ = 0;
+};
+
+template <class AnyClient>
+SimulatedSunriseReport run_with(AnyClient& client, SimulatedSunrise& sim, SimulatedSunriseConfig config) {
+  EXPECT_EQ(client.open(), UdpStatus::kOk);
+  config.client_port = client.port();
+  EXPECT_EQ(sim.open(config), UdpStatus::kOk);
+  client.accept_controller_port(sim.port());
+  std::atomic<bool> stop{false};
+  std::thread client_thread([&] { client.run(stop); });
+  const SimulatedSunriseReport report = sim.run();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  stop.store(true);
+  client_thread.join();
+  return report;
+}
+
+// KUKA's client answers the duplicates and the reordered messages the network delivers:
+// the controller runs with it, so the simulated one finds no violation in that; with
+// receiveMultiplier 2 and duplicates every window of two messages still gets its reply
+// (its count moves on by one per datagram, so any two in a row hold one reply; a reordered
+// message can take a window's replies into the next, so there the network only duplicates).
+TEST(IiwaSimulation, AClientBehavingLikeKukasSdkIsNoViolation) {
+  for (const std::uint32_t multiplier : {1u, 2u}) {
+    SCOPED_TRACE(multiplier);
+    SdkLikeClient client;
+    SimulatedSunrise sim;
+    SimulatedSunriseConfig c = sim_config(2, {10, 10, 10, 300, 10});
+    c.receive_multiplier = multiplier;
+    c.faults.duplicate = 0.10;
+    c.faults.reorder = multiplier == 1 ? 0.05 : 0.0;
+    c.faults.loss = multiplier == 1 ? 0.02 : 0.0;
+    c.faults.seed = 20251221;
+    const SimulatedSunriseReport r = run_with(client, sim, c);
+    EXPECT_EQ(r.violations(), 0u) << "first: " << r.first_violation.data();
+    EXPECT_GT(r.duplicated, 10u);
+    if (multiplier == 1) {
+      EXPECT_GT(r.reordered, 5u);
+    }
+    // Its answers to duplicates and late arrivals, noted: every duplicate at multiplier 1;
+    // at 2 a duplicate is answered only when its original was not (never stale), and each
+    // shifts the phase of its count off the windows'.
+    if (multiplier == 1) {
+      EXPECT_GE(r.stale_replies, r.duplicated);
+    } else {
+      EXPECT_EQ(r.stale_replies, 0u);
+      EXPECT_GT(r.off_phase_replies, 0u);
+    }
+    EXPECT_EQ(r.inexact_positions + r.garbled_answers + r.ignored_io_writes, 0u);
+    // Every message that arrived was answered: only lost ones miss their reply.
+    EXPECT_EQ(r.missing_replies, r.lost);
+    EXPECT_EQ(static_cast<int>(r.replies), client.replies());
+    EXPECT_EQ(client.undecodable(), 0);
+    EXPECT_GT(r.active_replies, 280u / multiplier);
+  }
+}
+
+// A client that answers every message, each three messages late (its loop runs behind):
+// every reply is late, none is missing.
+TEST(IiwaSimulation, LateRepliesAreLateNotMissing) {
+  UdpEndpoint endpoint;
+  UdpConfig u;
+  u.bind_address = "127.0.0.1";
+  u.controller_address = "127.0.0.1";
+  ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
+  SimulatedSunrise sim;
+  SimulatedSunriseConfig c = sim_config(5, {10, 10, 10, 30, 10});
+  c.client_port = endpoint.bound_port();
+  ASSERT_EQ(sim.open(c), UdpStatus::kOk);
+  endpoint.set_controller_port(sim.port());
+  std::atomic<bool> stop{false};
+  int sent = 0;
+  std::thread late([&] {
+    std::array<std::uint8_t, kMaxDatagramSize> in{};
+    std::array<std::uint8_t, kMaxDatagramSize> out{};
+    auto m = std::make_unique<MonitoringMessage>();
+    std::vector<CommandMessage> queue;
+    std::uint32_t counter = 0;
+    while (!stop.load()) {
+      std::size_t size = 0;
+      if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+      if (decode_monitoring(in.data(), size, *m) != DecodeStatus::kOk) continue;
+      const SessionState state = m->connection_info.session_state;
+      if (state != SessionState::kIdle) {
+        CommandMessage reply;
+        reply.header = {kCommandMessageId, 0, m->header.sequence_counter};
+        reply.has_command_data = true;
+        reply.command_data.has_joint_position = true;
+        reply.command_data.joint_position = state == SessionState::kCommandingWait || state == SessionState::kCommandingActive
+                                                ? m->ipo_data.joint_position
+                                                : m->monitor_data.commanded_joint_position;
+        queue.push_back(reply);
+      }
+      // Three messages behind, IDLE's included, so the last replies leave during IDLE.
+      if (queue.size() > 3 || (state == SessionState::kIdle && !queue.empty())) {
+        CommandMessage reply = queue.front();
+        queue.erase(queue.begin());
+        reply.header.sequence_counter = counter++;
+        const EncodeResult e = encode_command(reply, out.data(), out.size());
+        if (e.ok() && endpoint.reply(out.data(), e.size) == UdpStatus::kOk) ++sent;
+      }
+    }
+  });
+  const SimulatedSunriseReport r = sim.run();
+  stop.store(true);
+  late.join();
+  EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+  EXPECT_EQ(r.observations(), 0u) << r.first_observation.data();
+  EXPECT_EQ(r.replies, 60u);
+  EXPECT_EQ(sent, 60);
+  EXPECT_EQ(r.missing_replies, 0u);
+  EXPECT_EQ(r.late_replies, 60u);
 }
 
 }  // namespace

@@ -211,9 +211,10 @@ void expect_no_violation(const SimulatedKrcReport& r) {
   EXPECT_EQ(r.counter_violations, 0u);
   EXPECT_EQ(r.reflect_violations, 0u);
   EXPECT_EQ(r.field_violations, 0u);
-  EXPECT_EQ(r.position_violations, 0u);
   EXPECT_EQ(r.jump_violations, 0u);
   EXPECT_LE(r.max_command_delta, kMaxStep + SimulatedKrc::kWireQuantization);  // f32 on the wire
+  // Nor anything a real KRC runs with but concerto's remote side never does.
+  EXPECT_EQ(r.observations(), 0u) << "first: " << r.first_observation.data();
 }
 
 TEST(SimulatedKrcModel, TheQualityRampsByOneLevelPerRampStep) {
@@ -383,10 +384,10 @@ TEST(Lwr4Simulation, SurvivesLossBurstsDuplicatesReorderingDelayGarbageAndAStran
   EXPECT_GE(best_ms, kLostAfterPeriods * period_ms);
 }
 
-// A remote side that answers without the session: how it is broken decides what the KRC
-// must report, in exact numbers for a short walk (13 measurements of ramp, 5 in command
-// mode, 5 in monitor mode at the end).
-enum class Broken { kMirrorsMeasured, kJumps, kAnswersEveryDatagram };
+// A remote side that answers without the session: how it departs from concerto's decides
+// what the KRC must report, a violation or an observation, in exact numbers for a short
+// walk (13 measurements of ramp, 5 in command mode, 5 in monitor mode at the end).
+enum class Broken { kMirrorsMeasured, kJumps, kAnswersEveryDatagram, kTorqueFlags };
 
 SimulatedKrcReport run_broken(Broken how, bool duplicate_everything) {
   UdpEndpoint endpoint;
@@ -415,6 +416,7 @@ SimulatedKrcReport run_broken(Broken how, bool duplicate_everything) {
       reply.header.send_sequence = ++counter;
       reply.header.reflected_sequence = m.header.send_sequence;
       reply.flags = command_flags::kJointPosition;
+      if (how == Broken::kTorqueFlags) reply.flags |= command_flags::kJointTorque;
       for (std::size_t k = 0; k < static_cast<std::size_t>(kJoints); ++k) {
         reply.joint_position[k] = how == Broken::kMirrorsMeasured
                                       ? m.measured_joint_position[k]
@@ -431,38 +433,221 @@ SimulatedKrcReport run_broken(Broken how, bool duplicate_everything) {
   return r;
 }
 
-TEST(Lwr4Simulation, TheKrcCatchesBrokenRemoteSides) {
+TEST(Lwr4Simulation, TheKrcCatchesBrokenRemoteSidesAndNotesTheRest) {
   {
-    // msrJntPos (1e-4 off the command) sent back in monitor mode: 13 + 5 violations; in
-    // command mode it is within the step limit and applied.
+    // msrJntPos (1e-4 off the command) sent back in monitor mode, as FRILibrary does: the
+    // KRC commands nothing there, so 13 + 5 observations and no violation; in command mode
+    // it is within the step limit and applied.
     const SimulatedKrcReport r = run_broken(Broken::kMirrorsMeasured, false);
     EXPECT_EQ(r.messages, 23u);
-    EXPECT_EQ(r.position_violations, 18u);
-    EXPECT_EQ(r.jump_violations, 0u);
+    EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+    EXPECT_EQ(r.inexact_positions, 18u);
+    EXPECT_EQ(r.observations(), 18u);
     EXPECT_EQ(r.command_replies, 5u);
-    EXPECT_NE(std::string(r.first_violation.data()).find("monitor mode"), std::string::npos)
-        << r.first_violation.data();
+    EXPECT_NE(std::string(r.first_observation.data()).find("monitor mode"), std::string::npos)
+        << r.first_observation.data();
   }
   {
     // A 0.3 rad jump at every command-mode measurement: refused each time, command mode
     // left at the next measurement and entered again at the one after (quality PERFECT).
     const SimulatedKrcReport r = run_broken(Broken::kJumps, false);
     EXPECT_EQ(r.jump_violations, 5u);
+    EXPECT_EQ(r.violations(), 5u);
     EXPECT_EQ(r.command_replies, 0u);
     EXPECT_EQ(r.command_entries, 5u);
     EXPECT_EQ(r.command_drops, 4u);
-    EXPECT_EQ(r.position_violations, 0u);
+    EXPECT_EQ(r.observations(), 0u) << r.first_observation.data();
     EXPECT_EQ(r.messages, 13u + 5u + 4u + 5u);
   }
   {
-    // Every datagram sent twice and answered twice: the second answer reflects a counter
-    // already answered, every time.
+    // Every datagram sent twice and answered twice, as FRILibrary answers: the second answer
+    // reflects a counter already answered, every time, an observation; nothing is missing.
     const SimulatedKrcReport r = run_broken(Broken::kAnswersEveryDatagram, true);
     EXPECT_EQ(r.duplicated, r.messages);
-    EXPECT_EQ(r.reflect_violations, r.messages);
-    EXPECT_EQ(r.counter_violations, 0u);
+    EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+    EXPECT_EQ(r.stale_replies, r.messages);
+    EXPECT_EQ(r.observations(), r.messages);
     EXPECT_EQ(r.replies, 2 * r.messages);
+    EXPECT_EQ(r.missing_replies, 0u);
+    EXPECT_EQ(r.command_replies, 10u);  // both answers to each of the 5 applied
   }
+  {
+    // cmdFlags asking for a torque the position-controlled arm does not take: in monitor
+    // mode an observation (18), in command mode a violation, not applied (5).
+    const SimulatedKrcReport r = run_broken(Broken::kTorqueFlags, false);
+    EXPECT_EQ(r.messages, 23u);
+    EXPECT_EQ(r.field_violations, 5u);
+    EXPECT_EQ(r.violations(), 5u);
+    EXPECT_EQ(r.monitor_flag_differences, 18u);
+    EXPECT_EQ(r.command_replies, 0u);
+    EXPECT_NE(std::string(r.first_violation.data()).find("cmdFlags"), std::string::npos) << r.first_violation.data();
+  }
+}
+
+// ---- A remote side written the way Stanford's FRILibrary behaves ----------------------------
+
+// A remote side as Stanford's FRILibrary (Kroeger, 2014) behaves, which runs real KRCs
+// (facts from its published KRCCommunicationThreadMain, UDPSocket, SetControlScheme and
+// StartRobot; code written here): it answers every datagram it receives at once, duplicates
+// and reordered ones included (it keeps no sequence state), its own counter from 1 and +1,
+// reflecting the datagram's counter, to the sender of the last datagram; its first reply
+// carries cmdFlags 0 (the control scheme is set once the application starts the robot, in
+// monitor mode, then JNTPOS); in monitor mode jntPos is the measured position (its
+// SetControlScheme sets the commanded to the measured positions); in command mode the
+// application's command, which starts at the measured position at entry and here moves
+// joint 0 by 1 mrad per new measurement.
+class FriLibraryLikeRemoteSide {
+ public:
+  UdpStatus open() {
+    UdpConfig u;
+    u.bind_address = "127.0.0.1";
+    u.controller_address = "127.0.0.1";
+    return endpoint_.open(u);
+  }
+  void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
+  [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
+  [[nodiscard]] int replies() const { return replies_; }
+
+  void run(const std::atomic<bool>& stop) {
+    std::array<std::uint8_t, 2048> in{};
+    std::array<std::uint8_t, kCommandSize> out{};
+    Measurement m;
+    Command command;  // what the application last set
+    std::uint16_t counter = 0;
+    std::uint16_t last_new = 0;
+    bool seen = false;
+    bool commanding = false;
+    while (!stop.load()) {
+      std::size_t size = 0;
+      if (endpoint_.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+      if (decode_measurement(in.data(), size, m) != CodecStatus::kOk) continue;
+      // The application's thread acts once per new measurement (a duplicate repeats the
+      // last command); the communication thread answers every datagram.
+      const bool fresh = !seen || static_cast<std::int16_t>(m.header.send_sequence - last_new) > 0;
+      if (fresh) {
+        if (m.state == State::kCommand) {
+          if (!commanding) command.joint_position = m.measured_joint_position;
+          command.joint_position[0] += 0.001F;
+          commanding = true;
+        } else {
+          command.joint_position = m.measured_joint_position;
+          commanding = false;
+        }
+        if (seen) command.flags = command_flags::kJointPosition;  // StartRobot after the first tick
+        last_new = m.header.send_sequence;
+        seen = true;
+      }
+      Command reply = command;
+      reply.header.send_sequence = ++counter;
+      reply.header.reflected_sequence = m.header.send_sequence;
+      reply.header.packet_size = static_cast<std::uint16_t>(kCommandSize);
+      reply.header.datagram_id = kCommandId;
+      if (encode_command(reply, out.data(), out.size()) == CodecStatus::kOk &&
+          endpoint_.reply(out.data(), kCommandSize) == UdpStatus::kOk) {
+        ++replies_;
+      }
+    }
+  }
+
+ private:
+  UdpEndpoint endpoint_;
+  int replies_ = 0;
+};
+
+template <class AnyRemoteSide>
+SimulatedKrcReport run_with(AnyRemoteSide& remote, SimulatedKrc& krc, SimulatedKrcConfig config) {
+  EXPECT_EQ(remote.open(), UdpStatus::kOk);
+  config.client_port = remote.port();
+  EXPECT_EQ(krc.open(config), UdpStatus::kOk);
+  remote.accept_controller_port(krc.port());
+  std::atomic<bool> stop{false};
+  std::thread remote_thread([&] { remote.run(stop); });
+  const SimulatedKrcReport report = krc.run();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  stop.store(true);
+  remote_thread.join();
+  return report;
+}
+
+// FRILibrary's first reply with cmdFlags 0, its measured position in monitor mode and its
+// answers to duplicated and reordered measurements are what real KRCs run with: no
+// violation; command mode entered, every command applied.
+TEST(Lwr4Simulation, ARemoteSideBehavingLikeFriLibraryIsNoViolation) {
+  FriLibraryLikeRemoteSide remote;
+  SimulatedKrc krc;
+  SimulatedKrcConfig c = krc_config(5, 100, 10);
+  c.faults.network.duplicate = 0.10;
+  c.faults.network.reorder = 0.05;
+  c.faults.network.seed = 20251222;
+  const SimulatedKrcReport r = run_with(remote, krc, c);
+  EXPECT_EQ(r.violations(), 0u) << "first: " << r.first_violation.data();
+  EXPECT_GT(r.duplicated, 5u);
+  EXPECT_GT(r.reordered, 3u);
+  EXPECT_EQ(r.missing_replies, 0u);
+  // What it does that concerto's remote side does not, noted: the measured position and the
+  // first reply's flags in monitor mode, the answers to duplicates and late arrivals.
+  EXPECT_EQ(r.monitor_flag_differences, 1u);
+  EXPECT_GE(r.inexact_positions, 13u);
+  EXPECT_GE(r.stale_replies, r.duplicated);
+  EXPECT_GE(r.command_entries, 1u);
+  EXPECT_GT(r.command_replies, 80u);
+  EXPECT_EQ(static_cast<int>(r.replies), remote.replies());
+}
+
+// A remote side that answers every measurement three measurements late: every reply is
+// late, and only the last three (never sent: no measurement followed them) are missing.
+TEST(Lwr4Simulation, LateRepliesAreLateNotMissing) {
+  UdpEndpoint endpoint;
+  UdpConfig u;
+  u.bind_address = "127.0.0.1";
+  u.controller_address = "127.0.0.1";
+  ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
+  SimulatedKrc krc;
+  SimulatedKrcConfig c = krc_config(5, 5, 5);
+  c.max_messages = 60;  // the late replies keep the quality down: monitor mode throughout
+  c.client_port = endpoint.bound_port();
+  ASSERT_EQ(krc.open(c), UdpStatus::kOk);
+  endpoint.set_controller_port(krc.port());
+  std::atomic<bool> stop{false};
+  int sent = 0;
+  std::thread late([&] {
+    std::array<std::uint8_t, 2048> in{};
+    std::array<std::uint8_t, kCommandSize> out{};
+    Measurement m;
+    std::vector<Command> queue;
+    std::uint16_t counter = 0;
+    while (!stop.load()) {
+      std::size_t size = 0;
+      if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+      if (decode_measurement(in.data(), size, m) != CodecStatus::kOk) continue;
+      Command reply;
+      reply.header.reflected_sequence = m.header.send_sequence;
+      reply.header.packet_size = static_cast<std::uint16_t>(kCommandSize);
+      reply.header.datagram_id = kCommandId;
+      reply.flags = command_flags::kJointPosition;
+      for (std::size_t k = 0; k < static_cast<std::size_t>(kJoints); ++k)
+        reply.joint_position[k] = m.commanded_joint_position[k] + m.commanded_joint_position_offset[k];
+      queue.push_back(reply);
+      if (queue.size() > 3) {
+        reply = queue.front();
+        queue.erase(queue.begin());
+        reply.header.send_sequence = ++counter;
+        if (encode_command(reply, out.data(), out.size()) == CodecStatus::kOk &&
+            endpoint.reply(out.data(), kCommandSize) == UdpStatus::kOk)
+          ++sent;
+      }
+    }
+  });
+  const SimulatedKrcReport r = krc.run();
+  stop.store(true);
+  late.join();
+  EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+  EXPECT_EQ(r.messages, 60u);
+  EXPECT_EQ(r.command_entries, 0u);
+  EXPECT_EQ(r.replies, 57u);
+  EXPECT_EQ(sent, 57);
+  EXPECT_EQ(r.late_replies, 57u);
+  EXPECT_EQ(r.missing_replies, 3u);
 }
 
 }  // namespace
