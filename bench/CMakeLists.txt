@@ -29,6 +29,13 @@ target_link_libraries(fri_codec_bench PRIVATE benchmark::benchmark concerto_fri 
 add_executable(fri_session_bench fri_session_bench.cpp)
 target_link_libraries(fri_session_bench PRIVATE benchmark::benchmark concerto_fri concerto_robots concerto_warnings)
 
+# concerto-fri-backlog: DualArmLink against the simulated Sunrise with each iiwa backlog
+# policy (answer every due message in order, or only the newest), interleaved, optionally
+# under load: replies on time, late and missing (board/README.md: the measurement behind
+# the choice).
+add_executable(concerto-fri-backlog fri_backlog.cpp)
+target_link_libraries(concerto-fri-backlog PRIVATE concerto_fri Threads::Threads concerto_warnings)
+
 # Whole cycles of the nested skill composition of the skill-model issue: assembly and solve.
 add_executable(skill_cycle_bench skill_cycle_bench.cpp)
 target_include_directories(skill_cycle_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -335,6 +335,13 @@ void print_fri_report(const concerto::board::FriAssembly& run, bool real_control
               static_cast<unsigned long long>(run.held_cycles()[0]), static_cast<unsigned long long>(run.holds()[0]),
               static_cast<unsigned long long>(run.held_cycles()[1]), static_cast<unsigned long long>(run.holds()[1]),
               static_cast<unsigned long long>(c.iiwa_overdue_cycles), static_cast<unsigned long long>(c.lwr_overdue_cycles));
+  std::printf("  foreign datagrams dropped (another address, or another port of the controller's once pinned): iiwa %u, "
+              "LWR4 %u; controllers pinned: iiwa %u, LWR4 %u; iiwa replies to a backlog %llu, skipped %u; iiwa IO writes "
+              "refused %u\n",
+              run.link().iiwa_endpoint().foreign_datagrams(), run.link().lwr_endpoint().foreign_datagrams(),
+              run.link().iiwa_endpoint().pins(), run.link().lwr_endpoint().pins(),
+              static_cast<unsigned long long>(c.iiwa_backlog_replies), run.link().iiwa().skipped_replies(),
+              run.link().iiwa().refused_io_writes());
   if (real_controllers) return;
   std::printf("  simulated Sunrise: %u messages, %u replies in COMMANDING_ACTIVE, %u late, %u missing, %u contract "
               "violations%s%s, %u observations, largest step %.3f mrad\n",

@@ -232,7 +232,10 @@ void FriAssembly::exchange_grippers_in() noexcept {
 
 void FriAssembly::exchange_grippers_out() noexcept {
   for (std::size_t a = 0; a < 2; ++a) gripper_signals_[a].write(io_.grippers[a]);
-  link_->set_iiwa_boolean_output(cell::kGripperCloseBit, gripper_signals_[kIiwaArm].close_output());
+  // Refused while the Sunrise controller lists no such output (its FRI IO configuration
+  // lacks it): counted by the session (refused_io_writes), the gripper then never closes and
+  // the grasp's end switch never comes.
+  (void)link_->set_iiwa_boolean_output(cell::kGripperCloseBit, gripper_signals_[kIiwaArm].close_output());
   link_->set_lwr_krl_booleans(
       static_cast<std::uint16_t>(gripper_signals_[kLwrArm].close_output() ? 1u << cell::kGripperCloseBit : 0u));
 }

@@ -131,17 +131,50 @@ void DualArmLink::begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_d
   if (lwr_overdue_) ++counters_.lwr_overdue_cycles;
 }
 
-// Every datagram queued: under kIiwaPackets the newest one due a reply clocks the cycle
-// (older ones, queued behind a stall, would only be answered late); under kLocalTimer each
-// one due a reply is answered at once with the last command.
+// A valid message pins the iiwa's controller; IDLE (its session over) releases it.
+void DualArmLink::follow_iiwa_pin(IiwaMessageNote note) noexcept {
+  if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kNoReplyDue) return;
+  if (iiwa_.session_state() == SessionState::kIdle) {
+    iiwa_udp_.release_pin();
+  } else if (!iiwa_udp_.pinned()) {
+    iiwa_udp_.pin_to_last_sender();
+  }
+}
+
+void DualArmLink::follow_lwr_pin() noexcept {
+  if (lwr_.state() == lwr4::State::kOff) {
+    lwr_udp_.release_pin();
+  } else if (!lwr_udp_.pinned()) {
+    lwr_udp_.pin_to_last_sender();
+  }
+}
+
+// Every datagram queued: under kIiwaPackets the newest one due a reply clocks the cycle, an
+// older due one is answered (kAnswerEach) the moment a newer datagram is read, with the last
+// command; under kLocalTimer each one due a reply is answered at once with the last command.
 bool DualArmLink::drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept {
   for (;;) {
     std::size_t size = 0;
     const UdpStatus status = iiwa_udp_.receive(buffer_, sizeof buffer_, size, 0);
-    if (status == UdpStatus::kTimeout) return true;
+    if (status == UdpStatus::kTimeout) {
+      // Nothing more waiting and the controller silent for the loss limit: its session is
+      // over, a new one may come from another port. (Judged once the queue is read: after a
+      // stall of this loop its messages are waiting, and it was not silent.)
+      if (iiwa_udp_.pinned() && iiwa_.connection_lost(now_ns)) iiwa_udp_.release_pin();
+      return true;
+    }
     if (status == UdpStatus::kTruncated) continue;  // counted by the endpoint
     if (status != UdpStatus::kOk) return false;
+    if (iiwa_reply_pending_ && config_.iiwa_backlog == IiwaBacklog::kAnswerEach) {
+      // A newer datagram behind the due one: answer that one first, as its turn came, with
+      // the last command (the controller ran for none of them since; the robot holds).
+      iiwa_reply_pending_ = false;
+      const std::uint64_t before = counters_.iiwa_replies;
+      reply_iiwa(iiwa_command_);
+      counters_.iiwa_backlog_replies += counters_.iiwa_replies - before;
+    }
     const IiwaMessageNote note = iiwa_.on_datagram(buffer_, size, now_ns);
+    follow_iiwa_pin(note);
     if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kNoReplyDue) continue;
     if (config_.clock == CycleClock::kLocalTimer) {
       if (note == IiwaMessageNote::kReplyDue) reply_iiwa(carried_forward(iiwa_command_, now_ns, cycle_period_ns()));
@@ -160,7 +193,10 @@ bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
   for (;;) {
     std::size_t size = 0;
     const UdpStatus status = lwr_udp_.receive(buffer_, sizeof buffer_, size, 0);
-    if (status == UdpStatus::kTimeout) return true;
+    if (status == UdpStatus::kTimeout) {
+      if (lwr_udp_.pinned() && lwr_.connection_lost(now_ns)) lwr_udp_.release_pin();  // as the iiwa's
+      return true;
+    }
     if (status == UdpStatus::kTruncated) {
       ++counters_.lwr_malformed;
       continue;
@@ -172,6 +208,7 @@ bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
     }
     lwr_.on_measurement(lwr_scratch_, now_ns);
     if (!lwr_.reply_due()) continue;  // stale: nothing of it is used
+    follow_lwr_pin();
     lwr_message_ = lwr_scratch_;
     const Eigen::Matrix<double, 6, 1> w = lwr4::tcp_wrench_in_xyz_order(lwr_message_.estimated_external_tcp_wrench);
     lwr_wrench_.force = w.head<3>();
@@ -181,8 +218,8 @@ bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
     // Its faults (a clamped step, a non-finite command) are counted by the session.
     (void)lwr_.make_reply(carried_forward(lwr_command_, now_ns, cycle_period_ns()), lwr_reply_);
     lwr_overdue_ = false;  // it stands at this reply's position now
-    if (lwr4::encode_command(lwr_reply_, buffer_, sizeof buffer_) != lwr4::CodecStatus::kOk ||
-        lwr_udp_.reply(buffer_, lwr4::kCommandSize) != UdpStatus::kOk) {
+    if (lwr4::encode_command(lwr_reply_, send_buffer_, sizeof send_buffer_) != lwr4::CodecStatus::kOk ||
+        lwr_udp_.reply(send_buffer_, lwr4::kCommandSize) != UdpStatus::kOk) {
       ++counters_.send_errors;
     } else {
       ++counters_.lwr_replies;
@@ -193,8 +230,8 @@ bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
 void DualArmLink::reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept {
   if (iiwa_.make_reply(command, iiwa_reply_) == IiwaReplyNote::kNotDue) return;
   iiwa_overdue_ = false;
-  const EncodeResult encoded = encode_command(iiwa_reply_, buffer_, sizeof buffer_);
-  if (!encoded.ok() || iiwa_udp_.reply(buffer_, encoded.size) != UdpStatus::kOk) {
+  const EncodeResult encoded = encode_command(iiwa_reply_, send_buffer_, sizeof send_buffer_);
+  if (!encoded.ok() || iiwa_udp_.reply(send_buffer_, encoded.size) != UdpStatus::kOk) {
     ++counters_.send_errors;
   } else {
     ++counters_.iiwa_replies;

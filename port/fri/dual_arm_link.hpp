@@ -34,6 +34,20 @@
 // restarts from rest where it stands. Without a late message the test holds nothing as long
 // as the robot is planned within kOverdueStepShare max_step / (2 T) per joint.
 //
+// A backlog (several iiwa messages queued when the loop wakes, after a host stall): every
+// message the receive multiplier makes due is answered, in order, as KUKA's client answers
+// each message it reads: an older one the moment a newer one is read, with the last
+// command (held: the controller never ran for it), the newest by the cycle it clocks
+// (IiwaBacklog::kAnswerEach; board/README.md has the measurement behind the choice).
+//
+// The controllers' addresses and ports: with a controller port of 0 (any, as for real
+// controllers, whose source ports are not known beforehand) each endpoint is pinned to the
+// source of its robot's first valid message (accepted by its session) and released after
+// the connection-loss silence (IiwaSessionConfig::lost_after_periods of the iiwa's periods,
+// lwr4::SessionConfig::lost_after_periods of the LWR4's) or when the iiwa's session is
+// IDLE or the LWR4's FRI is OFF, so a restarted controller on a new port is taken again;
+// datagrams from anyone else are counted (foreign_datagrams()) and ignored.
+//
 // No allocation, no exceptions; wait_cycle() blocks in ppoll (this is the transport, not
 // the controller's cycle).
 #pragma once
@@ -53,6 +67,12 @@ namespace concerto::fri {
 
 enum class CycleClock : std::uint8_t { kIiwaPackets, kLocalTimer };
 
+// kIiwaPackets: what a backlog of due iiwa messages gets.
+enum class IiwaBacklog : std::uint8_t {
+  kAnswerEach,    // every due message answered, in order (KUKA's client; the default)
+  kAnswerNewest,  // only the newest: the older get no reply (IiwaSession::skipped_replies)
+};
+
 struct DualArmLinkConfig {
   UdpConfig iiwa_udp;  // bind_port kIiwaDefaultPort on a real cell
   UdpConfig lwr_udp;   // bind_port lwr4::kDefaultPort
@@ -67,6 +87,7 @@ struct DualArmLinkConfig {
   // cell waits for its clock; set it to the controller's sample age limit, so the timer
   // starts when the iiwa's silence becomes a fault the controller acts on.
   std::int64_t fallback_after_ns = 0;
+  IiwaBacklog iiwa_backlog = IiwaBacklog::kAnswerEach;
 };
 
 enum class DualArmLinkStatus : std::uint8_t {
@@ -96,6 +117,7 @@ struct DualArmLinkCounters {
   std::uint64_t cycles = 0;
   std::uint64_t timer_cycles = 0;        // kIiwaPackets: cycles the fallback timer drove
   std::uint64_t iiwa_replies = 0;
+  std::uint64_t iiwa_backlog_replies = 0;  // of those, to a due message a newer one arrived behind
   std::uint64_t lwr_replies = 0;
   std::uint64_t lwr_malformed = 0;       // LWR4 datagrams that did not decode
   std::uint64_t send_errors = 0;         // replies the socket refused
@@ -125,8 +147,11 @@ class DualArmLink {
   void send(const JointCommand<kIiwaJoints>& iiwa, const JointCommand<lwr4::kJoints>& lwr) noexcept;
 
   // Digital outputs in the replies from now on: the iiwa's boolean_outputs[index]
-  // (IiwaSessionConfig), the LWR4's KRL flags.
-  void set_iiwa_boolean_output(std::size_t index, bool value) noexcept { iiwa_.set_boolean_output(index, value); }
+  // (IiwaSessionConfig; written only while the Sunrise controller lists it: the status
+  // says, a refusal is counted by the session), the LWR4's KRL flags.
+  [[nodiscard]] IiwaIoStatus set_iiwa_boolean_output(std::size_t index, bool value) noexcept {
+    return iiwa_.set_boolean_output(index, value);
+  }
   void set_lwr_krl_booleans(std::uint16_t flags) noexcept { lwr_.set_krl_booleans(flags); }
 
   // The cycle's period (ns): the iiwa's sendPeriod x receiveMultiplier once known under
@@ -151,6 +176,10 @@ class DualArmLink {
   // Each returns false on a socket error.
   bool drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept;
   bool drain_lwr(std::int64_t now_ns) noexcept;
+  // The pins of both endpoints after a message their session accepted (or before reading:
+  // the release after the silence).
+  void follow_iiwa_pin(IiwaMessageNote note) noexcept;
+  void follow_lwr_pin() noexcept;
   void reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept;
   void begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_driven) noexcept;
   [[nodiscard]] std::int64_t fallback_after_ns() const noexcept;
@@ -167,7 +196,8 @@ class DualArmLink {
   lwr4::Command lwr_reply_;
   JointCommand<kIiwaJoints> iiwa_command_;
   JointCommand<lwr4::kJoints> lwr_command_;
-  std::uint8_t buffer_[kMaxDatagramSize]{};
+  std::uint8_t buffer_[kMaxDatagramSize]{};       // the datagram received
+  std::uint8_t send_buffer_[kMaxDatagramSize]{};  // the reply encoded (a backlog's reply goes out between a receive and its decode)
   bool iiwa_reply_pending_ = false;  // the cycle's driving iiwa message waits for send()
   bool iiwa_overdue_ = false;        // held until its next reply (see CycleTick)
   bool lwr_overdue_ = false;

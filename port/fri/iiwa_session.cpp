@@ -68,6 +68,17 @@ const char* to_string(IiwaMessageNote note) noexcept {
   return "unknown";
 }
 
+const char* to_string(IiwaIoStatus status) noexcept {
+  switch (status) {
+    case IiwaIoStatus::kOk: return "ok";
+    case IiwaIoStatus::kNotConfigured: return "no boolean output configured at this index";
+    case IiwaIoStatus::kNotListed: return "the controller lists no IO of this name";
+    case IiwaIoStatus::kNotAnOutput: return "the controller lists this IO as an input";
+    case IiwaIoStatus::kNotBoolean: return "the controller lists this IO with another type";
+  }
+  return "unknown";
+}
+
 const char* to_string(IiwaReplyNote note) noexcept {
   switch (note) {
     case IiwaReplyNote::kAsCommanded: return "as commanded";
@@ -97,13 +108,18 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
     // Serial-number arithmetic on the 32-bit counter, so the wrap at 2^32 is no jump.
     const auto ahead = static_cast<std::int32_t>(m.header.sequence_counter - last_sequence_);
     if (ahead <= 0) {
-      if (static_cast<std::uint32_t>(-static_cast<std::int64_t>(ahead)) <= kReorderWindow) {
+      // A little behind is a duplicate or a reordered datagram, unless the controller was
+      // silent for the loss limit: then it restarted and counts anew (a restarted controller's
+      // counter means nothing against the old one's). A counter ahead goes on as before.
+      if (static_cast<std::uint32_t>(-static_cast<std::int64_t>(ahead)) <= kReorderWindow && !connection_lost(now_ns)) {
         ++stale_;
         return IiwaMessageNote::kStale;
       }
       ++resyncs_;
+      has_phase_ = false;  // a new count: a new phase
     }
   }
+  if (reply_due_) ++skipped_;  // the last message's reply was never made
   reply_due_ = false;
   received_ = true;
   last_sequence_ = m.header.sequence_counter;
@@ -132,6 +148,7 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
   client_command_mode_ =
       m.has_ipo_data && m.ipo_data.has_client_command_mode ? m.ipo_data.client_command_mode : ClientCommandMode::kNone;
   read_inputs(m);
+  read_outputs(m);
 
   if (!m.has_connection_info) {
     ++incomplete_;
@@ -148,11 +165,12 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
   // the IPO position again.
   if (session_state_ != SessionState::kCommandingActive) commanding_ = false;
   if (session_state_ == SessionState::kIdle) {
-    since_reply_ = 0;
+    has_phase_ = false;  // the next session counts from its first message
     return IiwaMessageNote::kNoReplyDue;
   }
 
-  ++since_reply_;
+  // The phase counts every message of the controller's, complete or not.
+  const bool due = due_in_phase(m.header.sequence_counter);
   bool source_ok = false;
   if (is_monitoring(session_state_)) {
     source_ok = m.has_monitor_data && data.has_commanded_joint_position && all_finite(data.commanded_joint_position);
@@ -164,9 +182,27 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
     ++incomplete_;
     return IiwaMessageNote::kIncomplete;
   }
-  if (since_reply_ < receive_multiplier_) return IiwaMessageNote::kNoReplyDue;
+  if (!due) return IiwaMessageNote::kNoReplyDue;
   reply_due_ = true;
   return IiwaMessageNote::kReplyDue;
+}
+
+// The first message after the start, IDLE, a resynchronization or a new multiplier n opens
+// a window of n: its n-th message is due, then every n-th by sequenceCounter. A lost due
+// message is not made up for by the next one (that would answer off the controller's
+// phase); serial arithmetic, so the wrap at 2^32 is no jump.
+bool IiwaSession::due_in_phase(std::uint32_t sequence) noexcept {
+  const std::uint32_t n = receive_multiplier_;
+  if (!has_phase_ || n != phase_multiplier_) {
+    next_due_ = sequence + (n - 1);
+    phase_multiplier_ = n;
+    has_phase_ = true;
+  }
+  const auto passed = static_cast<std::int32_t>(sequence - next_due_);
+  if (passed > 0) next_due_ += (static_cast<std::uint32_t>(passed) + n - 1) / n * n;
+  if (sequence != next_due_) return false;
+  next_due_ += n;
+  return true;
 }
 
 namespace {
@@ -195,8 +231,33 @@ void IiwaSession::read_inputs(const MonitoringMessage& m) noexcept {
   }
 }
 
-void IiwaSession::set_boolean_output(std::size_t index, bool value) noexcept {
-  if (index < kMaxBooleanIos) outputs_[index] = value;
+// What the message lists for each configured output, as KUKA's SDK looks an IO up before
+// it writes one: by name; a boolean with a digital value; an output.
+void IiwaSession::read_outputs(const MonitoringMessage& m) noexcept {
+  for (std::size_t i = 0; i < kMaxBooleanIos; ++i) {
+    const char* name = config_.boolean_outputs[i];
+    IiwaIoStatus status = name == nullptr ? IiwaIoStatus::kNotConfigured : IiwaIoStatus::kNotListed;
+    if (name != nullptr && m.has_monitor_data) {
+      const MessageMonitorData& data = m.monitor_data;
+      for (std::size_t k = 0; k < data.read_io_request_count && k < data.read_io_request.size(); ++k) {
+        const FriIOValue& io = data.read_io_request[k];
+        if (!same_name(name, io.name)) continue;
+        status = io.type != IOType::kBoolean || !io.has_digital_value ? IiwaIoStatus::kNotBoolean
+                 : io.direction != IODirection::kOutput              ? IiwaIoStatus::kNotAnOutput
+                                                                      : IiwaIoStatus::kOk;
+        break;
+      }
+    }
+    output_status_[i] = status;
+  }
+}
+
+IiwaIoStatus IiwaSession::set_boolean_output(std::size_t index, bool value) noexcept {
+  if (index >= kMaxBooleanIos || config_.boolean_outputs[index] == nullptr) return IiwaIoStatus::kNotConfigured;
+  outputs_[index] = value;
+  const IiwaIoStatus status = output_status_[index];
+  if (status != IiwaIoStatus::kOk) ++refused_io_;
+  return status;
 }
 
 bool IiwaSession::boolean_input(std::size_t index, bool& value) const noexcept {
@@ -205,11 +266,12 @@ bool IiwaSession::boolean_input(std::size_t index, bool& value) const noexcept {
   return true;
 }
 
-// COMMANDING_ACTIVE: every configured boolean output, at its present value.
+// COMMANDING_ACTIVE: every configured boolean output the message answered lists, at its
+// present value; the others never reach the wire.
 void IiwaSession::add_outputs(MessageCommandData& data) const noexcept {
   for (std::size_t i = 0; i < kMaxBooleanIos && data.write_io_request_count < data.write_io_request.size(); ++i) {
+    if (output_status_[i] != IiwaIoStatus::kOk) continue;
     const char* name = config_.boolean_outputs[i];
-    if (name == nullptr) continue;
     FriIOValue& io = data.write_io_request[data.write_io_request_count++];
     io.name.length = std::strlen(name);
     std::memcpy(io.name.chars.data(), name, io.name.length);
@@ -223,7 +285,6 @@ void IiwaSession::add_outputs(MessageCommandData& data) const noexcept {
 IiwaReplyNote IiwaSession::make_reply(const JointCommand<kIiwaJoints>& desired, CommandMessage& out) noexcept {
   if (!reply_due_) return IiwaReplyNote::kNotDue;
   reply_due_ = false;
-  since_reply_ = 0;
 
   out = CommandMessage{};
   out.header.message_identifier = kCommandMessageId;

@@ -3,13 +3,18 @@
 // contract of ../shared/fri/WIRE.md section 1 asks for. No I/O here (the transport sends the
 // bytes), no allocation, noexcept; the transport clocks it with the robot's packets.
 //
-// Contract, per monitoring message (a reply is due only on every receiveMultiplier-th one):
+// Contract, per monitoring message (a reply is due only on every receiveMultiplier-th one,
+// counted by the controller's sequenceCounter from the first message the session accepted,
+// so the phase stays the controller's whatever is lost, duplicated or queued; KUKA's SDK
+// answers the receiveMultiplier-th datagram it receives, the same phase without faults):
 //  - IDLE: nothing is sent;
 //  - MONITORING_WAIT, MONITORING_READY: commandedJointPosition mirrored as jointPosition;
 //  - COMMANDING_WAIT: exactly ipoData.jointPosition (plus a zero jointTorque or a zero
 //    Cartesian wrench when the client command mode is TORQUE or WRENCH);
 //  - COMMANDING_ACTIVE: the controller's position, starting from ipoData.jointPosition and
-//    moving at most max_step per reply, inside the joint limits; its torque in TORQUE mode.
+//    moving at most max_step per reply, inside the joint limits; its torque in TORQUE mode;
+//    the configured boolean outputs that the message answered lists as boolean outputs in
+//    its readIORequest (KUKA's SDK refuses to write any other: the controller has none).
 // Header: id 0x34001, own sequenceCounter from 0 and +1 per reply, reflectedSequenceCounter
 // = the monitoring message's sequenceCounter. No NaN or infinity is ever written.
 #pragma once
@@ -44,8 +49,8 @@ struct IiwaSessionConfig {
   int lost_after_periods = 3;
   // Boolean IOs of the Sunrise project's FRI IO configuration the client exchanges, by
   // name (nullptr: none): outputs are written in every COMMANDING_ACTIVE reply (the only
-  // state in which the controller takes IO writes), inputs read from every monitoring
-  // message's readIORequest.
+  // state in which the controller takes IO writes) whose message lists them as boolean
+  // outputs, inputs read from every monitoring message's readIORequest.
   std::array<const char*, kMaxBooleanIos> boolean_outputs{};
   std::array<const char*, kMaxBooleanIos> boolean_inputs{};
 };
@@ -95,11 +100,29 @@ enum class IiwaReplyNote : std::uint8_t {
 
 [[nodiscard]] const char* to_string(IiwaReplyNote note) noexcept;
 
+// Whether a boolean output the caller sets reaches the controller: the controller's last
+// accepted monitoring message decides (its readIORequest lists the IOs of the FRI IO
+// configuration, each with its type and direction).
+enum class IiwaIoStatus : std::uint8_t {
+  kOk,             // listed as a boolean output: written in COMMANDING_ACTIVE replies
+  kNotConfigured,  // no boolean_outputs name at this index: ignored
+  kNotListed,      // the controller lists no IO of that name (or no message yet): refused
+  kNotAnOutput,    // listed as an input: refused
+  kNotBoolean,     // listed with another type (digital, analog) or without a digital value: refused
+};
+
+[[nodiscard]] const char* to_string(IiwaIoStatus status) noexcept;
+
 class IiwaSession {
  public:
-  explicit IiwaSession(const IiwaSessionConfig& config) noexcept : config_(config) {}
+  explicit IiwaSession(const IiwaSessionConfig& config) noexcept : config_(config) {
+    output_status_.fill(IiwaIoStatus::kNotListed);  // no message yet
+  }
 
-  // A decoded monitoring message received at now_ns (monotonic clock, ns).
+  // A decoded monitoring message received at now_ns (monotonic clock, ns). One whose
+  // sequenceCounter is not newer than the last accepted one, by at most kReorderWindow, is
+  // stale (kStale); further behind, or behind at all after the connection-loss silence,
+  // starts the count anew (a restarted controller).
   [[nodiscard]] IiwaMessageNote on_monitoring(const MonitoringMessage& m, std::int64_t now_ns) noexcept;
 
   // The same from the datagram's bytes, decoded into the session's own message buffer.
@@ -127,9 +150,10 @@ class IiwaSession {
   [[nodiscard]] const IiwaJointArray& ipo_position() const noexcept { return ipo_position_; }
   // The joint position of the last reply (rad).
   [[nodiscard]] const IiwaJointArray& last_sent_position() const noexcept { return sent_position_; }
-  // The value of boolean_outputs[index] from now on (false until set; an index without a
-  // name is ignored).
-  void set_boolean_output(std::size_t index, bool value) noexcept;
+  // The value of boolean_outputs[index] from now on (false until set). Kept whatever the
+  // status; written only while the message a reply answers lists the output (kOk now). A
+  // refusal is counted (refused_io_writes()).
+  [[nodiscard]] IiwaIoStatus set_boolean_output(std::size_t index, bool value) noexcept;
   // boolean_inputs[index] in the last accepted monitoring message: false when that message
   // did not carry it as a boolean or digital IO (value then unchanged).
   [[nodiscard]] bool boolean_input(std::size_t index, bool& value) const noexcept;
@@ -146,9 +170,14 @@ class IiwaSession {
   [[nodiscard]] std::uint32_t stale_messages() const noexcept { return stale_; }
   [[nodiscard]] std::uint32_t incomplete_messages() const noexcept { return incomplete_; }
   [[nodiscard]] std::uint32_t malformed_datagrams() const noexcept { return malformed_; }
-  // Sequence counters that jumped back by more than the reorder window: the controller
-  // restarted its counter, and the session followed it.
+  // Sequence counters that jumped back by more than the reorder window, or at all after the
+  // connection-loss silence: the controller restarted its counter, and the session followed it.
   [[nodiscard]] std::uint32_t resynchronizations() const noexcept { return resyncs_; }
+  // Replies that were due but never made: the next message was accepted first (a caller
+  // that did not answer in time; DualArmLink answers each in order).
+  [[nodiscard]] std::uint32_t skipped_replies() const noexcept { return skipped_; }
+  // set_boolean_output() calls refused (any status but kOk and kNotConfigured).
+  [[nodiscard]] std::uint32_t refused_io_writes() const noexcept { return refused_io_; }
 
   // A datagram whose sequenceCounter is behind the last accepted one by at most this many
   // is a duplicate or reordered; further behind is a controller that restarted counting.
@@ -160,6 +189,9 @@ class IiwaSession {
   void add_mode_fields(MessageCommandData& data) const noexcept;
   void add_outputs(MessageCommandData& data) const noexcept;
   void read_inputs(const MonitoringMessage& m) noexcept;
+  void read_outputs(const MonitoringMessage& m) noexcept;
+  // Whether the accepted message at `sequence` is the receiveMultiplier-th of its window.
+  [[nodiscard]] bool due_in_phase(std::uint32_t sequence) noexcept;
 
   IiwaSessionConfig config_;
   MonitoringMessage message_;  // on_datagram()'s decode buffer (fixed size, a few kB)
@@ -177,6 +209,7 @@ class IiwaSession {
   IiwaJointArray sent_position_{};    // jointPosition of the last reply
   IiwaJointArray torque_{};           // jointTorque of the reply being made (TORQUE mode)
   std::array<bool, kMaxBooleanIos> outputs_{};
+  std::array<IiwaIoStatus, kMaxBooleanIos> output_status_{};  // per the last accepted message
   std::array<bool, kMaxBooleanIos> inputs_{};
   std::array<bool, kMaxBooleanIos> input_seen_{};
   bool commanding_ = false;
@@ -185,7 +218,9 @@ class IiwaSession {
   std::int64_t last_receive_ns_ = 0;
   std::uint32_t last_sequence_ = 0;
   std::uint32_t own_sequence_ = 0;    // the next reply's sequenceCounter
-  std::uint32_t since_reply_ = 0;     // accepted non-IDLE messages since the last reply
+  bool has_phase_ = false;            // next_due_ is set (not after IDLE or a resynchronization)
+  std::uint32_t next_due_ = 0;        // the controller's sequenceCounter of the next message due a reply
+  std::uint32_t phase_multiplier_ = 1;  // the receiveMultiplier next_due_ was counted with
   DecodeStatus last_decode_status_ = DecodeStatus::kOk;
   std::uint32_t replies_ = 0;
   std::uint32_t faults_ = 0;
@@ -193,6 +228,8 @@ class IiwaSession {
   std::uint32_t incomplete_ = 0;
   std::uint32_t malformed_ = 0;
   std::uint32_t resyncs_ = 0;
+  std::uint32_t skipped_ = 0;
+  std::uint32_t refused_io_ = 0;
 };
 
 }  // namespace concerto::fri

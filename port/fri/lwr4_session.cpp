@@ -7,8 +7,10 @@ namespace concerto::fri::lwr4 {
 
 void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept {
   if (received_) {
+    // A little behind is a duplicate or a reordered datagram, unless the KRC was silent for
+    // the loss limit: then it restarted and counts anew.
     const auto ahead = static_cast<std::int16_t>(m.header.send_sequence - reflected_sequence_);
-    if (ahead <= 0 && -static_cast<int>(ahead) <= kReorderWindow) {
+    if (ahead <= 0 && -static_cast<int>(ahead) <= kReorderWindow && !connection_lost(now_ns)) {
       ++stale_;  // a duplicate or an older datagram arriving late: the joint state must not go back in time
       reply_due_ = false;
       return;
@@ -31,6 +33,14 @@ void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept
   reflected_sequence_ = m.header.send_sequence;
   krl_in_ = m.krl.boolean;
   received_ = true;
+  // A period the KRC could send at (1 ms .. 1 s); anything else keeps the last one.
+  const double period_s = m.desired_measurement_period;
+  if (period_s >= 1e-3 && period_s <= 1.0) period_ns_ = std::llround(period_s * 1e9);
+}
+
+bool Session::connection_lost(std::int64_t now_ns) const noexcept {
+  if (!received_) return true;
+  return now_ns - joint_state_.stamp_ns > static_cast<std::int64_t>(config_.lost_after_periods) * period_ns_;
 }
 
 ReplyNote Session::make_reply(const JointCommand<kJoints>& desired, Command& out) noexcept {

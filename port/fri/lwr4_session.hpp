@@ -17,6 +17,9 @@ struct SessionConfig {
   std::array<double, kJoints> lower_limit{};  // rad, the joint-limit guard
   std::array<double, kJoints> upper_limit{};  // rad
   double max_step = 0.002;                    // rad per reply; a larger step is clamped and counted
+  // No accepted measurement for this many of the KRC's periods (desiredMsrSampleTime of the
+  // last one) is a lost connection.
+  int lost_after_periods = 3;
 };
 
 // What the last reply had to change in the controller's command.
@@ -35,8 +38,9 @@ class Session {
   // A decoded measurement received at now_ns (monotonic clock). One whose sendSeqCount is
   // not newer than the last accepted one (16-bit serial arithmetic) by at most
   // kReorderWindow behind is a duplicate or a reordered datagram: it is ignored (nothing of
-  // it is used, no reply is due) and counted; further behind is a KRC that restarted its
-  // counter, and the session follows it.
+  // it is used, no reply is due) and counted; further behind, or after the
+  // connection-loss silence behind at all, is a KRC that restarted its counter, and the
+  // session follows it.
   void on_measurement(const Measurement& m, std::int64_t now_ns) noexcept;
 
   // The last measurement was accepted and not yet answered: make_reply() and send it. A
@@ -64,6 +68,8 @@ class Session {
   [[nodiscard]] bool accepts_commands() const noexcept { return state_ == State::kCommand && power_ == kAllDrivesPowered; }
   [[nodiscard]] Quality quality() const noexcept { return quality_; }
   [[nodiscard]] bool received() const noexcept { return received_; }
+  // No accepted measurement for lost_after_periods of the KRC's periods (or none yet).
+  [[nodiscard]] bool connection_lost(std::int64_t now_ns) const noexcept;
   // Replies that clamped or held the controller's command (ReplyNote kStepClamped and up).
   [[nodiscard]] std::uint32_t faults() const noexcept { return faults_; }
 
@@ -86,6 +92,7 @@ class Session {
   std::uint32_t faults_ = 0;
   std::uint16_t krl_in_ = 0;
   std::uint16_t krl_out_ = 0;
+  std::int64_t period_ns_ = 1'000'000;  // desiredMsrSampleTime of the last measurement (1 ms until one says)
 };
 
 }  // namespace concerto::fri::lwr4

@@ -39,6 +39,14 @@ void UdpEndpoint::close() noexcept {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   has_peer_ = false;
+  pinned_ = false;
+}
+
+void UdpEndpoint::pin_to_last_sender() noexcept {
+  if (!has_peer_) return;
+  pinned_port_ = ntohs(peer_.sin_port);
+  pinned_ = true;
+  ++pins_;
 }
 
 UdpStatus UdpEndpoint::open(const UdpConfig& config) noexcept {
@@ -65,17 +73,23 @@ UdpStatus UdpEndpoint::receive(std::uint8_t* buffer, std::size_t capacity, std::
   size = 0;
   if (fd_ < 0) return UdpStatus::kNotOpen;
   const std::int64_t deadline = monotonic_ms() + timeout_ms;
+  int foreign_past_deadline = 0;
   for (;;) {
     sockaddr_in from{};
     socklen_t from_length = sizeof from;
     // MSG_TRUNC: the datagram's real length, so an oversized one is seen and dropped.
     const ssize_t n = ::recvfrom(fd_, buffer, capacity, MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &from_length);
     if (n >= 0) {
-      const bool from_controller = from.sin_addr.s_addr == controller_.s_addr &&
-                                   (controller_port_ == 0 || ntohs(from.sin_port) == controller_port_);
+      const std::uint16_t from_port = ntohs(from.sin_port);
+      const bool from_controller =
+          from.sin_addr.s_addr == controller_.s_addr &&
+          (pinned_ ? from_port == pinned_port_ : controller_port_ == 0 || from_port == controller_port_);
       if (!from_controller) {
         ++foreign_;
-        if (monotonic_ms() >= deadline) return UdpStatus::kTimeout;  // a flood cannot hold the loop
+        // A flood cannot hold the loop: past the deadline (at once for a zero timeout) at most
+        // kForeignBurst more are dropped in this call, so a controller's datagram queued behind
+        // a few strangers' is still taken now.
+        if (monotonic_ms() >= deadline && ++foreign_past_deadline > kForeignBurst) return UdpStatus::kTimeout;
         continue;
       }
       if (static_cast<std::size_t>(n) > capacity) {

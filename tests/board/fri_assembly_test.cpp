@@ -338,6 +338,10 @@ TEST(FriAssembly, ALocalTimerClocksBothArms) {
 // Real controllers instead of the simulated ones in-process: the client binds its own
 // endpoints and takes datagrams from the configured controller addresses, here two
 // simulated controllers started separately (perfect servos, no grippers: the approach only).
+// Any source port of those addresses until the first valid message pins it: a stranger on
+// another port of 127.0.0.1 sends a datagram with a counter far off after every message of
+// both controllers (the drill that, before the pin, moved the replies to the stranger and
+// safe-stopped the cell); every one is counted and ignored.
 TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   FriAssemblyOptions options;
   options.duration = 2.5;
@@ -363,6 +367,7 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   sc.boolean_inputs[cell::kGripperClosedBit] = cell::kGripperClosedInput;
   sc.boolean_inputs[cell::kGripperOpenedBit] = cell::kGripperOpenedInput;
   for (std::size_t k = 0; k < 7; ++k) sc.start_position[k] = cell::iiwa_home()[static_cast<Eigen::Index>(k)];
+  sc.faults.foreign = 1.0;
   ASSERT_EQ(sunrise.open(sc), fri::UdpStatus::kOk);
   fri::lwr4::SimulatedKrc krc;
   fri::lwr4::SimulatedKrcConfig kc;
@@ -371,6 +376,7 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   kc.command_messages = 10'000;
   kc.max_messages = 20'000;
   for (std::size_t k = 0; k < 7; ++k) kc.start_position[k] = cell::lwr_home()[static_cast<Eigen::Index>(k)];
+  kc.faults.network.foreign = 1.0;
   ASSERT_EQ(krc.open(kc), fri::UdpStatus::kOk);
   fri::SimulatedSunriseReport sunrise_report;
   fri::lwr4::SimulatedKrcReport krc_report;
@@ -392,6 +398,21 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   EXPECT_GT(sunrise_report.active_replies, 2'000u);
   EXPECT_GT(krc_report.command_replies, 2'000u);
   EXPECT_EQ(run.summary().faults_seen, 0u) << control::fault_name(run.summary().faults_seen);
+  // Every stranger's datagram dropped at the socket once the controllers were pinned (the
+  // ones sent after the run ended were never read).
+  EXPECT_GT(sunrise_report.foreign, 2'000u);
+  EXPECT_GT(krc_report.foreign, 2'000u);
+  EXPECT_LE(run.link().iiwa_endpoint().foreign_datagrams(), sunrise_report.foreign);
+  EXPECT_GE(run.link().iiwa_endpoint().foreign_datagrams() + 200, sunrise_report.foreign);
+  EXPECT_LE(run.link().lwr_endpoint().foreign_datagrams(), krc_report.foreign);
+  EXPECT_GE(run.link().lwr_endpoint().foreign_datagrams() + 200, krc_report.foreign);
+  // Never the stranger: its counters are 100,000 (iiwa) and 20,000 (LWR4) ahead, and
+  // following them would have been a resynchronization, or stale controller messages.
+  EXPECT_GE(run.link().iiwa_endpoint().pins(), 1u);
+  EXPECT_GE(run.link().lwr_endpoint().pins(), 1u);
+  EXPECT_EQ(run.link().iiwa().resynchronizations(), 0u);
+  EXPECT_EQ(run.link().iiwa().stale_messages(), 0u);
+  EXPECT_EQ(run.link().lwr().stale_measurements(), 0u);
   // Both arms were moved along their approach by the controller's commands.
   double iiwa_moved = 0.0, lwr_moved = 0.0;
   for (std::size_t k = 0; k < 7; ++k) {

@@ -195,6 +195,23 @@ void session_seeds(const std::filesystem::path& dir, const std::vector<concerto:
     }
     write_seed(dir, "walk_mode_" + std::to_string(static_cast<int>(mode)), run);
   }
+  // The walk again with the session fuzzer's outputs in the controller's IO configuration
+  // (Gripper_Close a boolean output, Lamp listed as an input), so its writes are exercised.
+  Bytes io_run;
+  std::uint32_t sequence = 2000;
+  for (const SessionState state : walk) {
+    for (int i = 0; i < 3; ++i) {
+      MonitoringMessage m = full_monitoring(sequence++, state, ClientCommandMode::kPosition);
+      MessageMonitorData& d = m.monitor_data;
+      d.read_io_request[d.read_io_request_count++] = {name_of("Gripper_Close"), IOType::kBoolean, IODirection::kOutput,
+                                                      true, 0, false, 0.0};
+      d.read_io_request[d.read_io_request_count++] = {name_of("Lamp"), IOType::kBoolean, IODirection::kInput, true, 1,
+                                                      false, 0.0};
+      const Bytes datagram = encoded(m, encode_monitoring);
+      concerto::fuzz::append_session_record(io_run, datagram, 1 /* kPosition */, static_cast<std::uint8_t>(129 + i));
+    }
+  }
+  write_seed(dir, "walk_with_outputs", io_run);
   Bytes golden_run;
   for (const concerto::test::GoldenDatagram& g : golden) {
     if (g.is_monitoring()) concerto::fuzz::append_session_record(golden_run, g.bytes, 1, 128);

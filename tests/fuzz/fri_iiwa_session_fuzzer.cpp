@@ -3,8 +3,8 @@
 // every reply it makes is due, encodes, reflects the message it answers, counts on by one,
 // holds no NaN or infinity, sends exactly the IPO position in COMMANDING_WAIT and the mirror
 // in monitoring, and in COMMANDING_ACTIVE moves at most max_step from the last position
-// sent (or from the IPO position on its first reply) and writes its boolean outputs (only
-// there). A violation is __builtin_trap().
+// sent (or from the IPO position on its first reply) and writes the boolean outputs the
+// answered message lists (only there). A violation is __builtin_trap().
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -86,8 +86,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const IiwaJointArray before = was_commanding ? s.last_sent_position() : s.ipo_position();
     const bool close = (value & 1u) != 0;
     const bool lamp = (value & 2u) != 0;
-    s.set_boolean_output(0, close);
-    s.set_boolean_output(1, lamp);
+    // Each reaches the wire only while the message answered lists it (status kOk).
+    const bool close_listed = s.set_boolean_output(0, close) == IiwaIoStatus::kOk;
+    const bool lamp_listed = s.set_boolean_output(1, lamp) == IiwaIoStatus::kOk;
     const IiwaReplyNote reply_note = s.make_reply(command_for(command, value, s.last_sent_position()), reply);
     if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kMalformed) {
       CONCERTO_CHECK(reply_note == IiwaReplyNote::kNotDue);
@@ -107,13 +108,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     const SessionState state = s.session_state();
     CONCERTO_CHECK(state != SessionState::kIdle);
-    // IO writes: both configured outputs at their values in COMMANDING_ACTIVE, none otherwise.
+    // IO writes: in COMMANDING_ACTIVE the configured outputs the answered message lists, in
+    // order, at their values; none otherwise.
     const auto& io = wire.command_data.write_io_request;
     if (state == SessionState::kCommandingActive) {
-      CONCERTO_CHECK(wire.command_data.write_io_request_count == 2);
-      CONCERTO_CHECK(named(io[0], "Gripper_Close") && io[0].digital_value == (close ? 1u : 0u));
-      CONCERTO_CHECK(named(io[1], "Lamp") && io[1].digital_value == (lamp ? 1u : 0u));
-      CONCERTO_CHECK(io[0].type == IOType::kBoolean && io[0].direction == IODirection::kOutput);
+      const std::size_t expected = (close_listed ? 1u : 0u) + (lamp_listed ? 1u : 0u);
+      CONCERTO_CHECK(wire.command_data.write_io_request_count == expected);
+      std::size_t k = 0;
+      if (close_listed) {
+        CONCERTO_CHECK(named(io[k], "Gripper_Close") && io[k].digital_value == (close ? 1u : 0u));
+        CONCERTO_CHECK(io[k].type == IOType::kBoolean && io[k].direction == IODirection::kOutput);
+        ++k;
+      }
+      if (lamp_listed) CONCERTO_CHECK(named(io[k], "Lamp") && io[k].digital_value == (lamp ? 1u : 0u));
     } else {
       CONCERTO_CHECK(wire.command_data.write_io_request_count == 0);
     }

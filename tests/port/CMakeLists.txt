@@ -20,6 +20,12 @@ target_link_libraries(fri_udp_endpoint_test PRIVATE concerto_fri)
 concerto_add_test(fri_reply_on_arrival_test fri_reply_on_arrival_test.cpp)
 target_link_libraries(fri_reply_on_arrival_test PRIVATE concerto_fri)
 
+# DualArmLink against controllers played by sockets: every due iiwa message answered in
+# order on the controller's phase through a backlog; the controllers' address and port
+# pinned at the first valid message, released after the loss silence or in IDLE.
+concerto_add_test(fri_dual_arm_link_test fri_dual_arm_link_test.cpp)
+target_link_libraries(fri_dual_arm_link_test PRIVATE concerto_fri)
+
 # The Sunrise FRI client contract: the SDK's replies reproduced, counters, multiplier, IDLE,
 # mirror, IPO start, step and limit guards, mode fields, stale and malformed input, no heap.
 concerto_add_test(fri_iiwa_session_test fri_iiwa_session_test.cpp)

@@ -615,6 +615,32 @@ TEST(IiwaSession, MalformedDatagramsAreCountedAndChangeNothing) {
   EXPECT_EQ(reply.header.reflected_sequence_counter, 7u);
 }
 
+// After the connection-loss silence the controller may have restarted, counting anew: a
+// counter a few behind the last one is a new session, not a reordered datagram.
+TEST(IiwaSession, AfterTheLossSilenceACounterBehindStartsANewSession) {
+  IiwaSession s(config());  // lost after 3 periods of 1 ms
+  CommandMessage reply;
+  ASSERT_EQ(feed(s, monitoring(40, SessionState::kMonitoringReady), 10 * kMs), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(feed(s, monitoring(38, SessionState::kMonitoringReady), 12 * kMs), IiwaMessageNote::kStale);
+  ASSERT_EQ(feed(s, monitoring(5, SessionState::kMonitoringReady), 14 * kMs), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  EXPECT_EQ(reply.header.reflected_sequence_counter, 5u);
+  EXPECT_EQ(s.stale_messages(), 1u);
+  EXPECT_EQ(feed(s, monitoring(4, SessionState::kMonitoringReady), 15 * kMs), IiwaMessageNote::kStale);  // and then counts on
+  EXPECT_EQ(s.resynchronizations(), 1u);
+  // A counter ahead after the silence (the loop stalled, the controller went on) keeps the
+  // multiplier's phase: 2 due messages apart whatever the gap.
+  IiwaSession p(config());
+  const auto message = [](std::uint32_t sequence) {
+    return monitoring(sequence, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 2);
+  };
+  EXPECT_EQ(feed(p, message(1), 0), IiwaMessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(p, message(2), 1 * kMs), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(feed(p, message(3), 40 * kMs), IiwaMessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(p, message(4), 40 * kMs), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(p.resynchronizations(), 0u);
+}
+
 TEST(IiwaSession, ConnectionLossAfterTheConfiguredSendPeriods) {
   IiwaSession s(config());  // lost after 3 periods
   EXPECT_TRUE(s.connection_lost(0));  // nothing received yet
@@ -743,16 +769,19 @@ FriIOValue boolean_io(const char* name, IODirection direction, std::uint64_t val
   return io;
 }
 
-// Outputs travel in COMMANDING_ACTIVE replies only, every configured one at its present
-// value; inputs are read by name from each accepted message and are absent when it lacks them.
+// Outputs travel in COMMANDING_ACTIVE replies only, every configured one the controller lists
+// at its present value, in the configuration's order; inputs are read by name from each
+// accepted message and are absent when it lacks them.
 TEST(IiwaSession, BooleanIoByNameOutputsOnlyWhileCommanding) {
   IiwaSessionConfig c = config();
   c.boolean_outputs = {"Gripper_Close", nullptr, "Lamp", nullptr};
   c.boolean_inputs = {"Gripper_Closed", "Gripper_Opened", nullptr, nullptr};
   ASSERT_EQ(validate(c), IiwaConfigStatus::kOk);
   IiwaSession s(c);
-  s.set_boolean_output(0, true);
-  s.set_boolean_output(7, true);  // no such index: ignored
+  EXPECT_EQ(s.set_boolean_output(0, true), IiwaIoStatus::kNotListed);  // no message yet: kept, refused for now
+  EXPECT_EQ(s.set_boolean_output(7, true), IiwaIoStatus::kNotConfigured);  // no such index: ignored
+  EXPECT_EQ(s.set_boolean_output(1, true), IiwaIoStatus::kNotConfigured);  // no name there
+  EXPECT_EQ(s.refused_io_writes(), 1u);
   CommandMessage reply;
   std::uint32_t sequence = 1;
   for (SessionState state : {SessionState::kMonitoringReady, SessionState::kCommandingWait}) {
@@ -772,7 +801,9 @@ TEST(IiwaSession, BooleanIoByNameOutputsOnlyWhileCommanding) {
   }
   MonitoringMessage m = monitoring(sequence++, SessionState::kCommandingActive);
   m.monitor_data.read_io_request[0] = boolean_io("Gripper_Closed", IODirection::kInput, 1, IOType::kDigital);
-  m.monitor_data.read_io_request_count = 1;  // Gripper_Opened absent
+  m.monitor_data.read_io_request[1] = boolean_io("Lamp", IODirection::kOutput, 1);
+  m.monitor_data.read_io_request[2] = boolean_io("Gripper_Close", IODirection::kOutput, 0);
+  m.monitor_data.read_io_request_count = 3;  // Gripper_Opened absent
   ASSERT_EQ(feed(s, m), IiwaMessageNote::kReplyDue);
   (void)s.make_reply(position_command(ipo_array()), reply);
   const CommandMessage wire = on_the_wire(reply);
@@ -792,6 +823,81 @@ TEST(IiwaSession, BooleanIoByNameOutputsOnlyWhileCommanding) {
   EXPECT_FALSE(s.boolean_input(1, opened));
   EXPECT_TRUE(opened) << "an absent input leaves the value alone";
   EXPECT_FALSE(s.boolean_input(2, opened));  // not configured
+}
+
+// KUKA's SDK writes an output only when the monitoring message it answers lists it as a
+// boolean output (its setBooleanIOValue refuses any other: "Could not locate IO"): a
+// configured output the controller does not list, lists as an input or with another
+// type, never reaches the wire.
+TEST(IiwaSession, WritesOnlyOutputsTheControllersMessageLists) {
+  IiwaSessionConfig c = config();
+  c.boolean_outputs = {"Gripper_Close", "Lamp", "Valve", "Horn"};
+  ASSERT_EQ(validate(c), IiwaConfigStatus::kOk);
+  IiwaSession s(c);
+  CommandMessage reply;
+  MonitoringMessage m = monitoring(1, SessionState::kCommandingActive);
+  m.monitor_data.read_io_request[0] = boolean_io("Lamp", IODirection::kOutput, 0);
+  m.monitor_data.read_io_request[1] = boolean_io("Valve", IODirection::kInput, 0);          // an input
+  m.monitor_data.read_io_request[2] = boolean_io("Horn", IODirection::kOutput, 0, IOType::kDigital);  // not boolean
+  m.monitor_data.read_io_request_count = 3;  // Gripper_Close not listed at all
+  ASSERT_EQ(feed(s, m), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.set_boolean_output(0, true), IiwaIoStatus::kNotListed);
+  EXPECT_EQ(s.set_boolean_output(1, true), IiwaIoStatus::kOk);
+  EXPECT_EQ(s.set_boolean_output(2, true), IiwaIoStatus::kNotAnOutput);
+  EXPECT_EQ(s.set_boolean_output(3, true), IiwaIoStatus::kNotBoolean);
+  EXPECT_EQ(s.refused_io_writes(), 3u);
+  for (const IiwaIoStatus status : {IiwaIoStatus::kOk, IiwaIoStatus::kNotConfigured, IiwaIoStatus::kNotListed,
+                                    IiwaIoStatus::kNotAnOutput, IiwaIoStatus::kNotBoolean})
+    EXPECT_STRNE(to_string(status), "unknown");
+  (void)s.make_reply(position_command(ipo_array()), reply);
+  const CommandMessage wire = on_the_wire(reply);
+  ASSERT_EQ(wire.command_data.write_io_request_count, 1u);
+  const FriIOValue& lamp = wire.command_data.write_io_request[0];
+  EXPECT_EQ(std::string(lamp.name.chars.data(), lamp.name.length), "Lamp");
+  EXPECT_EQ(lamp.digital_value, 1u);
+  // The next message lists none: nothing written, though Lamp was accepted before.
+  MonitoringMessage bare = monitoring(2, SessionState::kCommandingActive);
+  ASSERT_EQ(feed(s, bare), IiwaMessageNote::kReplyDue);
+  (void)s.make_reply(position_command(ipo_array()), reply);
+  EXPECT_EQ(on_the_wire(reply).command_data.write_io_request_count, 0u);
+  EXPECT_EQ(s.set_boolean_output(1, false), IiwaIoStatus::kNotListed);
+  EXPECT_EQ(s.refused_io_writes(), 4u);
+}
+
+// receiveMultiplier n: the n-th message of each window of n, counted from the first the
+// session accepted, whatever else happens: a backlog (the next message decoded before the
+// due one was answered), a lost message (the phase stays the controller's), a duplicate.
+TEST(IiwaSession, TheMultiplierPhaseFollowsTheControllersMessages) {
+  IiwaSession s(config());
+  CommandMessage reply;
+  const auto message = [](std::uint32_t sequence) {
+    return monitoring(sequence, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 2);
+  };
+  EXPECT_EQ(feed(s, message(11)), IiwaMessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(s, message(12)), IiwaMessageNote::kReplyDue);
+  // A backlog: 13 arrives before 12 was answered. 13 is not due, and 12's reply is gone.
+  EXPECT_EQ(feed(s, message(13)), IiwaMessageNote::kNoReplyDue);
+  EXPECT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(s.skipped_replies(), 1u);
+  ASSERT_EQ(feed(s, message(14)), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  EXPECT_EQ(reply.header.reflected_sequence_counter, 14u);
+  // 15 and 16 lost: 17 is not due (it opens the window after 16's), 18 is.
+  EXPECT_EQ(feed(s, message(17)), IiwaMessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(s, message(17)), IiwaMessageNote::kStale);  // a duplicate changes nothing
+  ASSERT_EQ(feed(s, message(18)), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  EXPECT_EQ(reply.header.reflected_sequence_counter, 18u);
+  EXPECT_EQ(feed(s, message(19)), IiwaMessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(s, message(20)), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(s.skipped_replies(), 1u);
+  // Across the 32-bit wrap the phase goes on.
+  IiwaSession w(config());
+  for (std::uint32_t k = 0; k < 8; ++k) {
+    const std::uint32_t sequence = 0xFFFFFFFCu + k;
+    EXPECT_EQ(feed(w, message(sequence)), k % 2 == 1 ? IiwaMessageNote::kReplyDue : IiwaMessageNote::kNoReplyDue)
+        << sequence;
+  }
 }
 
 // ---- No heap ------------------------------------------------------------------------------

@@ -40,6 +40,15 @@ std::int64_t monotonic_ns() {
 
 IiwaJointArray start_position() { return {0.1, -0.4, 0.2, 1.2, -0.3, 0.5, 0.0}; }
 
+// A client's endpoint on an ephemeral port of 127.0.0.1, hearing 127.0.0.1 (the simulator's
+// port is set once it has one).
+UdpStatus open_loopback(UdpEndpoint& endpoint) {
+  UdpConfig u;
+  u.bind_address = "127.0.0.1";
+  u.controller_address = "127.0.0.1";
+  return endpoint.open(u);
+}
+
 struct ClientOptions {
   int nan_every = 0;        // every n-th commanding reply asks for a NaN (0: never)
   int reverse_after = 0;    // after this many commanding replies the target steps back (0: never)
@@ -70,13 +79,7 @@ class Client {
   }
 
   // On an ephemeral port; the controller's port follows once the simulator has one.
-  UdpStatus open() {
-    UdpConfig u;
-    u.bind_address = "127.0.0.1";
-    u.bind_port = 0;
-    u.controller_address = "127.0.0.1";
-    return endpoint_.open(u);
-  }
+  UdpStatus open() { return open_loopback(endpoint_); }
   void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
   [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
   [[nodiscard]] const IiwaSession& session() const { return *session_; }
@@ -160,16 +163,56 @@ SimulatedSunriseConfig sim_config(std::uint32_t period_ms, std::array<int, 5> pe
 }
 
 // Opens both ends, each told the other's port.
-void connect(Client& client, SimulatedSunrise& sim, SimulatedSunriseConfig config) {
+template <class AnyClient>
+void connect(AnyClient& client, SimulatedSunrise& sim, SimulatedSunriseConfig config) {
   ASSERT_EQ(client.open(), UdpStatus::kOk);
   config.client_port = client.port();
   ASSERT_EQ(sim.open(config), UdpStatus::kOk);
   client.accept_controller_port(sim.port());
 }
 
+// A client loop written in the test: its endpoint, the simulator sending to it.
+void connect_endpoint(UdpEndpoint& endpoint, SimulatedSunrise& sim, SimulatedSunriseConfig config) {
+  ASSERT_EQ(open_loopback(endpoint), UdpStatus::kOk);
+  config.client_port = endpoint.bound_port();
+  ASSERT_EQ(sim.open(config), UdpStatus::kOk);
+  endpoint.set_controller_port(sim.port());
+}
+
+// A client loop around the session until `stop`: each message due a reply gets one that
+// holds the arm where it is; before(session) runs first, edit(reply) before it is encoded.
+template <class Before, class Edit>
+void serve(UdpEndpoint& endpoint, IiwaSession& session, const std::atomic<bool>& stop, Before&& before, Edit&& edit) {
+  std::array<std::uint8_t, kMaxDatagramSize> in{};
+  std::array<std::uint8_t, kMaxDatagramSize> out{};
+  auto reply = std::make_unique<CommandMessage>();
+  while (!stop.load()) {
+    std::size_t size = 0;
+    if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+    if (session.on_datagram(in.data(), size, monotonic_ns()) != IiwaMessageNote::kReplyDue) continue;
+    before(session);
+    JointCommand<kIiwaJoints> hold;
+    hold.mode = CommandMode::kPosition;
+    hold.position = session.commanding() ? session.last_sent_position() : session.ipo_position();
+    (void)session.make_reply(hold, *reply);
+    edit(*reply);
+    const EncodeResult e = encode_command(*reply, out.data(), out.size());
+    if (e.ok()) (void)endpoint.reply(out.data(), e.size);
+  }
+}
+
+IiwaSessionConfig loop_session_config() {
+  IiwaSessionConfig sc;
+  sc.lower_limit.fill(-2.9);
+  sc.upper_limit.fill(2.9);
+  sc.max_torque.fill(20.0);
+  return sc;
+}
+
 // Runs one session: the client in its own thread, the simulator here; the client keeps
 // listening a little after the walk so the last datagrams are read.
-SimulatedSunriseReport run_session(Client& client, SimulatedSunrise& sim, std::int64_t* walk_end_ns = nullptr) {
+template <class AnyClient>
+SimulatedSunriseReport run_session(AnyClient& client, SimulatedSunrise& sim, std::int64_t* walk_end_ns = nullptr) {
   std::atomic<bool> stop{false};
   std::thread client_thread([&] { client.run(stop); });
   const SimulatedSunriseReport report = sim.run();
@@ -316,15 +359,8 @@ TEST(IiwaSimulation, AnswersEveryReceiveMultiplierthMessage) {
 // controller runs with (echoing the measured position while not commanding) is noted.
 TEST(IiwaSimulation, TheSimulatorCatchesABrokenClient) {
   UdpEndpoint endpoint;
-  UdpConfig u;
-  u.bind_address = "127.0.0.1";
-  u.controller_address = "127.0.0.1";
-  ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
   SimulatedSunrise sim;
-  SimulatedSunriseConfig c = sim_config(5, {5, 5, 5, 10, 5});
-  c.client_port = endpoint.bound_port();
-  ASSERT_EQ(sim.open(c), UdpStatus::kOk);
-  endpoint.set_controller_port(sim.port());
+  connect_endpoint(endpoint, sim, sim_config(5, {5, 5, 5, 10, 5}));
   std::atomic<bool> stop{false};
   std::thread broken([&] {
     std::array<std::uint8_t, kMaxDatagramSize> in{};
@@ -377,67 +413,105 @@ class WiredArm final : public SimulatedArm {
 };
 
 // A client writing IO through the session: its output reaches the arm only in
-// COMMANDING_ACTIVE and comes back as the input; a client writing an IO the controller's
-// configuration does not have is caught.
+// COMMANDING_ACTIVE and comes back as the input; an output the controller's configuration
+// does not have (its messages do not list it) the session never writes.
 TEST(IiwaSimulation, BooleanIoTravelsBothWaysAndIsCheckedAgainstTheConfiguration) {
   for (const char* output_name : {"Gripper_Close", "Not_Configured"}) {
     SCOPED_TRACE(output_name);
     UdpEndpoint endpoint;
-    UdpConfig u;
-    u.bind_address = "127.0.0.1";
-    u.controller_address = "127.0.0.1";
-    ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
     WiredArm arm;
     SimulatedSunrise sim;
     SimulatedSunriseConfig c = sim_config(2, {5, 5, 5, 60, 5});
-    c.client_port = endpoint.bound_port();
     c.arm = &arm;
     c.boolean_outputs[0] = "Gripper_Close";
     c.boolean_inputs[0] = "Gripper_Closed";
-    ASSERT_EQ(sim.open(c), UdpStatus::kOk);
-    endpoint.set_controller_port(sim.port());
-    IiwaSessionConfig sc;
-    sc.lower_limit.fill(-2.9);
-    sc.upper_limit.fill(2.9);
-    sc.max_torque.fill(20.0);
+    connect_endpoint(endpoint, sim, c);
+    IiwaSessionConfig sc = loop_session_config();
     sc.boolean_outputs[0] = output_name;
     sc.boolean_inputs[0] = "Gripper_Closed";
     ASSERT_EQ(validate(sc), IiwaConfigStatus::kOk);
     auto session = std::make_unique<IiwaSession>(sc);
     std::atomic<bool> stop{false};
     int input_seen_high = 0;
+    IiwaIoStatus last_status = IiwaIoStatus::kOk;
     std::thread client([&] {
-      std::array<std::uint8_t, kMaxDatagramSize> in{};
-      std::array<std::uint8_t, kMaxDatagramSize> out{};
-      CommandMessage reply;
-      while (!stop.load()) {
-        std::size_t size = 0;
-        if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
-        if (session->on_datagram(in.data(), size, monotonic_ns()) != IiwaMessageNote::kReplyDue) continue;
-        bool closed = false;
-        if (session->boolean_input(0, closed) && closed) ++input_seen_high;
-        session->set_boolean_output(0, true);  // from the start: the session holds it back until commanding
-        JointCommand<kIiwaJoints> hold;
-        hold.mode = CommandMode::kPosition;
-        hold.position = session->commanding() ? session->last_sent_position() : session->ipo_position();
-        (void)session->make_reply(hold, reply);
-        const EncodeResult e = encode_command(reply, out.data(), out.size());
-        if (e.ok()) (void)endpoint.reply(out.data(), e.size);
-      }
+      serve(
+          endpoint, *session, stop,
+          [&](IiwaSession& s) {
+            bool closed = false;
+            if (s.boolean_input(0, closed) && closed) ++input_seen_high;
+            // From the start: the session holds it back until commanding, and refuses it
+            // while the controller lists no such output.
+            last_status = s.set_boolean_output(0, true);
+          },
+          [](CommandMessage&) {});
     });
     const SimulatedSunriseReport r = sim.run();
     stop.store(true);
     client.join();
     if (std::string(output_name) == "Gripper_Close") {
       EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+      EXPECT_EQ(r.observations(), 0u) << r.first_observation.data();
       EXPECT_EQ(arm.max_outputs, 1u);
       EXPECT_GT(input_seen_high, 50) << "the input follows the output through the monitoring messages";
+      EXPECT_EQ(last_status, IiwaIoStatus::kOk);
+      EXPECT_EQ(session->refused_io_writes(), 0u);
     } else {
-      EXPECT_GE(r.field_violations, 50u);
+      // The controller lists no such output: the session refuses the write, nothing of it
+      // reaches the wire, the controller sees a conforming client.
+      EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+      EXPECT_EQ(r.observations(), 0u) << r.first_observation.data();
       EXPECT_EQ(arm.max_outputs, 0u) << "a refused write changes no output";
-      EXPECT_NE(std::string(r.first_violation.data()).find("IO"), std::string::npos) << r.first_violation.data();
+      EXPECT_EQ(last_status, IiwaIoStatus::kNotListed);
+      EXPECT_EQ(session->refused_io_writes(), r.replies);  // one refused write per reply made
+      EXPECT_EQ(r.replies, 75u);
     }
   }
+}
+
+// The simulator's IO checks can fail: a client that writes, around the session, a
+// configured output while monitoring (not applied: an observation) and an IO the controller
+// does not have while commanding (refused: a violation, the command not applied).
+TEST(IiwaSimulation, TheSimulatorRefusesIoWritesItCannotApply) {
+  UdpEndpoint endpoint;
+  WiredArm arm;
+  SimulatedSunrise sim;
+  SimulatedSunriseConfig c = sim_config(2, {5, 5, 5, 10, 5});
+  c.arm = &arm;
+  c.boolean_outputs[0] = "Gripper_Close";
+  connect_endpoint(endpoint, sim, c);
+  auto session = std::make_unique<IiwaSession>(loop_session_config());
+  std::atomic<bool> stop{false};
+  std::thread client([&] {
+    serve(
+        endpoint, *session, stop, [](IiwaSession&) {},
+        [&](CommandMessage& reply) {
+          const SessionState state = session->session_state();
+          if (state == SessionState::kCommandingWait) return;
+          FriIOValue& io = reply.command_data.write_io_request[reply.command_data.write_io_request_count++];
+          const char* name = state == SessionState::kCommandingActive ? "Not_Configured" : "Gripper_Close";
+          io.name.length = std::char_traits<char>::length(name);
+          std::copy(name, name + io.name.length, io.name.chars.begin());
+          io.type = IOType::kBoolean;
+          io.direction = IODirection::kOutput;
+          io.has_digital_value = true;
+          io.digital_value = 1;
+        });
+  });
+  const SimulatedSunriseReport r = sim.run();
+  stop.store(true);
+  client.join();
+  EXPECT_EQ(r.replies, 25u);
+  EXPECT_EQ(r.field_violations, 10u);
+  EXPECT_EQ(r.violations(), 10u);
+  EXPECT_EQ(r.ignored_io_writes, 10u);
+  EXPECT_EQ(r.observations(), 10u);
+  EXPECT_EQ(r.active_replies, 0u);
+  EXPECT_EQ(arm.max_outputs, 0u);
+  EXPECT_NE(std::string(r.first_observation.data()).find("outside COMMANDING_ACTIVE"), std::string::npos)
+      << r.first_observation.data();
+  EXPECT_NE(std::string(r.first_violation.data()).find("no configured boolean output"), std::string::npos)
+      << r.first_violation.data();
 }
 
 // ---- Clients written the way KUKA's SDK and its example apps behave -------------------------
@@ -453,12 +527,7 @@ TEST(IiwaSimulation, BooleanIoTravelsBothWaysAndIsCheckedAgainstTheConfiguration
 // the SDK's step loop: the tests feed it none.
 class SdkLikeClient {
  public:
-  UdpStatus open() {
-    UdpConfig u;
-    u.bind_address = "127.0.0.1";
-    u.controller_address = "127.0.0.1";
-    return endpoint_.open(u);
-  }
+  UdpStatus open() { return open_loopback(endpoint_); }
   void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
   [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
   [[nodiscard]] int replies() const { return replies_; }
@@ -515,21 +584,6 @@ class SdkLikeClient {
   int undecodable_ = 0;
 };
 
-template <class AnyClient>
-SimulatedSunriseReport run_with(AnyClient& client, SimulatedSunrise& sim, SimulatedSunriseConfig config) {
-  EXPECT_EQ(client.open(), UdpStatus::kOk);
-  config.client_port = client.port();
-  EXPECT_EQ(sim.open(config), UdpStatus::kOk);
-  client.accept_controller_port(sim.port());
-  std::atomic<bool> stop{false};
-  std::thread client_thread([&] { client.run(stop); });
-  const SimulatedSunriseReport report = sim.run();
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
-  stop.store(true);
-  client_thread.join();
-  return report;
-}
-
 // KUKA's client answers the duplicates and the reordered messages the network delivers:
 // the controller runs with it, so the simulated one finds no violation in that; with
 // receiveMultiplier 2 and duplicates every window of two messages still gets its reply
@@ -546,7 +600,8 @@ TEST(IiwaSimulation, AClientBehavingLikeKukasSdkIsNoViolation) {
     c.faults.reorder = multiplier == 1 ? 0.05 : 0.0;
     c.faults.loss = multiplier == 1 ? 0.02 : 0.0;
     c.faults.seed = 20251221;
-    const SimulatedSunriseReport r = run_with(client, sim, c);
+    connect(client, sim, c);
+    const SimulatedSunriseReport r = run_session(client, sim);
     EXPECT_EQ(r.violations(), 0u) << "first: " << r.first_violation.data();
     EXPECT_GT(r.duplicated, 10u);
     if (multiplier == 1) {
@@ -574,15 +629,8 @@ TEST(IiwaSimulation, AClientBehavingLikeKukasSdkIsNoViolation) {
 // every reply is late, none is missing.
 TEST(IiwaSimulation, LateRepliesAreLateNotMissing) {
   UdpEndpoint endpoint;
-  UdpConfig u;
-  u.bind_address = "127.0.0.1";
-  u.controller_address = "127.0.0.1";
-  ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
   SimulatedSunrise sim;
-  SimulatedSunriseConfig c = sim_config(5, {10, 10, 10, 30, 10});
-  c.client_port = endpoint.bound_port();
-  ASSERT_EQ(sim.open(c), UdpStatus::kOk);
-  endpoint.set_controller_port(sim.port());
+  connect_endpoint(endpoint, sim, sim_config(5, {10, 10, 10, 30, 10}));
   std::atomic<bool> stop{false};
   int sent = 0;
   std::thread late([&] {

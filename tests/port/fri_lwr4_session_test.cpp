@@ -162,5 +162,32 @@ TEST(FriLwr4Session, LeavingCommandModeRestartsFromTheMirror) {
   EXPECT_NEAR(reply.joint_position[0], 0.99, 1e-6);
 }
 
+// The connection is lost after 3 of the KRC's periods (desiredMsrSampleTime) without an
+// accepted measurement; after that silence a restarted KRC's counter, even a few behind the
+// last one, starts anew.
+TEST(FriLwr4Session, LossAfterThreePeriodsThenAnyCounterStartsAnew) {
+  constexpr std::int64_t kMs = 1'000'000;
+  Session s(config());
+  EXPECT_TRUE(s.connection_lost(0));  // nothing yet
+  Measurement m = measurement(300, State::kMonitor);
+  m.desired_measurement_period = 0.005F;
+  s.on_measurement(m, 100 * kMs);
+  EXPECT_FALSE(s.connection_lost(115 * kMs));
+  EXPECT_TRUE(s.connection_lost(115 * kMs + 1));
+  m.header.send_sequence = 298;
+  s.on_measurement(m, 110 * kMs);
+  EXPECT_FALSE(s.reply_due());  // within the silence: a reordered datagram
+  EXPECT_EQ(s.stale_measurements(), 1u);
+  s.on_measurement(m, 120 * kMs);
+  EXPECT_TRUE(s.reply_due());  // after it: a new count
+  Command reply;
+  (void)s.make_reply(JointCommand<7>{}, reply);
+  EXPECT_EQ(reply.header.reflected_sequence, 298);
+  m.desired_measurement_period = 7.0F;  // not a period a KRC sends at: the last one kept
+  m.header.send_sequence = 299;
+  s.on_measurement(m, 121 * kMs);
+  EXPECT_TRUE(s.connection_lost(137 * kMs));
+}
+
 }  // namespace
 }  // namespace concerto::fri::lwr4

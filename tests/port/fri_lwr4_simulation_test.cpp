@@ -41,6 +41,15 @@ std::int64_t monotonic_ns() {
 }
 
 JointArray start_position() { return {0.1, 0.5, -0.2, -1.0, 0.3, 0.6, 0.0}; }
+
+// A remote side's endpoint on an ephemeral port of 127.0.0.1, hearing 127.0.0.1 (the KRC's
+// port is set once it has one).
+UdpStatus open_loopback(UdpEndpoint& endpoint) {
+  UdpConfig u;
+  u.bind_address = "127.0.0.1";
+  u.controller_address = "127.0.0.1";
+  return endpoint.open(u);
+}
 JointArray start_offset() { return {0.01, 0.0, 0.0, -0.02, 0.0, 0.0, 0.005}; }
 
 // Where the arm stands at the start: cmdJntPos + cmdJntPosFriOffset, as the KRC rounds them.
@@ -81,12 +90,7 @@ class Client {
     return c;
   }
 
-  UdpStatus open() {
-    UdpConfig u;
-    u.bind_address = "127.0.0.1";
-    u.controller_address = "127.0.0.1";
-    return endpoint_.open(u);
-  }
+  UdpStatus open() { return open_loopback(endpoint_); }
   void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
   [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
   [[nodiscard]] const Session& session() const { return session_; }
@@ -187,14 +191,24 @@ SimulatedKrcConfig krc_config(std::uint32_t period_ms, int command_messages, int
   return c;
 }
 
-void connect(Client& client, SimulatedKrc& krc, SimulatedKrcConfig config) {
+template <class AnyRemoteSide>
+void connect(AnyRemoteSide& client, SimulatedKrc& krc, SimulatedKrcConfig config) {
   ASSERT_EQ(client.open(), UdpStatus::kOk);
   config.client_port = client.port();
   ASSERT_EQ(krc.open(config), UdpStatus::kOk);
   client.accept_controller_port(krc.port());
 }
 
-SimulatedKrcReport run_session(Client& client, SimulatedKrc& krc, std::int64_t* walk_end_ns = nullptr) {
+// A remote side's loop written in the test: its endpoint, the KRC sending to it.
+void connect_endpoint(UdpEndpoint& endpoint, SimulatedKrc& krc, SimulatedKrcConfig config) {
+  ASSERT_EQ(open_loopback(endpoint), UdpStatus::kOk);
+  config.client_port = endpoint.bound_port();
+  ASSERT_EQ(krc.open(config), UdpStatus::kOk);
+  endpoint.set_controller_port(krc.port());
+}
+
+template <class AnyRemoteSide>
+SimulatedKrcReport run_session(AnyRemoteSide& client, SimulatedKrc& krc, std::int64_t* walk_end_ns = nullptr) {
   std::atomic<bool> stop{false};
   std::thread client_thread([&] { client.run(stop); });
   const SimulatedKrcReport report = krc.run();
@@ -391,16 +405,10 @@ enum class Broken { kMirrorsMeasured, kJumps, kAnswersEveryDatagram, kTorqueFlag
 
 SimulatedKrcReport run_broken(Broken how, bool duplicate_everything) {
   UdpEndpoint endpoint;
-  UdpConfig u;
-  u.bind_address = "127.0.0.1";
-  u.controller_address = "127.0.0.1";
-  EXPECT_EQ(endpoint.open(u), UdpStatus::kOk);
   SimulatedKrc krc;
   SimulatedKrcConfig c = krc_config(5, 5, 5);
-  c.client_port = endpoint.bound_port();
   if (duplicate_everything) c.faults.network.duplicate = 1.0;
-  EXPECT_EQ(krc.open(c), UdpStatus::kOk);
-  endpoint.set_controller_port(krc.port());
+  connect_endpoint(endpoint, krc, c);
   std::atomic<bool> stop{false};
   std::thread broken([&] {
     std::array<std::uint8_t, 2048> in{};
@@ -498,12 +506,7 @@ TEST(Lwr4Simulation, TheKrcCatchesBrokenRemoteSidesAndNotesTheRest) {
 // joint 0 by 1 mrad per new measurement.
 class FriLibraryLikeRemoteSide {
  public:
-  UdpStatus open() {
-    UdpConfig u;
-    u.bind_address = "127.0.0.1";
-    u.controller_address = "127.0.0.1";
-    return endpoint_.open(u);
-  }
+  UdpStatus open() { return open_loopback(endpoint_); }
   void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
   [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
   [[nodiscard]] int replies() const { return replies_; }
@@ -554,21 +557,6 @@ class FriLibraryLikeRemoteSide {
   int replies_ = 0;
 };
 
-template <class AnyRemoteSide>
-SimulatedKrcReport run_with(AnyRemoteSide& remote, SimulatedKrc& krc, SimulatedKrcConfig config) {
-  EXPECT_EQ(remote.open(), UdpStatus::kOk);
-  config.client_port = remote.port();
-  EXPECT_EQ(krc.open(config), UdpStatus::kOk);
-  remote.accept_controller_port(krc.port());
-  std::atomic<bool> stop{false};
-  std::thread remote_thread([&] { remote.run(stop); });
-  const SimulatedKrcReport report = krc.run();
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  stop.store(true);
-  remote_thread.join();
-  return report;
-}
-
 // FRILibrary's first reply with cmdFlags 0, its measured position in monitor mode and its
 // answers to duplicated and reordered measurements are what real KRCs run with: no
 // violation; command mode entered, every command applied.
@@ -579,7 +567,8 @@ TEST(Lwr4Simulation, ARemoteSideBehavingLikeFriLibraryIsNoViolation) {
   c.faults.network.duplicate = 0.10;
   c.faults.network.reorder = 0.05;
   c.faults.network.seed = 20251222;
-  const SimulatedKrcReport r = run_with(remote, krc, c);
+  connect(remote, krc, c);
+  const SimulatedKrcReport r = run_session(remote, krc);
   EXPECT_EQ(r.violations(), 0u) << "first: " << r.first_violation.data();
   EXPECT_GT(r.duplicated, 5u);
   EXPECT_GT(r.reordered, 3u);
@@ -598,16 +587,10 @@ TEST(Lwr4Simulation, ARemoteSideBehavingLikeFriLibraryIsNoViolation) {
 // late, and only the last three (never sent: no measurement followed them) are missing.
 TEST(Lwr4Simulation, LateRepliesAreLateNotMissing) {
   UdpEndpoint endpoint;
-  UdpConfig u;
-  u.bind_address = "127.0.0.1";
-  u.controller_address = "127.0.0.1";
-  ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
   SimulatedKrc krc;
   SimulatedKrcConfig c = krc_config(5, 5, 5);
   c.max_messages = 60;  // the late replies keep the quality down: monitor mode throughout
-  c.client_port = endpoint.bound_port();
-  ASSERT_EQ(krc.open(c), UdpStatus::kOk);
-  endpoint.set_controller_port(krc.port());
+  connect_endpoint(endpoint, krc, c);
   std::atomic<bool> stop{false};
   int sent = 0;
   std::thread late([&] {

@@ -13,48 +13,12 @@
 #include <gtest/gtest.h>
 
 #include "fri/udp_endpoint.hpp"
+#include "port/fri_test_peer.hpp"
 
 namespace concerto::fri {
 namespace {
 
-// A plain socket playing the robot controller (or a stranger) on 127.0.0.1.
-class Peer {
- public:
-  Peer() {
-    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    EXPECT_EQ(::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-    socklen_t n = sizeof a;
-    EXPECT_EQ(::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &n), 0);
-    port_ = ntohs(a.sin_port);
-    timeval t{1, 0};
-    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &t, sizeof t);
-  }
-  ~Peer() { ::close(fd_); }
-  Peer(const Peer&) = delete;
-  Peer& operator=(const Peer&) = delete;
-  [[nodiscard]] std::uint16_t port() const { return port_; }
-  void send_to(std::uint16_t port, const std::vector<std::uint8_t>& bytes) const {
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    a.sin_port = htons(port);
-    ASSERT_EQ(::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a),
-              static_cast<ssize_t>(bytes.size()));
-  }
-  [[nodiscard]] std::vector<std::uint8_t> receive() const {
-    std::vector<std::uint8_t> b(2048);
-    const ssize_t n = ::recv(fd_, b.data(), b.size(), 0);
-    b.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
-    return b;
-  }
-
- private:
-  int fd_ = -1;
-  std::uint16_t port_ = 0;
-};
+using Peer = test::FriPeer;
 
 UdpConfig loopback_config(const Peer& controller) {
   UdpConfig c;
@@ -129,6 +93,65 @@ TEST(FriUdpEndpoint, DropsAndCountsForeignSendersThenTimesOut) {
   EXPECT_EQ(size, 1u);
   EXPECT_EQ(buffer[0], 0x42);
   EXPECT_EQ(endpoint.foreign_datagrams(), 4u);
+}
+
+// "Take what is waiting" (a zero timeout, as DualArmLink drains): the controller's datagram
+// queued behind a few strangers' is taken in the same call, not left for the next one.
+TEST(FriUdpEndpoint, AZeroTimeoutReceiveTakesTheControllerBehindStrangers) {
+  Peer controller;
+  Peer stranger;
+  UdpEndpoint endpoint;
+  ASSERT_EQ(endpoint.open(loopback_config(controller)), UdpStatus::kOk);
+  for (int i = 0; i < 5; ++i) stranger.send_to(endpoint.bound_port(), {0xde, 0xad});
+  controller.send_to(endpoint.bound_port(), {0x42});
+  std::array<std::uint8_t, 1500> buffer{};
+  std::size_t size = 0;
+  ASSERT_EQ(endpoint.wait_readable(1'000'000'000), UdpStatus::kOk);
+  ::usleep(2000);  // all six delivered
+  ASSERT_EQ(endpoint.receive(buffer.data(), buffer.size(), size, 0), UdpStatus::kOk);
+  EXPECT_EQ(buffer[0], 0x42);
+  EXPECT_EQ(endpoint.foreign_datagrams(), 5u);
+  // A flood is cut off: at most kForeignBurst dropped past the deadline per call.
+  for (int i = 0; i < 3 * UdpEndpoint::kForeignBurst; ++i) stranger.send_to(endpoint.bound_port(), {0xde});
+  ::usleep(5000);
+  EXPECT_EQ(endpoint.receive(buffer.data(), buffer.size(), size, 0), UdpStatus::kTimeout);
+  EXPECT_EQ(endpoint.foreign_datagrams(), 5u + UdpEndpoint::kForeignBurst + 1);
+}
+
+// Any port of the controller's address until the caller pins the sender of a valid
+// message: then that port only (the others foreign), replies to it, until released.
+TEST(FriUdpEndpoint, PinsTheControllersPortUntilReleased) {
+  Peer first;
+  Peer second;
+  UdpConfig any_port = loopback_config(first);
+  any_port.controller_port = 0;
+  UdpEndpoint endpoint;
+  ASSERT_EQ(endpoint.open(any_port), UdpStatus::kOk);
+  std::array<std::uint8_t, 16> buffer{};
+  std::size_t size = 0;
+  endpoint.pin_to_last_sender();  // nothing received yet: no pin
+  EXPECT_FALSE(endpoint.pinned());
+  first.send_to(endpoint.bound_port(), {1});
+  ASSERT_EQ(endpoint.receive(buffer.data(), buffer.size(), size, 1000), UdpStatus::kOk);
+  endpoint.pin_to_last_sender();
+  EXPECT_TRUE(endpoint.pinned());
+  EXPECT_EQ(endpoint.pinned_port(), first.port());
+  second.send_to(endpoint.bound_port(), {2});
+  first.send_to(endpoint.bound_port(), {3});
+  ASSERT_EQ(endpoint.receive(buffer.data(), buffer.size(), size, 1000), UdpStatus::kOk);
+  EXPECT_EQ(buffer[0], 3);
+  EXPECT_EQ(endpoint.foreign_datagrams(), 1u);
+  const std::array<std::uint8_t, 1> answer = {9};
+  ASSERT_EQ(endpoint.reply(answer.data(), answer.size()), UdpStatus::kOk);
+  EXPECT_EQ(first.receive(), std::vector<std::uint8_t>{9});
+  endpoint.release_pin();
+  EXPECT_FALSE(endpoint.pinned());
+  second.send_to(endpoint.bound_port(), {4});
+  ASSERT_EQ(endpoint.receive(buffer.data(), buffer.size(), size, 1000), UdpStatus::kOk);
+  EXPECT_EQ(buffer[0], 4);
+  ASSERT_EQ(endpoint.reply(answer.data(), answer.size()), UdpStatus::kOk);
+  EXPECT_EQ(second.receive(), std::vector<std::uint8_t>{9});
+  EXPECT_EQ(endpoint.pins(), 1u);
 }
 
 TEST(FriUdpEndpoint, OversizedDatagramsAreDroppedAndCounted) {
