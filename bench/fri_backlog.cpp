@@ -45,7 +45,6 @@ struct RunResult {
   std::uint32_t observations = 0;
   std::uint64_t backlog_replies = 0;
   std::uint32_t skipped = 0;
-  double max_gap_ms = 0.0;
 };
 
 std::int64_t now_ns() {
@@ -114,7 +113,6 @@ RunResult run_once(const Options& o, fri::IiwaBacklog policy) {
   r.observations = report.observations();
   r.backlog_replies = link->counters().iiwa_backlog_replies;
   r.skipped = link->iiwa().skipped_replies();
-  r.max_gap_ms = 1e-6 * static_cast<double>(link->counters().max_cycle_gap_ns);
   return r;
 }
 
@@ -128,10 +126,10 @@ void print(const char* what, int run, const RunResult& r) {
     std::snprintf(label, sizeof label, "run %d", run);
   }
   std::printf("%-13s %s: %u due, %u replies: %u on time (%.3f %%), %u late, %u missing (%.3f %%); %llu answered in a "
-              "backlog, %u skipped; %u violations, %u observations; largest gap between cycles %.1f ms\n",
+              "backlog, %u skipped; %u violations, %u observations\n",
               what, label, r.due, r.replies, r.on_time, 100.0 * r.on_time / r.due, r.late, r.missing,
               100.0 * r.missing / r.due, static_cast<unsigned long long>(r.backlog_replies), r.skipped, r.violations,
-              r.observations, r.max_gap_ms);
+              r.observations);
   std::fflush(stdout);
 }
 
@@ -188,7 +186,6 @@ int main(int argc, char** argv) {
       total[p].observations += r.observations;
       total[p].backlog_replies += r.backlog_replies;
       total[p].skipped += r.skipped;
-      if (r.max_gap_ms > total[p].max_gap_ms) total[p].max_gap_ms = r.max_gap_ms;
     }
   }
   stop.store(true);
