@@ -176,8 +176,8 @@ class DualArmLink {
   // Each returns false on a socket error.
   bool drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept;
   bool drain_lwr(std::int64_t now_ns) noexcept;
-  // The pins of both endpoints after a message their session accepted (or before reading:
-  // the release after the silence).
+  // The pins of both endpoints after a message their session accepted (the release after
+  // the silence is judged in the drains, once the queue is read).
   void follow_iiwa_pin(IiwaMessageNote note) noexcept;
   void follow_lwr_pin() noexcept;
   void reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept;

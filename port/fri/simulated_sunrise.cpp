@@ -68,7 +68,6 @@ void SimulatedSunrise::add_io(MessageMonitorData& data) const noexcept {
 
 SimulatedSunrise::IoWrites SimulatedSunrise::apply_io(const MessageCommandData& command, SessionState state) noexcept {
   if (command.write_io_request_count == 0) return IoWrites::kApplied;
-  if (state != SessionState::kCommandingActive) return IoWrites::kIgnored;
   std::uint16_t outputs = outputs_;
   for (std::size_t k = 0; k < command.write_io_request_count && k < command.write_io_request.size(); ++k) {
     const FriIOValue& io = command.write_io_request[k];
@@ -82,7 +81,7 @@ SimulatedSunrise::IoWrites SimulatedSunrise::apply_io(const MessageCommandData& 
     outputs = static_cast<std::uint16_t>(io.digital_value ? outputs | (1u << i) : outputs & ~(1u << i));
   }
   outputs_ = outputs;
-  return IoWrites::kApplied;
+  return state == SessionState::kCommandingActive ? IoWrites::kApplied : IoWrites::kAppliedOutsideActive;
 }
 
 bool SimulatedSunrise::due(const Sent& record) const noexcept {
@@ -250,8 +249,8 @@ void SimulatedSunrise::check_reply(const std::uint8_t* data, std::size_t size, s
   }
   switch (apply_io(command, record.state)) {
     case IoWrites::kApplied: break;
-    case IoWrites::kIgnored:
-      observation(report_.ignored_io_writes, "writes IO outside COMMANDING_ACTIVE (not applied)", reflected);
+    case IoWrites::kAppliedOutsideActive:
+      observation(report_.io_writes_outside_active, "writes IO outside COMMANDING_ACTIVE", reflected);
       break;
     case IoWrites::kRefused:
       return violation(report_.field_violations, "writes IO to no configured boolean output, or a non-boolean value",

@@ -33,8 +33,9 @@
 //    takes no command outside commanding); COMMANDING_WAIT: one other than exactly
 //    ipoData.jointPosition but within max_axis_delta of it;
 //  - an answer to a message that only arrived garbled (the controller cannot know);
-//  - an IO write outside COMMANDING_ACTIVE: not applied (the controller takes IO writes in
-//    COMMANDING_ACTIVE; the SDK's IO example writes them in command());
+//  - an IO write outside COMMANDING_ACTIVE (the SDK's IO example writes IOs in monitor(),
+//    waitForCommand() and command() alike): applied like one in COMMANDING_ACTIVE, and noted,
+//    since concerto's client writes only while commanding;
 //  - receiveMultiplier > 1: a reply to a message other than the last of its window of
 //    receiveMultiplier messages (the SDK counts received datagrams, so a duplicate or a lost
 //    message shifts its phase).
@@ -104,7 +105,7 @@ struct SimulatedSunriseReport : NetworkCounters {
   std::uint32_t stale_replies = 0;       // reflects a message older than or equal to the last reflected
   std::uint32_t inexact_positions = 0;   // monitoring: not the mirror; COMMANDING_WAIT: not exactly the IPO position
   std::uint32_t garbled_answers = 0;     // answers a message that only arrived garbled
-  std::uint32_t ignored_io_writes = 0;   // IO writes outside COMMANDING_ACTIVE (not applied)
+  std::uint32_t io_writes_outside_active = 0;  // IO writes outside COMMANDING_ACTIVE (applied)
   std::uint32_t off_phase_replies = 0;   // receiveMultiplier > 1: not the last message of its window
   double max_active_delta = 0.0;           // rad, the largest axis step seen in COMMANDING_ACTIVE
   std::array<double, kIiwaJointCount> final_position{};  // rad, the robot's commanded position at the end
@@ -116,7 +117,7 @@ struct SimulatedSunriseReport : NetworkCounters {
            position_violations + jump_violations;
   }
   [[nodiscard]] std::uint32_t observations() const noexcept {
-    return stale_replies + inexact_positions + garbled_answers + ignored_io_writes + off_phase_replies;
+    return stale_replies + inexact_positions + garbled_answers + io_writes_outside_active + off_phase_replies;
   }
 };
 
@@ -159,9 +160,9 @@ class SimulatedSunrise {
   void violation(std::uint32_t& counter, const char* what, std::uint32_t sequence) noexcept;
   void observation(std::uint32_t& counter, const char* what, std::uint32_t sequence) noexcept;
   void add_io(MessageMonitorData& data) const noexcept;
-  // The reply's IO writes, in COMMANDING_ACTIVE: applied when every one is to a configured
-  // boolean output; kRefused (nothing applied) otherwise; kIgnored in any other state.
-  enum class IoWrites : std::uint8_t { kApplied, kIgnored, kRefused };
+  // The reply's IO writes: applied when every one is to a configured boolean output
+  // (kAppliedOutsideActive outside COMMANDING_ACTIVE); kRefused (nothing applied) otherwise.
+  enum class IoWrites : std::uint8_t { kApplied, kAppliedOutsideActive, kRefused };
   [[nodiscard]] IoWrites apply_io(const MessageCommandData& command, SessionState state) noexcept;
   // Receive-multiplier windows, counted from the first message that reached the client intact.
   [[nodiscard]] bool due(const Sent& record) const noexcept;

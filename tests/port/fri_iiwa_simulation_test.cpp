@@ -470,8 +470,9 @@ TEST(IiwaSimulation, BooleanIoTravelsBothWaysAndIsCheckedAgainstTheConfiguration
 }
 
 // The simulator's IO checks can fail: a client that writes, around the session, a
-// configured output while monitoring (not applied: an observation) and an IO the controller
-// does not have while commanding (refused: a violation, the command not applied).
+// configured output while monitoring (as KUKA's IO example does: applied, an observation)
+// and an IO the controller does not have while commanding (refused: a violation, the
+// command not applied).
 TEST(IiwaSimulation, TheSimulatorRefusesIoWritesItCannotApply) {
   UdpEndpoint endpoint;
   WiredArm arm;
@@ -504,10 +505,10 @@ TEST(IiwaSimulation, TheSimulatorRefusesIoWritesItCannotApply) {
   EXPECT_EQ(r.replies, 25u);
   EXPECT_EQ(r.field_violations, 10u);
   EXPECT_EQ(r.violations(), 10u);
-  EXPECT_EQ(r.ignored_io_writes, 10u);
+  EXPECT_EQ(r.io_writes_outside_active, 10u);
   EXPECT_EQ(r.observations(), 10u);
   EXPECT_EQ(r.active_replies, 0u);
-  EXPECT_EQ(arm.max_outputs, 0u);
+  EXPECT_EQ(arm.max_outputs, 1u);  // the monitoring writes
   EXPECT_NE(std::string(r.first_observation.data()).find("outside COMMANDING_ACTIVE"), std::string::npos)
       << r.first_observation.data();
   EXPECT_NE(std::string(r.first_violation.data()).find("no configured boolean output"), std::string::npos)
@@ -616,7 +617,7 @@ TEST(IiwaSimulation, AClientBehavingLikeKukasSdkIsNoViolation) {
       EXPECT_EQ(r.stale_replies, 0u);
       EXPECT_GT(r.off_phase_replies, 0u);
     }
-    EXPECT_EQ(r.inexact_positions + r.garbled_answers + r.ignored_io_writes, 0u);
+    EXPECT_EQ(r.inexact_positions + r.garbled_answers + r.io_writes_outside_active, 0u);
     // Every message that arrived was answered: only lost ones miss their reply.
     EXPECT_EQ(r.missing_replies, r.lost);
     EXPECT_EQ(static_cast<int>(r.replies), client.replies());
