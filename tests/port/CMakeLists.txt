@@ -40,14 +40,16 @@ target_compile_definitions(fri_iiwa_oracle_test PRIVATE
                            CONCERTO_FRI_ORACLE_PROTO="${CMAKE_CURRENT_SOURCE_DIR}/data/fri_oracle.proto")
 
 # Full Sunrise FRI sessions on loopback against the simulated controller, with loss,
-# bursts, duplicates, reordering, garbled datagrams and a stranger.
+# bursts, duplicates, reordering, garbled datagrams and a stranger; a client written the way
+# KUKA's SDK behaves is no violation.
 find_package(Threads REQUIRED)
 concerto_add_test(fri_iiwa_simulation_test fri_iiwa_simulation_test.cpp)
 target_link_libraries(fri_iiwa_simulation_test PRIVATE concerto_fri Threads::Threads)
 
 # Full FRI 1.0 (LWR4) sessions on loopback against the simulated KRC: the quality ramp,
 # command mode, drops and re-entries, with loss, bursts, duplicates, reordering, delay,
-# garbled datagrams and a stranger; the KRC's checks shown to catch broken remote sides.
+# garbled datagrams and a stranger; the KRC's checks shown to catch broken remote sides, and
+# a remote side written the way FRILibrary behaves to be no violation.
 concerto_add_test(fri_lwr4_simulation_test fri_lwr4_simulation_test.cpp)
 target_link_libraries(fri_lwr4_simulation_test PRIVATE concerto_fri Threads::Threads)
 

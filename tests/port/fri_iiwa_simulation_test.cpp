@@ -5,7 +5,9 @@
 // at most 2 mrad. With loss, bursts of 5 lost, duplicates, reordering, garbled datagrams
 // and a stranger: no contract violation, no jump, every burst detected as a lost
 // connection before the packets return, and recovery after it. The simulator's own checks
-// are shown to catch a broken client.
+// are shown to catch a broken client, and to be no stricter than a real controller: a
+// client written the way KUKA's SDK behaves shows no violation, only observations; late
+// replies are late, not missing.
 #include <atomic>
 #include <algorithm>
 #include <chrono>

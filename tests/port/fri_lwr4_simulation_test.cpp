@@ -5,7 +5,9 @@
 // must turn into steps of at most 2 mrad. With 10 % loss, bursts of 5 lost, duplicates,
 // reordering, delay, garbled datagrams and a stranger: no contract violation, no jump, every
 // burst declared a lost connection within 3 periods (before the packets return), and
-// recovery after it. The KRC's own checks are shown to catch broken remote sides.
+// recovery after it. The KRC's own checks are shown to catch broken remote sides, and to be
+// no stricter than a real KRC: a remote side written the way Stanford's FRILibrary behaves
+// shows no violation, only observations; late replies are late, not missing.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
