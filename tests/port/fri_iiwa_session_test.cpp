@@ -4,7 +4,8 @@
 // start from it and the step and limit guards in COMMANDING_ACTIVE, the fields each client
 // command mode needs, stale and malformed datagrams, loss detection (and a restarted count
 // after it), the multiplier's phase on the controller's counter, boolean outputs written
-// only while the controller lists them, no NaN on the wire and no heap. Synthetic monitoring messages are encoded by the codec and fed as bytes.
+// only while the controller lists them, no NaN on the wire and no heap. Synthetic
+// monitoring messages are encoded by the codec and fed as bytes.
 #include <algorithm>
 #include <bit>
 #include <cmath>
