@@ -306,11 +306,14 @@ TEST(FriAssembly, ASilentIiwaStopsBothArmsOnTheFallbackTimer) {
 }
 
 // A local timer clocks the cycle instead: both robots are answered as their messages
-// arrive, the controller runs once per timer period.
+// arrive, the controller runs once per timer period. A stranger on another port of
+// 127.0.0.1 sends after every message of both simulated controllers: counted, ignored.
 TEST(FriAssembly, ALocalTimerClocksBothArms) {
   FriAssemblyOptions options;
   options.duration = 2.0;
   options.clock = fri::CycleClock::kLocalTimer;
+  options.iiwa_faults.foreign = 1.0;
+  options.lwr_faults.network.foreign = 1.0;
   options.max_sample_age_ns = kTolerantAgeNs;
   options.max_overruns_in_row = kTolerantOverruns;
   FriAssembly run(options);
@@ -333,6 +336,12 @@ TEST(FriAssembly, ALocalTimerClocksBothArms) {
   EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
   // The approach moved on: 2 s of its 4.04 s profile.
   EXPECT_GT(run.record().progress[cell::kIiwaArm], 0.2);
+  EXPECT_GT(run.sunrise_report().foreign, 2'000u);
+  EXPECT_LE(run.link().iiwa_endpoint().foreign_datagrams(), run.sunrise_report().foreign);
+  EXPECT_GE(run.link().iiwa_endpoint().foreign_datagrams() + 200, run.sunrise_report().foreign);
+  EXPECT_LE(run.link().lwr_endpoint().foreign_datagrams(), run.krc_report().foreign);
+  EXPECT_GE(run.link().lwr_endpoint().foreign_datagrams() + 200, run.krc_report().foreign);
+  EXPECT_EQ(run.link().iiwa().resynchronizations(), 0u);
 }
 
 // Real controllers instead of the simulated ones in-process: the client binds its own
