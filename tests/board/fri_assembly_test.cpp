@@ -109,7 +109,9 @@ TEST(FriAssembly, PrePickUnderAPushOverFri) {
 
   // Both controllers saw a conforming client all along.
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
   // The controller planned within the sessions' step guard: no command was clamped.
   EXPECT_EQ(run.link().iiwa().faults(), 0u);
@@ -202,7 +204,9 @@ TEST(FriAssembly, ASilentLwr4IsAFaultAtTheAgeLimit) {
   // The iiwa was answered all along, never with a jump; the KRC saw no contract breach
   // (its lost messages were answered by nobody, as they must be).
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
   EXPECT_GE(run.krc_report().lost, 400u);
   // Standstill at the end: the last commanded velocities are zero.
@@ -246,7 +250,9 @@ TEST(FriAssembly, ALateLwr4IsHeldNotClamped) {
   EXPECT_GE(run.holds()[cell::kLwrArm], 4u);
   EXPECT_EQ(c.iiwa_overdue_cycles, 0u);  // the clock is never overdue
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_LE(run.krc_report().max_command_delta, 0.002 + fri::lwr4::SimulatedKrc::kWireQuantization);
   EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
   EXPECT_EQ(s.fallbacks, 0u);
@@ -291,7 +297,9 @@ TEST(FriAssembly, ASilentIiwaStopsBothArmsOnTheFallbackTimer) {
   EXPECT_LE(age_before, 0.050);
   EXPECT_GE(timer_cycles_at_fault, 1u) << "the fault came on the fallback timer";
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_LE(run.krc_report().max_command_delta, 0.002 + fri::lwr4::SimulatedKrc::kWireQuantization);
   EXPECT_GE(run.sunrise_report().lost, 400u);
   EXPECT_LT(run.controller().robot<cell::kIiwaArm>().qdot.norm(), 1e-9);
@@ -299,11 +307,14 @@ TEST(FriAssembly, ASilentIiwaStopsBothArmsOnTheFallbackTimer) {
 }
 
 // A local timer clocks the cycle instead: both robots are answered as their messages
-// arrive, the controller runs once per timer period.
+// arrive, the controller runs once per timer period. A stranger on another port of
+// 127.0.0.1 sends after every message of both simulated controllers: counted, ignored.
 TEST(FriAssembly, ALocalTimerClocksBothArms) {
   FriAssemblyOptions options;
   options.duration = 2.0;
   options.clock = fri::CycleClock::kLocalTimer;
+  options.iiwa_faults.foreign = 1.0;
+  options.lwr_faults.network.foreign = 1.0;
   options.max_sample_age_ns = kTolerantAgeNs;
   options.max_overruns_in_row = kTolerantOverruns;
   FriAssembly run(options);
@@ -316,7 +327,9 @@ TEST(FriAssembly, ALocalTimerClocksBothArms) {
   const AssemblySummary s = run.summary();
   EXPECT_EQ(run.link_status(), fri::DualArmLinkStatus::kOk);
   EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.sunrise_report().observations(), 0u) << run.sunrise_report().first_observation.data();
   EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_EQ(run.link().counters().timer_cycles, 0u);  // under kLocalTimer every cycle is the timer's, none a fallback
   EXPECT_GT(cycles, 2'000u);
   EXPECT_GT(run.sunrise_report().active_replies, 1'500u);
@@ -324,11 +337,21 @@ TEST(FriAssembly, ALocalTimerClocksBothArms) {
   EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
   // The approach moved on: 2 s of its 4.04 s profile.
   EXPECT_GT(run.record().progress[cell::kIiwaArm], 0.2);
+  EXPECT_GT(run.sunrise_report().foreign, 2'000u);
+  EXPECT_LE(run.link().iiwa_endpoint().foreign_datagrams(), run.sunrise_report().foreign);
+  EXPECT_GE(run.link().iiwa_endpoint().foreign_datagrams() + 200, run.sunrise_report().foreign);
+  EXPECT_LE(run.link().lwr_endpoint().foreign_datagrams(), run.krc_report().foreign);
+  EXPECT_GE(run.link().lwr_endpoint().foreign_datagrams() + 200, run.krc_report().foreign);
+  EXPECT_EQ(run.link().iiwa().resynchronizations(), 0u);
 }
 
 // Real controllers instead of the simulated ones in-process: the client binds its own
 // endpoints and takes datagrams from the configured controller addresses, here two
 // simulated controllers started separately (perfect servos, no grippers: the approach only).
+// Any source port of those addresses until the first valid message pins it: a stranger on
+// another port of 127.0.0.1 sends a datagram with a counter far off after every message of
+// both controllers (the drill that, before the pin, moved the replies to the stranger and
+// safe-stopped the cell); every one is counted and ignored.
 TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   FriAssemblyOptions options;
   options.duration = 2.5;
@@ -354,6 +377,7 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   sc.boolean_inputs[cell::kGripperClosedBit] = cell::kGripperClosedInput;
   sc.boolean_inputs[cell::kGripperOpenedBit] = cell::kGripperOpenedInput;
   for (std::size_t k = 0; k < 7; ++k) sc.start_position[k] = cell::iiwa_home()[static_cast<Eigen::Index>(k)];
+  sc.faults.foreign = 1.0;
   ASSERT_EQ(sunrise.open(sc), fri::UdpStatus::kOk);
   fri::lwr4::SimulatedKrc krc;
   fri::lwr4::SimulatedKrcConfig kc;
@@ -362,6 +386,7 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   kc.command_messages = 10'000;
   kc.max_messages = 20'000;
   for (std::size_t k = 0; k < 7; ++k) kc.start_position[k] = cell::lwr_home()[static_cast<Eigen::Index>(k)];
+  kc.faults.network.foreign = 1.0;
   ASSERT_EQ(krc.open(kc), fri::UdpStatus::kOk);
   fri::SimulatedSunriseReport sunrise_report;
   fri::lwr4::SimulatedKrcReport krc_report;
@@ -376,10 +401,28 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   krc_thread.join();
 
   EXPECT_EQ(sunrise_report.violations(), 0u) << sunrise_report.first_violation.data();
+
+  EXPECT_EQ(sunrise_report.observations(), 0u) << sunrise_report.first_observation.data();
   EXPECT_EQ(krc_report.violations(), 0u) << krc_report.first_violation.data();
+  EXPECT_EQ(krc_report.observations(), 0u) << krc_report.first_observation.data();
   EXPECT_GT(sunrise_report.active_replies, 2'000u);
   EXPECT_GT(krc_report.command_replies, 2'000u);
   EXPECT_EQ(run.summary().faults_seen, 0u) << control::fault_name(run.summary().faults_seen);
+  // Every stranger's datagram dropped at the socket once the controllers were pinned (the
+  // ones sent after the run ended were never read).
+  EXPECT_GT(sunrise_report.foreign, 2'000u);
+  EXPECT_GT(krc_report.foreign, 2'000u);
+  EXPECT_LE(run.link().iiwa_endpoint().foreign_datagrams(), sunrise_report.foreign);
+  EXPECT_GE(run.link().iiwa_endpoint().foreign_datagrams() + 200, sunrise_report.foreign);
+  EXPECT_LE(run.link().lwr_endpoint().foreign_datagrams(), krc_report.foreign);
+  EXPECT_GE(run.link().lwr_endpoint().foreign_datagrams() + 200, krc_report.foreign);
+  // Never the stranger: its counters are 100,000 (iiwa) and 20,000 (LWR4) ahead, and
+  // following them would have been a resynchronization, or stale controller messages.
+  EXPECT_GE(run.link().iiwa_endpoint().pins(), 1u);
+  EXPECT_GE(run.link().lwr_endpoint().pins(), 1u);
+  EXPECT_EQ(run.link().iiwa().resynchronizations(), 0u);
+  EXPECT_EQ(run.link().iiwa().stale_messages(), 0u);
+  EXPECT_EQ(run.link().lwr().stale_measurements(), 0u);
   // Both arms were moved along their approach by the controller's commands.
   double iiwa_moved = 0.0, lwr_moved = 0.0;
   for (std::size_t k = 0; k < 7; ++k) {

@@ -20,6 +20,12 @@ target_link_libraries(fri_udp_endpoint_test PRIVATE concerto_fri)
 concerto_add_test(fri_reply_on_arrival_test fri_reply_on_arrival_test.cpp)
 target_link_libraries(fri_reply_on_arrival_test PRIVATE concerto_fri)
 
+# DualArmLink against controllers played by sockets: every due iiwa message answered in
+# order on the controller's phase through a backlog; the controllers' address and port
+# pinned at the first valid message, released after the loss silence or in IDLE.
+concerto_add_test(fri_dual_arm_link_test fri_dual_arm_link_test.cpp)
+target_link_libraries(fri_dual_arm_link_test PRIVATE concerto_fri)
+
 # The Sunrise FRI client contract: the SDK's replies reproduced, counters, multiplier, IDLE,
 # mirror, IPO start, step and limit guards, mode fields, stale and malformed input, no heap.
 concerto_add_test(fri_iiwa_session_test fri_iiwa_session_test.cpp)
@@ -34,14 +40,16 @@ target_compile_definitions(fri_iiwa_oracle_test PRIVATE
                            CONCERTO_FRI_ORACLE_PROTO="${CMAKE_CURRENT_SOURCE_DIR}/data/fri_oracle.proto")
 
 # Full Sunrise FRI sessions on loopback against the simulated controller, with loss,
-# bursts, duplicates, reordering, garbled datagrams and a stranger.
+# bursts, duplicates, reordering, garbled datagrams and a stranger; a client written the way
+# KUKA's SDK behaves is no violation.
 find_package(Threads REQUIRED)
 concerto_add_test(fri_iiwa_simulation_test THREADED fri_iiwa_simulation_test.cpp)
 target_link_libraries(fri_iiwa_simulation_test PRIVATE concerto_fri Threads::Threads)
 
 # Full FRI 1.0 (LWR4) sessions on loopback against the simulated KRC: the quality ramp,
 # command mode, drops and re-entries, with loss, bursts, duplicates, reordering, delay,
-# garbled datagrams and a stranger; the KRC's checks shown to catch broken remote sides.
+# garbled datagrams and a stranger; the KRC's checks shown to catch broken remote sides, and
+# a remote side written the way FRILibrary behaves to be no violation.
 concerto_add_test(fri_lwr4_simulation_test THREADED fri_lwr4_simulation_test.cpp)
 target_link_libraries(fri_lwr4_simulation_test PRIVATE concerto_fri Threads::Threads)
 

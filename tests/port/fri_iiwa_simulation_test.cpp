@@ -5,7 +5,9 @@
 // at most 2 mrad. With loss, bursts of 5 lost, duplicates, reordering, garbled datagrams
 // and a stranger: no contract violation, no jump, every burst detected as a lost
 // connection before the packets return, and recovery after it. The simulator's own checks
-// are shown to catch a broken client.
+// are shown to catch a broken client, and to be no stricter than a real controller: a
+// client written the way KUKA's SDK behaves shows no violation, only observations; late
+// replies are late, not missing.
 #include <atomic>
 #include <algorithm>
 #include <chrono>
@@ -40,6 +42,15 @@ std::int64_t monotonic_ns() {
 
 IiwaJointArray start_position() { return {0.1, -0.4, 0.2, 1.2, -0.3, 0.5, 0.0}; }
 
+// A client's endpoint on an ephemeral port of 127.0.0.1, hearing 127.0.0.1 (the simulator's
+// port is set once it has one).
+UdpStatus open_loopback(UdpEndpoint& endpoint) {
+  UdpConfig u;
+  u.bind_address = "127.0.0.1";
+  u.controller_address = "127.0.0.1";
+  return endpoint.open(u);
+}
+
 struct ClientOptions {
   int nan_every = 0;        // every n-th commanding reply asks for a NaN (0: never)
   int reverse_after = 0;    // after this many commanding replies the target steps back (0: never)
@@ -70,13 +81,7 @@ class Client {
   }
 
   // On an ephemeral port; the controller's port follows once the simulator has one.
-  UdpStatus open() {
-    UdpConfig u;
-    u.bind_address = "127.0.0.1";
-    u.bind_port = 0;
-    u.controller_address = "127.0.0.1";
-    return endpoint_.open(u);
-  }
+  UdpStatus open() { return open_loopback(endpoint_); }
   void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
   [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
   [[nodiscard]] const IiwaSession& session() const { return *session_; }
@@ -160,16 +165,56 @@ SimulatedSunriseConfig sim_config(std::uint32_t period_ms, std::array<int, 5> pe
 }
 
 // Opens both ends, each told the other's port.
-void connect(Client& client, SimulatedSunrise& sim, SimulatedSunriseConfig config) {
+template <class AnyClient>
+void connect(AnyClient& client, SimulatedSunrise& sim, SimulatedSunriseConfig config) {
   ASSERT_EQ(client.open(), UdpStatus::kOk);
   config.client_port = client.port();
   ASSERT_EQ(sim.open(config), UdpStatus::kOk);
   client.accept_controller_port(sim.port());
 }
 
+// A client loop written in the test: its endpoint, the simulator sending to it.
+void connect_endpoint(UdpEndpoint& endpoint, SimulatedSunrise& sim, SimulatedSunriseConfig config) {
+  ASSERT_EQ(open_loopback(endpoint), UdpStatus::kOk);
+  config.client_port = endpoint.bound_port();
+  ASSERT_EQ(sim.open(config), UdpStatus::kOk);
+  endpoint.set_controller_port(sim.port());
+}
+
+// A client loop around the session until `stop`: each message due a reply gets one that
+// holds the arm where it is; before(session) runs first, edit(reply) before it is encoded.
+template <class Before, class Edit>
+void serve(UdpEndpoint& endpoint, IiwaSession& session, const std::atomic<bool>& stop, Before&& before, Edit&& edit) {
+  std::array<std::uint8_t, kMaxDatagramSize> in{};
+  std::array<std::uint8_t, kMaxDatagramSize> out{};
+  auto reply = std::make_unique<CommandMessage>();
+  while (!stop.load()) {
+    std::size_t size = 0;
+    if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+    if (session.on_datagram(in.data(), size, monotonic_ns()) != IiwaMessageNote::kReplyDue) continue;
+    before(session);
+    JointCommand<kIiwaJoints> hold;
+    hold.mode = CommandMode::kPosition;
+    hold.position = session.commanding() ? session.last_sent_position() : session.ipo_position();
+    (void)session.make_reply(hold, *reply);
+    edit(*reply);
+    const EncodeResult e = encode_command(*reply, out.data(), out.size());
+    if (e.ok()) (void)endpoint.reply(out.data(), e.size);
+  }
+}
+
+IiwaSessionConfig loop_session_config() {
+  IiwaSessionConfig sc;
+  sc.lower_limit.fill(-2.9);
+  sc.upper_limit.fill(2.9);
+  sc.max_torque.fill(20.0);
+  return sc;
+}
+
 // Runs one session: the client in its own thread, the simulator here; the client keeps
 // listening a little after the walk so the last datagrams are read.
-SimulatedSunriseReport run_session(Client& client, SimulatedSunrise& sim, std::int64_t* walk_end_ns = nullptr) {
+template <class AnyClient>
+SimulatedSunriseReport run_session(AnyClient& client, SimulatedSunrise& sim, std::int64_t* walk_end_ns = nullptr) {
   std::atomic<bool> stop{false};
   std::thread client_thread([&] { client.run(stop); });
   const SimulatedSunriseReport report = sim.run();
@@ -190,6 +235,8 @@ void expect_no_violation(const SimulatedSunriseReport& r) {
   EXPECT_EQ(r.position_violations, 0u);
   EXPECT_EQ(r.jump_violations, 0u);
   EXPECT_LE(r.max_active_delta, kMaxStep);
+  // Nor anything a real controller runs with but concerto's client never does.
+  EXPECT_EQ(r.observations(), 0u) << "first: " << r.first_observation.data();
 }
 
 TEST(IiwaSimulation, ACleanSessionWalksEveryStateAndReachesTheTarget) {
@@ -310,18 +357,12 @@ TEST(IiwaSimulation, AnswersEveryReceiveMultiplierthMessage) {
 }
 
 // The simulator's checks can fail: a client that answers without the session (replying in
-// IDLE, echoing the measured position, jumping to its target, counting from 1) is caught.
+// IDLE, jumping to its target, counting from 1) is caught; what it does that a real
+// controller runs with (echoing the measured position while not commanding) is noted.
 TEST(IiwaSimulation, TheSimulatorCatchesABrokenClient) {
   UdpEndpoint endpoint;
-  UdpConfig u;
-  u.bind_address = "127.0.0.1";
-  u.controller_address = "127.0.0.1";
-  ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
   SimulatedSunrise sim;
-  SimulatedSunriseConfig c = sim_config(5, {5, 5, 5, 10, 5});
-  c.client_port = endpoint.bound_port();
-  ASSERT_EQ(sim.open(c), UdpStatus::kOk);
-  endpoint.set_controller_port(sim.port());
+  connect_endpoint(endpoint, sim, sim_config(5, {5, 5, 5, 10, 5}));
   std::atomic<bool> stop{false};
   std::thread broken([&] {
     std::array<std::uint8_t, kMaxDatagramSize> in{};
@@ -351,8 +392,11 @@ TEST(IiwaSimulation, TheSimulatorCatchesABrokenClient) {
   EXPECT_EQ(r.replies, 30u);
   EXPECT_EQ(r.counter_violations, 1u);    // the first reply counts from 1; later ones +1 from it
   EXPECT_EQ(r.idle_replies, 5u);
-  EXPECT_EQ(r.position_violations, 15u);  // 10 monitoring replies echo the measured, 5 waiting too
+  EXPECT_EQ(r.position_violations, 0u);  // 1e-4 rad from the IPO position in COMMANDING_WAIT: within the delta
   EXPECT_EQ(r.jump_violations, 10u);
+  EXPECT_EQ(r.violations(), 16u);
+  EXPECT_EQ(r.inexact_positions, 15u);  // 10 monitoring replies echo the measured, 5 waiting too
+  EXPECT_EQ(r.observations(), 15u);
   EXPECT_EQ(r.active_replies, 0u);
   EXPECT_NE(std::string(r.first_violation.data()).find("sequenceCounter"), std::string::npos)
       << r.first_violation.data();
@@ -371,67 +415,267 @@ class WiredArm final : public SimulatedArm {
 };
 
 // A client writing IO through the session: its output reaches the arm only in
-// COMMANDING_ACTIVE and comes back as the input; a client writing an IO the controller's
-// configuration does not have is caught.
+// COMMANDING_ACTIVE and comes back as the input; an output the controller's configuration
+// does not have (its messages do not list it) the session never writes.
 TEST(IiwaSimulation, BooleanIoTravelsBothWaysAndIsCheckedAgainstTheConfiguration) {
   for (const char* output_name : {"Gripper_Close", "Not_Configured"}) {
     SCOPED_TRACE(output_name);
     UdpEndpoint endpoint;
-    UdpConfig u;
-    u.bind_address = "127.0.0.1";
-    u.controller_address = "127.0.0.1";
-    ASSERT_EQ(endpoint.open(u), UdpStatus::kOk);
     WiredArm arm;
     SimulatedSunrise sim;
     SimulatedSunriseConfig c = sim_config(2, {5, 5, 5, 60, 5});
-    c.client_port = endpoint.bound_port();
     c.arm = &arm;
     c.boolean_outputs[0] = "Gripper_Close";
     c.boolean_inputs[0] = "Gripper_Closed";
-    ASSERT_EQ(sim.open(c), UdpStatus::kOk);
-    endpoint.set_controller_port(sim.port());
-    IiwaSessionConfig sc;
-    sc.lower_limit.fill(-2.9);
-    sc.upper_limit.fill(2.9);
-    sc.max_torque.fill(20.0);
+    connect_endpoint(endpoint, sim, c);
+    IiwaSessionConfig sc = loop_session_config();
     sc.boolean_outputs[0] = output_name;
     sc.boolean_inputs[0] = "Gripper_Closed";
     ASSERT_EQ(validate(sc), IiwaConfigStatus::kOk);
     auto session = std::make_unique<IiwaSession>(sc);
     std::atomic<bool> stop{false};
     int input_seen_high = 0;
+    IiwaIoStatus last_status = IiwaIoStatus::kOk;
     std::thread client([&] {
-      std::array<std::uint8_t, kMaxDatagramSize> in{};
-      std::array<std::uint8_t, kMaxDatagramSize> out{};
-      CommandMessage reply;
-      while (!stop.load()) {
-        std::size_t size = 0;
-        if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
-        if (session->on_datagram(in.data(), size, monotonic_ns()) != IiwaMessageNote::kReplyDue) continue;
-        bool closed = false;
-        if (session->boolean_input(0, closed) && closed) ++input_seen_high;
-        session->set_boolean_output(0, true);  // from the start: the session holds it back until commanding
-        JointCommand<kIiwaJoints> hold;
-        hold.mode = CommandMode::kPosition;
-        hold.position = session->commanding() ? session->last_sent_position() : session->ipo_position();
-        (void)session->make_reply(hold, reply);
-        const EncodeResult e = encode_command(reply, out.data(), out.size());
-        if (e.ok()) (void)endpoint.reply(out.data(), e.size);
-      }
+      serve(
+          endpoint, *session, stop,
+          [&](IiwaSession& s) {
+            bool closed = false;
+            if (s.boolean_input(0, closed) && closed) ++input_seen_high;
+            // From the start: the session holds it back until commanding, and refuses it
+            // while the controller lists no such output.
+            last_status = s.set_boolean_output(0, true);
+          },
+          [](CommandMessage&) {});
     });
     const SimulatedSunriseReport r = sim.run();
     stop.store(true);
     client.join();
     if (std::string(output_name) == "Gripper_Close") {
       EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+      EXPECT_EQ(r.observations(), 0u) << r.first_observation.data();
       EXPECT_EQ(arm.max_outputs, 1u);
       EXPECT_GT(input_seen_high, 50) << "the input follows the output through the monitoring messages";
+      EXPECT_EQ(last_status, IiwaIoStatus::kOk);
+      EXPECT_EQ(session->refused_io_writes(), 0u);
     } else {
-      EXPECT_GE(r.field_violations, 50u);
+      // The controller lists no such output: the session refuses the write, nothing of it
+      // reaches the wire, the controller sees a conforming client.
+      EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+      EXPECT_EQ(r.observations(), 0u) << r.first_observation.data();
       EXPECT_EQ(arm.max_outputs, 0u) << "a refused write changes no output";
-      EXPECT_NE(std::string(r.first_violation.data()).find("IO"), std::string::npos) << r.first_violation.data();
+      EXPECT_EQ(last_status, IiwaIoStatus::kNotListed);
+      EXPECT_EQ(session->refused_io_writes(), r.replies);  // one refused write per reply made
+      EXPECT_EQ(r.replies, 75u);
     }
   }
+}
+
+// The simulator's IO checks can fail: a client that writes, around the session, a
+// configured output while monitoring (as KUKA's IO example does: applied, an observation)
+// and an IO the controller does not have while commanding (refused: a violation, the
+// command not applied).
+TEST(IiwaSimulation, TheSimulatorRefusesIoWritesItCannotApply) {
+  UdpEndpoint endpoint;
+  WiredArm arm;
+  SimulatedSunrise sim;
+  SimulatedSunriseConfig c = sim_config(2, {5, 5, 5, 10, 5});
+  c.arm = &arm;
+  c.boolean_outputs[0] = "Gripper_Close";
+  connect_endpoint(endpoint, sim, c);
+  auto session = std::make_unique<IiwaSession>(loop_session_config());
+  std::atomic<bool> stop{false};
+  std::thread client([&] {
+    serve(
+        endpoint, *session, stop, [](IiwaSession&) {},
+        [&](CommandMessage& reply) {
+          const SessionState state = session->session_state();
+          if (state == SessionState::kCommandingWait) return;
+          FriIOValue& io = reply.command_data.write_io_request[reply.command_data.write_io_request_count++];
+          const char* name = state == SessionState::kCommandingActive ? "Not_Configured" : "Gripper_Close";
+          io.name.length = std::char_traits<char>::length(name);
+          std::copy(name, name + io.name.length, io.name.chars.begin());
+          io.type = IOType::kBoolean;
+          io.direction = IODirection::kOutput;
+          io.has_digital_value = true;
+          io.digital_value = 1;
+        });
+  });
+  const SimulatedSunriseReport r = sim.run();
+  stop.store(true);
+  client.join();
+  EXPECT_EQ(r.replies, 25u);
+  EXPECT_EQ(r.field_violations, 10u);
+  EXPECT_EQ(r.violations(), 10u);
+  EXPECT_EQ(r.io_writes_outside_active, 10u);
+  EXPECT_EQ(r.observations(), 10u);
+  EXPECT_EQ(r.active_replies, 0u);
+  EXPECT_EQ(arm.max_outputs, 1u);  // the monitoring writes
+  EXPECT_NE(std::string(r.first_observation.data()).find("outside COMMANDING_ACTIVE"), std::string::npos)
+      << r.first_observation.data();
+  EXPECT_NE(std::string(r.first_violation.data()).find("no configured boolean output"), std::string::npos)
+      << r.first_violation.data();
+}
+
+// ---- Clients written the way KUKA's SDK and its example apps behave -------------------------
+
+// A client as KUKA's FRI client SDK 1.15 behaves (its ClientApplication::step() and the
+// LBRJointSineOverlay example, facts from the SDK as published, code written here): every
+// datagram that decodes is processed, duplicates and reordered ones included (the SDK keeps
+// no sequence state); IDLE gets nothing; each other message counts towards the receive
+// multiplier and the receiveMultiplier-th since the last reply is answered, own counter
+// from 0 and +1, reflecting that message; monitoring mirrors commandedJointPosition,
+// COMMANDING_WAIT sends the IPO position, COMMANDING_ACTIVE the IPO position plus a sine
+// offset on joint 2 advanced by every command() call. A datagram that does not decode ends
+// the SDK's step loop: the tests feed it none.
+class SdkLikeClient {
+ public:
+  UdpStatus open() { return open_loopback(endpoint_); }
+  void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
+  [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
+  [[nodiscard]] int replies() const { return replies_; }
+  [[nodiscard]] int undecodable() const { return undecodable_; }
+
+  void run(const std::atomic<bool>& stop) {
+    std::array<std::uint8_t, kMaxDatagramSize> in{};
+    std::array<std::uint8_t, kMaxDatagramSize> out{};
+    auto m = std::make_unique<MonitoringMessage>();
+    auto reply = std::make_unique<CommandMessage>();
+    std::uint32_t since_send = 0;
+    std::uint32_t counter = 0;
+    double phi = 0.0;
+    while (!stop.load()) {
+      std::size_t size = 0;
+      if (endpoint_.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+      if (decode_monitoring(in.data(), size, *m) != DecodeStatus::kOk) {
+        ++undecodable_;
+        continue;
+      }
+      *reply = CommandMessage{};
+      reply->header.message_identifier = kCommandMessageId;
+      reply->has_command_data = true;
+      MessageCommandData& data = reply->command_data;
+      data.has_joint_position = true;
+      const SessionState state = m->connection_info.session_state;
+      if (state == SessionState::kIdle) continue;
+      if (state == SessionState::kCommandingActive) {
+        data.joint_position = m->ipo_data.joint_position;
+        data.joint_position[2] += kSineAmplitude * std::sin(phi);
+        phi += kSineStep;
+      } else if (state == SessionState::kCommandingWait) {
+        data.joint_position = m->ipo_data.joint_position;
+        phi = 0.0;
+      } else {
+        data.joint_position = m->monitor_data.commanded_joint_position;
+      }
+      if (++since_send < m->connection_info.receive_multiplier) continue;
+      since_send = 0;
+      reply->header.sequence_counter = counter++;
+      reply->header.reflected_sequence_counter = m->header.sequence_counter;
+      const EncodeResult e = encode_command(*reply, out.data(), out.size());
+      if (e.ok() && endpoint_.reply(out.data(), e.size) == UdpStatus::kOk) ++replies_;
+    }
+  }
+
+  // rad and rad per command() call: 0.8 mrad at most between two replies, inside 2 mrad.
+  static constexpr double kSineAmplitude = 0.02;
+  static constexpr double kSineStep = 0.04;
+
+ private:
+  UdpEndpoint endpoint_;
+  int replies_ = 0;
+  int undecodable_ = 0;
+};
+
+// KUKA's client answers the duplicates and the reordered messages the network delivers:
+// the controller runs with it, so the simulated one finds no violation in that; with
+// receiveMultiplier 2 and duplicates every window of two messages still gets its reply
+// (its count moves on by one per datagram, so any two in a row hold one reply; a reordered
+// message can take a window's replies into the next, so there the network only duplicates).
+TEST(IiwaSimulation, AClientBehavingLikeKukasSdkIsNoViolation) {
+  for (const std::uint32_t multiplier : {1u, 2u}) {
+    SCOPED_TRACE(multiplier);
+    SdkLikeClient client;
+    SimulatedSunrise sim;
+    SimulatedSunriseConfig c = sim_config(2, {10, 10, 10, 300, 10});
+    c.receive_multiplier = multiplier;
+    c.faults.duplicate = 0.10;
+    c.faults.reorder = multiplier == 1 ? 0.05 : 0.0;
+    c.faults.loss = multiplier == 1 ? 0.02 : 0.0;
+    c.faults.seed = 20251221;
+    connect(client, sim, c);
+    const SimulatedSunriseReport r = run_session(client, sim);
+    EXPECT_EQ(r.violations(), 0u) << "first: " << r.first_violation.data();
+    EXPECT_GT(r.duplicated, 10u);
+    if (multiplier == 1) {
+      EXPECT_GT(r.reordered, 5u);
+    }
+    // Its answers to duplicates and late arrivals, noted: every duplicate at multiplier 1;
+    // at 2 a duplicate is answered only when its original was not (never stale), and each
+    // shifts the phase of its count off the windows'.
+    if (multiplier == 1) {
+      EXPECT_GE(r.stale_replies, r.duplicated);
+    } else {
+      EXPECT_EQ(r.stale_replies, 0u);
+      EXPECT_GT(r.off_phase_replies, 0u);
+    }
+    EXPECT_EQ(r.inexact_positions + r.garbled_answers + r.io_writes_outside_active, 0u);
+    // Every message that arrived was answered: only lost ones miss their reply.
+    EXPECT_EQ(r.missing_replies, r.lost);
+    EXPECT_EQ(static_cast<int>(r.replies), client.replies());
+    EXPECT_EQ(client.undecodable(), 0);
+    EXPECT_GT(r.active_replies, 280u / multiplier);
+  }
+}
+
+// A client that answers every message, each three messages late (its loop runs behind):
+// every reply is late, none is missing.
+TEST(IiwaSimulation, LateRepliesAreLateNotMissing) {
+  UdpEndpoint endpoint;
+  SimulatedSunrise sim;
+  connect_endpoint(endpoint, sim, sim_config(5, {10, 10, 10, 30, 10}));
+  std::atomic<bool> stop{false};
+  int sent = 0;
+  std::thread late([&] {
+    std::array<std::uint8_t, kMaxDatagramSize> in{};
+    std::array<std::uint8_t, kMaxDatagramSize> out{};
+    auto m = std::make_unique<MonitoringMessage>();
+    std::vector<CommandMessage> queue;
+    std::uint32_t counter = 0;
+    while (!stop.load()) {
+      std::size_t size = 0;
+      if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
+      if (decode_monitoring(in.data(), size, *m) != DecodeStatus::kOk) continue;
+      const SessionState state = m->connection_info.session_state;
+      if (state != SessionState::kIdle) {
+        CommandMessage reply;
+        reply.header = {kCommandMessageId, 0, m->header.sequence_counter};
+        reply.has_command_data = true;
+        reply.command_data.has_joint_position = true;
+        reply.command_data.joint_position = state == SessionState::kCommandingWait || state == SessionState::kCommandingActive
+                                                ? m->ipo_data.joint_position
+                                                : m->monitor_data.commanded_joint_position;
+        queue.push_back(reply);
+      }
+      // Three messages behind, IDLE's included, so the last replies leave during IDLE.
+      if (queue.size() > 3 || (state == SessionState::kIdle && !queue.empty())) {
+        CommandMessage reply = queue.front();
+        queue.erase(queue.begin());
+        reply.header.sequence_counter = counter++;
+        const EncodeResult e = encode_command(reply, out.data(), out.size());
+        if (e.ok() && endpoint.reply(out.data(), e.size) == UdpStatus::kOk) ++sent;
+      }
+    }
+  });
+  const SimulatedSunriseReport r = sim.run();
+  stop.store(true);
+  late.join();
+  EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
+  EXPECT_EQ(r.observations(), 0u) << r.first_observation.data();
+  EXPECT_EQ(r.replies, 60u);
+  EXPECT_EQ(sent, 60);
+  EXPECT_EQ(r.missing_replies, 0u);
+  EXPECT_EQ(r.late_replies, 60u);
 }
 
 }  // namespace
