@@ -145,6 +145,15 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
   if (has_controller_time_) controller_time_ = data.timestamp;
   has_ipo_position_ = m.has_ipo_data && m.ipo_data.has_joint_position;
   if (has_ipo_position_) ipo_position_ = m.ipo_data.joint_position;
+  // The robot's own command, where the controller (re)starts without a step: the IPO
+  // position COMMANDING_ACTIVE replies continue from, else the commanded joint position.
+  if (has_ipo_position_) {
+    joint_state_.commanded_position = ipo_position_;
+    joint_state_.fields |= kJointCommandedPosition;
+  } else if (m.has_monitor_data && data.has_commanded_joint_position) {
+    joint_state_.commanded_position = data.commanded_joint_position;
+    joint_state_.fields |= kJointCommandedPosition;
+  }
   client_command_mode_ =
       m.has_ipo_data && m.ipo_data.has_client_command_mode ? m.ipo_data.client_command_mode : ClientCommandMode::kNone;
   read_inputs(m);

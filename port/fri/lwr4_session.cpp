@@ -24,7 +24,8 @@ void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept
     joint_state_.external_torque[k] = m.estimated_external_joint_torque[k];
     mirror_[k] = static_cast<double>(m.commanded_joint_position[k]) + m.commanded_joint_position_offset[k];
   }
-  joint_state_.fields = kJointPosition | kJointTorque | kJointExternalTorque;
+  joint_state_.commanded_position = mirror_;  // where the KRC holds the arm: commands (re)start there
+  joint_state_.fields = kJointPosition | kJointTorque | kJointExternalTorque | kJointCommandedPosition;
   joint_state_.stamp_ns = now_ns;
   joint_state_.valid = true;
   state_ = m.state;

@@ -544,6 +544,10 @@ TEST(IiwaSession, ExposesTheMeasuredStateToTheController) {
     EXPECT_EQ(q.torque[k], 10.0 + static_cast<double>(k));
     EXPECT_EQ(q.external_torque[k], -1.0 - static_cast<double>(k));
   }
+  // The robot's own commanded position, where the controller (re)starts its commands: the
+  // interpolator's (IPO) position, the one COMMANDING_ACTIVE replies continue from.
+  ASSERT_TRUE(q.has(kJointCommandedPosition));
+  for (std::size_t k = 0; k < kIiwaJointCount; ++k) EXPECT_EQ(q.commanded_position[k], ipo_at(k));
   EXPECT_EQ(q.check(78 * kMs, 5 * kMs), SampleStatus::kOk);
   EXPECT_EQ(s.session_state(), SessionState::kCommandingActive);
   EXPECT_EQ(s.quality(), ConnectionQuality::kExcellent);
@@ -563,10 +567,24 @@ TEST(IiwaSession, ExposesTheMeasuredStateToTheController) {
   EXPECT_FALSE(s.joint_state().has(kJointTorque));
   EXPECT_FALSE(s.joint_state().has(kJointExternalTorque));
   EXPECT_EQ(s.joint_state().check(80 * kMs, kMs), SampleStatus::kNotFinite);  // the controller's own check
-  partial.header.sequence_counter = 4323;
+  // Without IPO data (outside the commanding states), the monitoring message's commanded
+  // position stands in; without either, the sample says it has none.
+  partial.monitor_data.measured_joint_position[0] = 0.0;
+  partial.header.sequence_counter = 4324;
+  (void)feed(s, partial, 82 * kMs);
+  ASSERT_TRUE(s.joint_state().has(kJointCommandedPosition));
+  for (std::size_t k = 0; k < kIiwaJointCount; ++k) EXPECT_EQ(s.joint_state().commanded_position[k], commanded_at(k));
+  partial.monitor_data.has_commanded_joint_position = false;
+  partial.header.sequence_counter = 4325;
+  (void)feed(s, partial, 83 * kMs);
+  EXPECT_FALSE(s.joint_state().has(kJointCommandedPosition));
+  partial.monitor_data.has_commanded_joint_position = true;
+  partial.monitor_data.measured_joint_position[0] = kNaN;
+  partial.header.sequence_counter = 4326;
+  partial.header.sequence_counter = 4327;
   partial.monitor_data.has_measured_joint_position = false;
-  (void)feed(s, partial, 81 * kMs);
-  EXPECT_EQ(s.joint_state().check(81 * kMs, kMs), SampleStatus::kInvalid);
+  (void)feed(s, partial, 84 * kMs);
+  EXPECT_EQ(s.joint_state().check(84 * kMs, kMs), SampleStatus::kInvalid);
 }
 
 // ---- The network's faults ------------------------------------------------------------------

@@ -87,6 +87,10 @@ TEST(FriLwr4Session, MonitorModeMirrorsTheCommandedPositionPlusOffset) {
   EXPECT_TRUE(s.joint_state().valid);
   EXPECT_NEAR(s.joint_state().position[3], 0.3, 1e-7);
   EXPECT_NEAR(s.joint_state().external_torque[2], -2.0, 0.0);
+  // Where the KRC holds the arm (commanded position plus offset) is the robot's own command.
+  ASSERT_TRUE(s.joint_state().has(kJointCommandedPosition));
+  for (std::size_t k = 0; k < 7; ++k)
+    EXPECT_NEAR(s.joint_state().commanded_position[k], 0.1 * static_cast<double>(k) + 0.01, 1e-6);
   Command reply;
   EXPECT_EQ(s.make_reply(position_command(1.0), reply), ReplyNote::kMirrored);  // not in CMD: ignored
   for (std::size_t k = 0; k < 7; ++k) EXPECT_NEAR(reply.joint_position[k], 0.1 * static_cast<double>(k) + 0.01, 1e-6);
