@@ -281,6 +281,24 @@ TEST(ConcertoQp, UnreadableFileStillSolvesTheOthers) {
   expect_within_optimum(result, 0.04);
 }
 
+// The file of issue 15 (lb = ub = 1e155, whose objective 1e310 overflows): the tool prints
+// the solver's refusal, never "optimal" with a bound violated by 1e155.
+TEST(ConcertoQp, OverflowingProblemIsReportedInaccurate) {
+  const std::filesystem::path p = temp_file("concerto_qp_test_1e155.txt");
+  write_text(p, "2 0\n1 0\n0 1\n0 0\n1e155 1e155\n1e155 1e155\n");
+  const RunResult r = run_tool({"--repeat", "1", p.string()});
+  std::filesystem::remove(p);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 1u) << r.out;
+  std::istringstream fields(lines[0]);
+  std::string file;
+  std::string status;
+  ASSERT_TRUE(fields >> file >> status) << lines[0];
+  EXPECT_EQ(file, p.string());
+  EXPECT_EQ(status, "inaccurate") << lines[0];  // the objective field reads inf
+}
+
 TEST(ConcertoQp, MalformedFileNamesLineAndColumn) {
   const std::filesystem::path p = temp_file("concerto_qp_test_bad.txt");
   write_text(p, "2 1\n0.02 0.0\n0.0 2.0\n0.0 0.0\n10.0 -1.0\n10.0\ninf\n2.0 -50.0\n50.0 fifty\n");
@@ -322,6 +340,8 @@ TEST(ConcertoQp, Help) {
     EXPECT_THAT(r.out, HasSubstr(std::string("  ") + column + " ")) << column;
   }
   EXPECT_THAT(r.out, HasSubstr("iteration_limit"));
+  EXPECT_THAT(r.out, HasSubstr("invalid_settings"));
+  EXPECT_THAT(r.out, HasSubstr("inaccurate"));
   EXPECT_THAT(r.out, HasSubstr("0.5 x'Px + q'x"));
   EXPECT_THAT(r.out, HasSubstr("%.17g"));
   EXPECT_THAT(r.out, HasSubstr("microseconds"));

@@ -1,5 +1,6 @@
 # QP solver tests: the Maros-Meszaros reference problems, seeded random problems checked by
-# their KKT conditions, warm starts against cold solves, and allocation-freedom of the solves.
+# their KKT conditions, warm starts against cold solves, allocation-freedom of the solves,
+# badly scaled data and the settings' check.
 
 concerto_add_test(maros_meszaros_test maros_meszaros_test.cpp)
 concerto_add_test(random_kkt_test random_kkt_test.cpp)
@@ -18,3 +19,9 @@ target_compile_definitions(solver_regression_test PRIVATE CONCERTO_QP_TEST_DATA_
 # Strict priority levels against an independent null-space computation.
 concerto_add_test(hierarchical_solver_test hierarchical_solver_test.cpp)
 target_link_libraries(hierarchical_solver_test PRIVATE concerto_allocation_counter)
+
+# Data whose magnitudes run far apart: never optimal beyond a tolerance; the normal range solved.
+concerto_add_test(scaling_test scaling_test.cpp)
+
+# QpSettings::check() and the solvers' refusal of settings outside their ranges.
+concerto_add_test(qp_settings_test qp_settings_test.cpp)

@@ -204,6 +204,27 @@ TEST(HierarchicalSolver, RejectsInvalidTaskRows) {
   EXPECT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
 }
 
+// x() after invalid input has the refused problem's n and is zero, not the last solution.
+TEST(HierarchicalSolver, InvalidInputLeavesXOfTheProblemsSize) {
+  auto valid = std::make_unique<Problem>();
+  ASSERT_TRUE(valid->resize(3, 0, 1));
+  valid->hard.lb.setConstant(-10.0);
+  valid->hard.ub.setConstant(10.0);
+  valid->J.row(0) << 1.0, 1.0, 1.0;
+  valid->lo[0] = valid->hi[0] = 3.0;
+  auto s = std::make_unique<Solver>();
+  ASSERT_EQ(s->solve(*valid, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  ASSERT_EQ(s->x().size(), 3);
+  auto invalid = std::make_unique<Problem>();
+  ASSERT_TRUE(invalid->resize(2, 0, 1));
+  invalid->J.row(0) << 1.0, 0.0;
+  invalid->lo[0] = invalid->hi[0] = 1.0;
+  invalid->weight[0] = 0.0;
+  ASSERT_EQ(s->solve(*invalid, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+  EXPECT_EQ(s->x().size(), 2);
+  EXPECT_TRUE(s->x().isZero(0.0)) << s->x().transpose();
+}
+
 TEST(HierarchicalSolver, InfeasibleHardLevelIsReported) {
   auto p = std::make_unique<Problem>();
   ASSERT_TRUE(p->resize(1, 2, 1));

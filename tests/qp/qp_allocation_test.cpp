@@ -224,5 +224,64 @@ TEST(QpAllocation, FailureStatusesDoNotAllocate) {
   EXPECT_GT(capped_count, 10);  // most random problems need more than one iteration
 }
 
+// The answer's check in the problem's units and its last tier (held bounds set, held rows
+// refined, the iteration resumed without the floor), the objective evaluated from H and f,
+// and the refusals kInaccurate and kInvalidSettings, on data spread over 1e-150..1e150 and
+// beside small H: no heap either. The statuses are counted so that the loop is known to
+// reach both outcomes.
+TEST(QpAllocation, CheckOfTheAnswerDoesNotAllocate) {
+  std::vector<std::unique_ptr<Problem>> problems;
+  RandomQpOptions o;
+  o.max_variables = 20;
+  o.max_rows = 40;
+  o.max_log10_cond = 4.0;
+  KnownSolution known;
+  for (int k = 0; k < 60; ++k) {
+    std::mt19937_64 rng(50000 + static_cast<std::uint64_t>(k));
+    problems.push_back(std::make_unique<Problem>());
+    Problem& p = *problems.back();
+    ASSERT_TRUE(make_random_qp(rng, o, p, known));
+    std::uniform_real_distribution<double> exponent(-150.0, 150.0);
+    if (k % 2 == 0) {  // every bound pair spread over 1e-150..1e150
+      for (int j = 0; j < p.variables(); ++j) {
+        const double factor = std::pow(10.0, exponent(rng));
+        p.lb[j] *= factor;
+        p.ub[j] *= factor;
+      }
+    } else {  // H and f apart
+      p.H *= std::pow(10.0, exponent(rng));
+      p.f *= std::pow(10.0, exponent(rng));
+    }
+  }
+  auto two = std::make_unique<Problem>();  // lb = ub = 1e155: the objective overflows
+  ASSERT_TRUE(two->resize(2, 0));
+  two->H.setIdentity();
+  two->lb.setConstant(1e155);
+  two->ub.setConstant(1e155);
+  qp::QpSettings nan_tolerance;
+  nan_tolerance.primal_tolerance = std::numeric_limits<double>::quiet_NaN();
+  auto solver = std::make_unique<Solver>();
+  int optimal = 0;
+  int inaccurate = 0;
+  int invalid_settings = 0;
+  {
+    CountingScope scope;
+    NoMallocGuard guard;
+    for (const auto& p : problems) {
+      solver->reset();
+      const qp::QpStatus status = solver->solve(*p, qp::QpSettings{});
+      optimal += status == qp::QpStatus::kOptimal ? 1 : 0;
+      inaccurate += status == qp::QpStatus::kInaccurate ? 1 : 0;
+    }
+    inaccurate += solver->solve(*two, qp::QpSettings{}) == qp::QpStatus::kInaccurate ? 1 : 0;
+    invalid_settings += solver->solve(*two, nan_tolerance) == qp::QpStatus::kInvalidSettings ? 1 : 0;
+    EXPECT_EQ(scope.allocations(), 0u);
+    EXPECT_EQ(scope.deallocations(), 0u);
+  }
+  EXPECT_GT(optimal, 10);
+  EXPECT_GT(inaccurate, 1);
+  EXPECT_EQ(invalid_settings, 1);
+}
+
 }  // namespace
 }  // namespace concerto::test

@@ -291,4 +291,41 @@ bool make_random_qp(std::mt19937_64& rng, const RandomQpOptions& o, qp::QpProble
   return true;
 }
 
+// ---- rescaled problems -----------------------------------------------------------------------
+
+// The factors of a change of units that keeps a problem's solution known: variable j measured
+// in units of d_j (x = D x~), the objective times sigma, row i times r_i. Then
+//   H~ = sigma D H D, f~ = sigma D f, A~ = R A D, lA~ = R lA (uA~ likewise), lb~ = D^-1 lb
+// (ub~ likewise), and x~* = D^-1 x*, y~* = sigma R^-1 y*, z~* = sigma D z* solve it.
+struct QpScaling {
+  double objective = 1.0;   // sigma
+  Eigen::VectorXd variable;  // d, n entries > 0
+  Eigen::VectorXd row;       // r, m entries > 0
+};
+
+// Rescales `problem` and its known solution in place. cond and lambda_min of `known` describe
+// the problem before the change of units (D H D has another spectrum). not RT (allocates)
+template <int kN, int kM>
+void rescale_qp(const QpScaling& s, qp::QpProblem<kN, kM>& problem, KnownSolution& known) {
+  const int n = problem.variables();
+  const int m = problem.rows();
+  const Eigen::VectorXd& d = s.variable;
+  const Eigen::VectorXd& r = s.row;
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < n; ++k) problem.H(j, k) *= s.objective * (d[j] * d[k]);  // d_j d_k = d_k d_j: H stays symmetric
+  for (int j = 0; j < n; ++j) {
+    problem.f[j] *= s.objective * d[j];
+    problem.lb[j] /= d[j];  // an infinite bound stays infinite
+    problem.ub[j] /= d[j];
+    known.x_star[j] /= d[j];
+    known.z_star[j] *= s.objective * d[j];
+  }
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < n; ++j) problem.A(i, j) *= r[i] * d[j];
+    problem.lA[i] *= r[i];
+    problem.uA[i] *= r[i];
+    known.y_star[i] *= s.objective / r[i];
+  }
+}
+
 }  // namespace concerto::test

@@ -361,6 +361,14 @@ TEST(RandomKkt, SmallInfeasibleProblems) {
 
 // ---- invalid input ----------------------------------------------------------------------------
 
+// After a refused problem: x zero with its n (f.size()), the multipliers zero with its n and m.
+void expect_results_of_size(const Solver& solver, const Problem& p, const char* what) {
+  EXPECT_EQ(solver.x().size(), p.variables()) << what;
+  EXPECT_TRUE(solver.x().isZero(0.0)) << what;
+  EXPECT_EQ(solver.bound_multipliers().size(), p.variables()) << what;
+  EXPECT_EQ(solver.row_multipliers().size(), p.rows()) << what;
+}
+
 TEST(RandomKkt, InvalidInputIsRejected) {
   auto base = std::make_unique<Problem>();
   auto problem = std::make_unique<Problem>();
@@ -415,6 +423,7 @@ TEST(RandomKkt, InvalidInputIsRejected) {
       EXPECT_EQ(solver->solve(*problem, qp::QpSettings{}), qp::QpStatus::kInvalidInput) << "seed " << seed << ": " << c.what;
       EXPECT_EQ(solver->status(), qp::QpStatus::kInvalidInput);
       EXPECT_TRUE(solver->x().allFinite()) << c.what;
+      expect_results_of_size(*solver, *problem, c.what);
       // The changed-vectors path validates the sizes and the vectors it reads. It does not
       // read H and A (the factors of the last solve stand for them): a bad entry there leaves
       // the solution of the base problem, finite and unchanged.
@@ -441,6 +450,34 @@ TEST(RandomKkt, InvalidInputIsRejected) {
   // capacity of one cannot happen by type; an empty problem (no variables) is invalid.
   Problem empty;
   EXPECT_EQ(solver->solve(empty, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+  expect_results_of_size(*solver, empty, "no variables");
+}
+
+// x() and the multipliers have the sizes of the problem just refused, not of the solve
+// before it (nor max(n, 1) of a solver that never solved): a caller reading x.head(n) or
+// x[j] for j < n stays in range.
+TEST(RandomKkt, InvalidInputLeavesResultsOfTheProblemsSize) {
+  auto problem = std::make_unique<Problem>();
+  ASSERT_TRUE(problem->resize(5, 3));
+  problem->H.setIdentity();
+  problem->f.setOnes();
+  problem->A.setOnes();
+  problem->uA.setOnes();
+  problem->H(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  auto fresh = std::make_unique<Solver>();
+  ASSERT_EQ(fresh->solve(*problem, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+  expect_results_of_size(*fresh, *problem, "a fresh solver");
+  // After a solve of another size (2 variables, 1 row).
+  auto other = std::make_unique<Problem>();
+  ASSERT_TRUE(other->resize(2, 1));
+  other->H.setIdentity();
+  other->f << -3.0, 1.0;
+  other->A << 1.0, 1.0;
+  other->uA[0] = 1.0;
+  ASSERT_EQ(fresh->solve(*other, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  ASSERT_EQ(fresh->solve(*problem, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+  expect_results_of_size(*fresh, *problem, "after a 2 x 1 solve");
+  EXPECT_EQ(fresh->objective(), 0.0);
 }
 
 // ---- iteration limit --------------------------------------------------------------------------

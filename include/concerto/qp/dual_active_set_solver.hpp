@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -41,6 +42,11 @@ namespace concerto::qp {
 // (m n^2 / 2); solve_changed_vectors() (same H and A, changed f and bounds) keeps both and
 // the factors of the working set: O((n + m) n).
 // H only positive semidefinite: proximal iterations on H + eps I with f - eps x_k.
+// kOptimal only for an answer that meets every hard bound and row within its tolerance in
+// the problem's own units and has a finite objective (verify(): O(1) where the rounding of
+// the least-distance form is below every tolerance; otherwise the rows it may hide are
+// checked, held bounds set exactly and held rows refined; kInaccurate when that fails).
+// The settings are checked first (QpSettings::check(), kInvalidSettings).
 // kMaxSoftRows bounds how many rows of a problem may be soft (each soft row in the working
 // set adds one to its capacity, its slack coordinate a dimension of its own).
 template <int kMaxVariables, int kMaxRows, int kMaxSoftRows = 0>
@@ -57,10 +63,14 @@ class DualActiveSetSolver {
   // previous working set, matched by variable index and row id.
   [[nodiscard]] QpStatus solve(const Problem& problem, const QpSettings& settings) noexcept {
     iterations_ = 0;
+    if (settings.check() != QpSettingsCheck::kOk) {
+      factored_ = false;  // H and A may have changed: the next solve_changed_vectors() factorizes
+      return fail(QpStatus::kInvalidSettings, problem);
+    }
     pivot_tolerance_ = settings.pivot_tolerance;
     if (!valid(problem)) {
       factored_ = false;
-      return fail(QpStatus::kInvalidInput);
+      return fail(QpStatus::kInvalidInput, problem);
     }
     save_working_set();
     factored_ = false;
@@ -79,7 +89,7 @@ class DualActiveSetSolver {
         if (problem.soft_weight[i] > 0.0) scale = std::max(scale, problem.soft_weight[i] * problem.A.row(i).squaredNorm());
       proximal_scale_ = scale;
       proximal_eps_ = settings.proximal_weight * scale;
-      if (!factorize(problem.H, proximal_eps_)) return fail(QpStatus::kNumericalFailure);
+      if (!factorize(problem.H, proximal_eps_)) return fail(QpStatus::kNumericalFailure, problem);
     }
     compute_normals(problem);
     factored_ = true;
@@ -88,13 +98,16 @@ class DualActiveSetSolver {
   }
 
   // Only f, lb, ub, lA and uA changed since the last solve (same H, A, sizes and row ids):
-  // keeps the factorizations and the working set's factors. H and A are neither read nor
-  // checked (the factors of the last solve() stand for them); f and the bounds are checked.
+  // keeps the factorizations and the working set's factors. H and A are not checked (the
+  // factors of the last solve() stand for them); f and the bounds are checked. A is read
+  // only where the answer is checked in the problem's units (see verify()): it must be
+  // the A of the last solve(), as the factors are.
   [[nodiscard]] QpStatus solve_changed_vectors(const Problem& problem, const QpSettings& settings) noexcept {
     if (!factored_ || problem.variables() != n_ || problem.rows() != m_) return solve(problem, settings);
     iterations_ = 0;
+    if (settings.check() != QpSettingsCheck::kOk) return fail(QpStatus::kInvalidSettings, problem);
     pivot_tolerance_ = settings.pivot_tolerance;
-    if (!valid_sizes_and_vectors(problem)) return fail(QpStatus::kInvalidInput);
+    if (!valid_sizes_and_vectors(problem)) return fail(QpStatus::kInvalidInput, problem);
     // A working-set row whose active bound became infinite or changed side leaves.
     for (int k = active_count_ - 1; k >= 0; --k) {
       const int c = active_[k];
@@ -124,6 +137,10 @@ class DualActiveSetSolver {
   }
 
   [[nodiscard]] QpStatus status() const noexcept { return status_; }
+  // n entries (the problem's f.size()) after every solve: the solution after kOptimal, the
+  // last iterate after kInfeasible, kIterationLimit or kInaccurate (not a command), zero
+  // when the solve stopped before iterating (invalid input or settings, a failed
+  // factorization).
   [[nodiscard]] const VariableVector& x() const noexcept { return x_; }
   // 0.5 x'Hx + f'x of the problem as given (without any proximal term).
   [[nodiscard]] double objective() const noexcept { return objective_; }
@@ -165,9 +182,14 @@ class DualActiveSetSolver {
     return m.data() + static_cast<std::ptrdiff_t>(i) * m.outerStride() + j;
   }
 
-  QpStatus fail(QpStatus s) noexcept {
+  // A solve that ends before the iteration: x and the multipliers zero with the problem's
+  // sizes (its n = f.size() and m = lA.size(), whatever else is wrong with it).
+  QpStatus fail(QpStatus s, const Problem& p) noexcept {
     status_ = s;
-    x_.setZero(std::max(n_, 1));
+    objective_ = 0.0;
+    x_.setZero(p.variables());
+    bound_multipliers_.setZero(p.variables());
+    row_multipliers_.setZero(p.rows());
     return s;
   }
 
@@ -265,6 +287,7 @@ class DualActiveSetSolver {
     // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
     // another row, so the slack never appears as a variable (DAQP's soft constraints).
     dimension_ = n;
+    min_inverse_norm_ = kInfinity;
     for (i = 0; i < c; ++i) {
       const double rho = i < n ? 0.0 : p.soft_weight[i - n];
       dimension_ += rho > 0.0 ? 1 : 0;
@@ -273,6 +296,7 @@ class DualActiveSetSolver {
       norms_[i] = norm;
       inverse_norms_[i] = norm > 0.0 ? 1.0 / norm : 0.0;
       soft_share_[i] = norm > 0.0 ? own / (norm * norm) : 0.0;
+      if (norm > 0.0 && rho == 0.0) min_inverse_norm_ = std::min(min_inverse_norm_, inverse_norms_[i]);
       if (norm > 0.0) normals_.row(i) *= inverse_norms_[i];
       int begin = 0;
       int end = n;
@@ -295,6 +319,7 @@ class DualActiveSetSolver {
     v_.setZero(n);
     for (int k = 0; k < n; ++k) kernels::axpy(f_eff[k], address(r_inverse_, k, k), v_.data() + k, span_end_[k] - k);
     v_norm_ = v_.norm();
+    if (!(v_norm_ < kInfinity)) v_norm_ = v_.stableNorm();  // beyond 1e154 the square overflows, the norm need not
     const int c = n + m_;
     lo_.resize(c);
     hi_.resize(c);
@@ -435,7 +460,203 @@ class DualActiveSetSolver {
     const double proximal_term = proximal_ ? proximal_eps_ * x_.squaredNorm() : 0.0;
     objective_ = 0.5 * (w_.squaredNorm() - proximal_term + slack_coordinates_squared()) + p.f.dot(x_);
     recover_multipliers();
+    if (status_ == QpStatus::kOptimal) status_ = verify(p, settings);
     return status_;
+  }
+
+  // ---- the answer in the problem's units --------------------------------------------------
+
+  // kOptimal when x meets every hard bound and row within its tolerance in the problem's
+  // units, primal_tolerance * max(1, |its finite bounds|) plus the rounding of its value
+  // (within_tolerance()), and the objective is finite; kInaccurate otherwise.
+  // The iteration tests the rows in the least-distance space, where a row's violation is
+  // its violation in the problem's units over |m_i| and accepted_violation(i) its tolerance
+  // over |m_i|: the same test, except that the scan passes over violations below its
+  // rounding floor (floor_, about eps (|u| + |v|)), and that a held row is only as exact as
+  // the rounding of the terms lambda_k m_k summed into u (eps sum_k |lambda_k|, far above
+  // eps |u| where a nearly dependent working set makes them cancel). Tiers, so that the
+  // common case costs O(1):
+  //   1. no row outside the working set was violated by more than tol min_i 1 / |m_i| in the
+  //      last scan (most_violated() keeps its largest violation), and the held rows'
+  //      rounding, floor_ + eps sum_k |lambda_k|, is below their accepted violations (O(1)
+  //      when it is below tol min_i 1 / |m_i|, else O(|W|)): the iteration's test stands;
+  //   2. otherwise each row whose accepted violation that rounding exceeds (data far apart
+  //      in magnitude: a large f or bound beside a small H, rows of very different norms,
+  //      a nearly dependent working set) is evaluated in the problem's units: O(n + m),
+  //      plus O(n) per such row;
+  //   3. when one misses: the held bounds are set to their values exactly (x = R^-1 w
+  //      carries an absolute error of about eps |w| |R^-1|, which a bound far smaller than
+  //      x cannot absorb), the held rows refined in the problem's units (refine_primal(),
+  //      up to kVerifyRefinements steps) and every row checked (O(m n) a step); if one
+  //      still misses, the iteration goes on from its working set with the floor suspended
+  //      (rows beyond their tolerance enter, within what is left of the iteration cap),
+  //      then bounds, refinement and check again; the objective is then evaluated from H
+  //      and f.
+  // x changes only in tier 3, so an answer that met its tolerances is the one it was.
+  QpStatus verify(const Problem& p, const QpSettings& settings) noexcept {
+    // |x'Hx| = |w|^2 and |f'x| may overflow where their sum does not: evaluated again as
+    // x'(Hx / 2 + f) before the answer is refused.
+    if (!(std::abs(objective_) < kInfinity)) objective_ = objective_from_data(p);
+    if (!(std::abs(objective_) < kInfinity)) return QpStatus::kInaccurate;
+    const double rounding = held_rounding();
+    if (largest_violation_ <= primal_tolerance_ * min_inverse_norm_ && held_rows_guarded(rounding))
+      return QpStatus::kOptimal;
+    bool met = true;
+    for (int c = 0; c < n_ + m_ && met; ++c)
+      if (checked_row(p, c) && !(rounding <= accepted_violation(c))) met = within_tolerance(p, c);
+    if (met) return QpStatus::kOptimal;
+    if (!refined_within_tolerance(p)) {
+      strict_ = true;
+      const QpStatus strict = iterate(settings, settings.max_iterations - iterations_);
+      strict_ = false;
+      if (strict != QpStatus::kOptimal) return QpStatus::kInaccurate;
+      recover_primal();
+      if (!x_.allFinite() || !refined_within_tolerance(p)) return QpStatus::kInaccurate;
+    }
+    recover_multipliers();
+    objective_ = objective_from_data(p);
+    return std::abs(objective_) < kInfinity ? QpStatus::kOptimal : QpStatus::kInaccurate;
+  }
+
+  // 0.5 x'Hx + f'x (plus the soft rows' penalties) from H and f, as sum_j x_j ((Hx)_j / 2 +
+  // f_j): each term stays finite where x'Hx alone would overflow. O(n^2); only the
+  // symmetric part of H counts in x'Hx.
+  double objective_from_data(const Problem& p) const noexcept {
+    double sum = 0.0;
+    for (int j = 0; j < n_; ++j) sum += x_[j] * (0.5 * p.H.row(j).dot(x_) + p.f[j]);
+    return sum + 0.5 * slack_coordinates_squared();
+  }
+
+  // The rounding of the working set's rows in the least-distance space: the scan's floor
+  // plus eps sum_k |lambda_k| for the terms lambda_k m_k summed into u, which a nearly
+  // dependent working set makes far larger than |u| (they cancel). Two partial sums, so
+  // that each addition waits on the one before it only every other entry.
+  double held_rounding() const noexcept {
+    double even = 0.0;
+    double odd = 0.0;
+    int k = 0;
+    for (; k + 2 <= active_count_; k += 2) {
+      even += std::abs(lambda_[k]);
+      odd += std::abs(lambda_[k + 1]);
+    }
+    if (k < active_count_) even += std::abs(lambda_[k]);
+    return floor_ + kRoundingFloor * (even + odd);
+  }
+
+  // Every row of the working set is held to within `rounding` of its bound in the
+  // least-distance space: below its accepted violation, it meets its tolerance. O(1) when
+  // the rounding is below tol min_i 1 / |m_i|, else O(|W|).
+  bool held_rows_guarded(double rounding) const noexcept {
+    if (rounding <= primal_tolerance_ * min_inverse_norm_) return true;
+    bool guarded = true;
+    for (int k = 0; k < active_count_; ++k) guarded &= rounding <= accepted_violation(active_[k]);
+    return guarded;
+  }
+
+  // Sets the held bounds; if a row still misses, up to kVerifyRefinements steps of
+  // refine_primal() (each followed by setting the bounds again). True once every checked
+  // row meets its tolerance.
+  bool refined_within_tolerance(const Problem& p) noexcept {
+    set_held_bounds(p);
+    for (int step = 0; step < kVerifyRefinements; ++step) {
+      if (all_within_tolerance(p)) return true;
+      refine_primal(p);
+      set_held_bounds(p);
+    }
+    return all_within_tolerance(p);
+  }
+
+  // One step of iterative refinement of the held rows in the problem's units: with r_k the
+  // residual of working-set row k (its value at x minus its bound, over |m_k|; for a soft row
+  // its value in the least-distance space, as refine_lambda() has it), the least-distance
+  // step that zeroes them, dw = -M_W' (M_W M_W')^-1 r, by the working set's LDL' factors.
+  // x moves by R^-1 dw and lambda by (M_W M_W')^-1 r, each as an update: x is not formed
+  // again from w, whose rounding (eps |v| and more, amplified by R^-1) is what is refined
+  // away. O(|W| n + n^2).
+  void refine_primal(const Problem& p) noexcept {
+    const int r = active_count_;
+    for (int k = 0; k < r; ++k) {
+      const int c = active_[k];
+      const bool lower = side_[c] != Side::kUpper;  // kLower and kEquality: the lower bound
+      if (c >= n_ && p.soft_weight[c - n_] > 0.0) {
+        work_[k] = row_value(c, w_) - lambda_[k] * soft_share_[c] - (lower ? lo_[c] : hi_[c]);
+      } else if (c < n_) {
+        work_[k] = (x_[c] - (lower ? p.lb[c] : p.ub[c])) * inverse_norms_[c];
+      } else {
+        const int i = c - n_;
+        work_[k] = (p.A.row(i).dot(x_) - (lower ? p.lA[i] : p.uA[i])) * inverse_norms_[c];
+      }
+    }
+    for (int k = 0; k < r; ++k) work_[k] -= kernels::dot(address(l_, k, 0), work_.data(), k);
+    for (int k = 0; k < r; ++k) work_[k] /= d_[k];
+    back_substitute(work_.data(), r);
+    step_.setZero(n_);
+    for (int k = 0; k < r; ++k) {
+      const int c = active_[k];
+      const int b = span_begin_[c];
+      lambda_[k] += work_[k];
+      kernels::axpy(-work_[k], address(normals_, c, b), step_.data() + b, span_end_[c] - b);
+    }
+    w_ += step_;
+    for (int i = 0; i < n_; ++i) x_[i] += kernels::dot(address(r_inverse_, i, i), step_.data() + i, span_end_[i] - i);
+  }
+
+  // x_j := its bound for every bound in the working set.
+  void set_held_bounds(const Problem& p) noexcept {
+    for (int k = 0; k < active_count_; ++k) {
+      const int c = active_[k];
+      if (c < n_) x_[c] = side_[c] == Side::kUpper ? p.ub[c] : p.lb[c];  // kLower and kEquality: lb
+    }
+  }
+
+  bool all_within_tolerance(const Problem& p) const noexcept {
+    for (int c = 0; c < n_ + m_; ++c)
+      if (checked_row(p, c) && !within_tolerance(p, c)) return false;
+    return true;
+  }
+
+  // A row verify() checks: a bound or a hard row with a finite side (a soft row may be
+  // violated by design, a free row cannot be).
+  // The problem's bounds, not lo_ and hi_: those are scaled by 1 / |m_i| and may overflow.
+  bool checked_row(const Problem& p, int c) const noexcept {
+    if (c >= n_ && p.soft_weight[c - n_] > 0.0) return false;
+    const double lo = c < n_ ? p.lb[c] : p.lA[c - n_];
+    const double hi = c < n_ ? p.ub[c] : p.uA[c - n_];
+    return lo > -kInfinity || hi < kInfinity;
+  }
+
+  // Constraint c at x_ in the problem's units: its violation at most primal_tolerance_
+  // max(1, |finite lo|, |finite hi|), plus n eps sum_j |a_ij x_j| for a row (the rounding
+  // of a'x in double, which no x of doubles beats where its terms dwarf its bounds). A row
+  // of the working set is held at its bound: its distance from that bound counts, on both
+  // sides (a multiplier on a row that is not at its bound breaks complementarity).
+  // False for a NaN.
+  bool within_tolerance(const Problem& p, int c) const noexcept {
+    double value = 0.0;
+    double lo = 0.0;
+    double hi = 0.0;
+    double rounding = 0.0;
+    if (c < n_) {
+      value = x_[c];
+      lo = p.lb[c];
+      hi = p.ub[c];
+    } else {
+      const int i = c - n_;
+      double terms = 0.0;
+      for (int j = 0; j < n_; ++j) {
+        const double t = p.A(i, j) * x_[j];
+        value += t;
+        terms += std::abs(t);
+      }
+      lo = p.lA[i];
+      hi = p.uA[i];
+      rounding = n_ * std::numeric_limits<double>::epsilon() * terms;
+    }
+    const auto finite_size = [](double bound) { return std::abs(bound) < kInfinity ? std::abs(bound) : 0.0; };
+    const Side side = side_[c];
+    const double miss = side == Side::kInactive ? std::max({lo - value, value - hi, 0.0})
+                                                : std::abs(value - (side == Side::kUpper ? hi : lo));
+    return miss <= primal_tolerance_ * std::max({1.0, finite_size(lo), finite_size(hi)}) + rounding;
   }
 
   // The dual iteration on the current row bounds, from the current working set with
@@ -524,18 +745,21 @@ class DualActiveSetSolver {
   // The row outside the working set farthest from its bounds in the least-distance space
   // (the normalized violation), among those violated beyond their tolerance. Rows in the
   // working set and free rows are not evaluated; an unbounded side gives -inf.
-  Violation most_violated() const noexcept {
+  Violation most_violated() noexcept {
     Violation worst;
-    // No row is held to less than the rounding of its value: m_i'u and the bound offset
-    // m_i'v carry errors of about eps (|u| + |v|), and when f is large u and v are large and
-    // nearly cancel (x = R^-1 (u - v)); below that floor the iteration chases rounding.
-    const double floor = kRoundingFloor * (w_.norm() + 2.0 * v_norm_);  // |u| <= |w| + |v|
+    const double floor = rounding_floor();
     const VariableVector& w = w_;
-    double worst_violation = floor;
+    double worst_violation = strict_ ? 0.0 : floor;
+    // The largest violation of a scanned row (without a branch: the scan costs what it did):
+    // when no row is picked and it stays below the smallest accepted violation of any row,
+    // the floor hid none beyond its tolerance; otherwise verify() checks in the problem's
+    // units.
+    double largest = -kInfinity;
     const auto consider = [&](int i, double value) {
       const double below = lo_[i] - value;
       const double above = value - hi_[i];
       const double violation = std::max(below, above);
+      largest = std::max(largest, violation);
       if (violation > worst_violation && violation > accepted_violation(i)) {
         worst_violation = violation;
         worst.row = i;
@@ -566,7 +790,19 @@ class DualActiveSetSolver {
     }
     for (; i < c; ++i)
       if (wanted(i)) consider(i, row_value(i, w));
+    largest_violation_ = largest;
     return worst;
+  }
+
+  // No row is held to less than the rounding of its value: m_i'u and the bound offset
+  // m_i'v carry errors of about eps (|u| + |v|), and when f is large u and v are large and
+  // nearly cancel (x = R^-1 (u - v)); below that floor the iteration chases rounding. Kept
+  // in floor_ for verify(), which checks in the problem's units what the floor let pass.
+  double rounding_floor() noexcept {
+    double w_norm = w_.norm();
+    if (!(w_norm < kInfinity)) w_norm = w_.stableNorm();  // beyond 1e154 the square overflows, the norm need not
+    floor_ = kRoundingFloor * (w_norm + 2.0 * v_norm_);  // |u| <= |w| + |v|
+    return floor_;
   }
 
   // |u|^2 over the soft rows' own coordinates: lambda_k^2 times each row's share.
@@ -826,6 +1062,7 @@ class DualActiveSetSolver {
   static constexpr double kProgressTolerance = 1e-14;  // of 0.5 |u|^2, relative
   static constexpr double kRefinementPivot = 1e-6;     // refine lambda below this D of a unit row
   static constexpr double kMaxPivotTolerance = 1e-6;   // the cycling guard raises the pivot tolerance up to this
+  static constexpr int kVerifyRefinements = 3;         // refine_primal() steps of verify()'s last tier
   static constexpr double kRoundingFloor = 1e-14;      // accepted violation per unit of |u| + |v|, about 45 eps
   static constexpr double kMinProximalWeight = 1e-10;  // the smallest eps, relative to the scale of H
   static constexpr double kStationarityFloor = 1e-12;  // proximal stop: residual per unit of the gradient, ~4500 eps
@@ -858,6 +1095,10 @@ class DualActiveSetSolver {
   double primal_tolerance_ = 1e-9;  // settings.primal_tolerance of the solve
   VariableVector v_;
   double v_norm_ = 0.0;
+  double floor_ = 0.0;                // rounding_floor() of the last scan
+  bool strict_ = false;               // the scan ignores the floor (verify()'s last tier)
+  double largest_violation_ = 0.0;    // of a row outside the working set in the last scan (most_violated())
+  double min_inverse_norm_ = 1.0;     // min 1 / |m_i| over the nonzero hard rows (bounds included)
 
   // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
   std::array<int, kMaxEntries> active_{};
@@ -886,6 +1127,7 @@ class DualActiveSetSolver {
   VariableVector w_;  // u - v
   VariableVector x_;
   VariableVector x_prox_;
+  VariableVector step_;  // refine_primal()'s step in the least-distance space
   VariableVector bound_multipliers_;
   RowVector row_multipliers_;
 };

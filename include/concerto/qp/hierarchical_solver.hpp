@@ -52,6 +52,12 @@ class HierarchicalSolver {
     iterations_ = 0;
     levels_solved_ = 0;
     most_level_iterations_ = 0;
+    // Before any level: x zero with the problem's n, whatever fails below.
+    x_.setZero(n);
+    achieved_.fill(0.0);
+    // Each level's solver checks the settings too; checked here first because the freezing
+    // below reads primal_tolerance itself.
+    if (settings.check() != QpSettingsCheck::kOk) return status_ = QpStatus::kInvalidSettings;
     if (levels < 1 || levels > kMaxLevels || problem.J.rows() != t || problem.J.cols() != n ||
         problem.hi.size() != t || problem.weight.size() != t || !(problem.regularization >= 0.0))
       return status_ = QpStatus::kInvalidInput;
@@ -63,8 +69,6 @@ class HierarchicalSolver {
       frozen_lo_[static_cast<std::size_t>(i)] = problem.lo[i];
       frozen_hi_[static_cast<std::size_t>(i)] = problem.hi[i];
     }
-    x_.setZero(n);
-    achieved_.fill(0.0);
     for (int l = 1; l <= levels; ++l) {
       int level_rows = 0;
       for (int i = 0; i < t; ++i) level_rows += problem.level[static_cast<std::size_t>(i)] == l ? 1 : 0;
@@ -105,6 +109,8 @@ class HierarchicalSolver {
   }
 
   [[nodiscard]] QpStatus status() const noexcept { return status_; }
+  // n entries: the solution after kOptimal; zero after invalid input or settings; after a
+  // level fails, the solution of the last level solved (zero when none was), not a command.
   [[nodiscard]] const VariableVector& x() const noexcept { return x_; }
   // sum_i w_i dist(J_i x, [lo_i, hi_i])^2 over the rows of level l (1-based) at the end.
   [[nodiscard]] double achieved(int level) const noexcept { return achieved_[static_cast<std::size_t>(level - 1)]; }
