@@ -287,7 +287,6 @@ class DualActiveSetSolver {
     // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
     // another row, so the slack never appears as a variable (DAQP's soft constraints).
     dimension_ = n;
-    min_inverse_norm_ = kInfinity;
     for (i = 0; i < c; ++i) {
       const double rho = i < n ? 0.0 : p.soft_weight[i - n];
       dimension_ += rho > 0.0 ? 1 : 0;
@@ -296,7 +295,6 @@ class DualActiveSetSolver {
       norms_[i] = norm;
       inverse_norms_[i] = norm > 0.0 ? 1.0 / norm : 0.0;
       soft_share_[i] = norm > 0.0 ? own / (norm * norm) : 0.0;
-      if (norm > 0.0 && rho == 0.0) min_inverse_norm_ = std::min(min_inverse_norm_, inverse_norms_[i]);
       if (norm > 0.0) normals_.row(i) *= inverse_norms_[i];
       int begin = 0;
       int end = n;
@@ -305,6 +303,9 @@ class DualActiveSetSolver {
       span_begin_[i] = begin;
       span_end_[i] = end;
     }
+    // 1 / max_i |m_i| <= 1 / |m_i| of every nonzero row (a soft row's norm counts its slack
+    // coordinate too: a larger norm, a smaller bound; zero rows do not change the maximum).
+    min_inverse_norm_ = 1.0 / norms_.head(c).maxCoeff();
   }
 
   // ---- bounds of the least-distance rows -----------------------------------------------------
@@ -319,7 +320,7 @@ class DualActiveSetSolver {
     v_.setZero(n);
     for (int k = 0; k < n; ++k) kernels::axpy(f_eff[k], address(r_inverse_, k, k), v_.data() + k, span_end_[k] - k);
     v_norm_ = v_.norm();
-    if (!(v_norm_ < kInfinity)) v_norm_ = v_.stableNorm();  // beyond 1e154 the square overflows, the norm need not
+    if (!(v_norm_ < kInfinity)) v_norm_ = norm_beyond_overflow(v_);
     const int c = n + m_;
     lo_.resize(c);
     hi_.resize(c);
@@ -472,18 +473,19 @@ class DualActiveSetSolver {
   // The iteration tests the rows in the least-distance space, where a row's violation is
   // its violation in the problem's units over |m_i| and accepted_violation(i) its tolerance
   // over |m_i|: the same test, except that the scan passes over violations below its
-  // rounding floor (floor_, about eps (|u| + |v|)), and that a held row is only as exact as
-  // the rounding of the terms lambda_k m_k summed into u (eps sum_k |lambda_k|, far above
-  // eps |u| where a nearly dependent working set makes them cancel). Tiers, so that the
-  // common case costs O(1):
-  //   1. no row outside the working set was violated by more than tol min_i 1 / |m_i| in the
-  //      last scan (most_violated() keeps its largest violation), and the held rows'
-  //      rounding, floor_ + eps sum_k |lambda_k|, is below their accepted violations (O(1)
-  //      when it is below tol min_i 1 / |m_i|, else O(|W|)): the iteration's test stands;
-  //   2. otherwise each row whose accepted violation that rounding exceeds (data far apart
-  //      in magnitude: a large f or bound beside a small H, rows of very different norms,
-  //      a nearly dependent working set) is evaluated in the problem's units: O(n + m),
-  //      plus O(n) per such row;
+  // rounding floor (floor_, 45 eps (|u| + |v|)), and that a held row is only as exact as
+  // the rounding of w (held_rounding(), about |W| eps sum_k |lambda_k| where a nearly
+  // dependent working set makes the terms lambda_k m_k of u cancel). Tiers, so that the
+  // common case costs O(|W|):
+  //   1. the objective is finite; the floor is below tol min_i 1 / |m_i| (the smallest
+  //      accepted violation of any row), or no row outside the working set was violated by
+  //      more than that in the last scan (most_violated() keeps its largest violation where
+  //      the floor is above it); and the held rows' rounding is below their accepted
+  //      violations (held_rows_guarded(), O(|W|)): the iteration's test stands;
+  //   2. otherwise each row whose accepted violation the floor (outside the working set)
+  //      or the held rounding (in it) exceeds, as with data far apart in magnitude (a large
+  //      f or bound beside a small H, rows of very different norms) or a nearly dependent
+  //      working set, is evaluated in the problem's units: O(n + m), plus O(n) per such row;
   //   3. when one misses: the held bounds are set to their values exactly (x = R^-1 w
   //      carries an absolute error of about eps |w| |R^-1|, which a bound far smaller than
   //      x cannot absorb), the held rows refined in the problem's units (refine_primal(),
@@ -494,13 +496,22 @@ class DualActiveSetSolver {
   //      and f.
   // x changes only in tier 3, so an answer that met its tolerances is the one it was.
   QpStatus verify(const Problem& p, const QpSettings& settings) noexcept {
+    const double smallest_accepted = primal_tolerance_ * min_inverse_norm_;
+    if (std::abs(objective_) < kInfinity && (floor_ <= smallest_accepted || largest_violation_ <= smallest_accepted) &&
+        held_rows_guarded())
+      return QpStatus::kOptimal;
+    return verify_in_units(p, settings);
+  }
+
+  // Tiers 2 and 3 of verify(). Out of line: called once, the compiler would inline it into
+  // run(), and its size slowed the common case by a few percent (bench/qp_protocol_bench).
+  [[gnu::cold, gnu::noinline]] QpStatus verify_in_units(const Problem& p, const QpSettings& settings) noexcept {
     // |x'Hx| = |w|^2 and |f'x| may overflow where their sum does not: evaluated again as
     // x'(Hx / 2 + f) before the answer is refused.
     if (!(std::abs(objective_) < kInfinity)) objective_ = objective_from_data(p);
     if (!(std::abs(objective_) < kInfinity)) return QpStatus::kInaccurate;
-    const double rounding = held_rounding();
-    if (largest_violation_ <= primal_tolerance_ * min_inverse_norm_ && held_rows_guarded(rounding))
-      return QpStatus::kOptimal;
+    // The scan's floor for a row outside the working set, the held rows' rounding for one in it.
+    const double rounding = std::max(floor_, held_rounding());
     bool met = true;
     for (int c = 0; c < n_ + m_ && met; ++c)
       if (checked_row(p, c) && !(rounding <= accepted_violation(c))) met = within_tolerance(p, c);
@@ -521,16 +532,19 @@ class DualActiveSetSolver {
   // 0.5 x'Hx + f'x (plus the soft rows' penalties) from H and f, as sum_j x_j ((Hx)_j / 2 +
   // f_j): each term stays finite where x'Hx alone would overflow. O(n^2); only the
   // symmetric part of H counts in x'Hx.
-  double objective_from_data(const Problem& p) const noexcept {
+  [[gnu::cold]] double objective_from_data(const Problem& p) const noexcept {
     double sum = 0.0;
     for (int j = 0; j < n_; ++j) sum += x_[j] * (0.5 * p.H.row(j).dot(x_) + p.f[j]);
     return sum + 0.5 * slack_coordinates_squared();
   }
 
-  // The rounding of the working set's rows in the least-distance space: the scan's floor
-  // plus eps sum_k |lambda_k| for the terms lambda_k m_k summed into u, which a nearly
-  // dependent working set makes far larger than |u| (they cancel). Two partial sums, so
-  // that each addition waits on the one before it only every other entry.
+  // How far rounding may move a held row's value m_c'w off its bound in the least-distance
+  // space: w = -v - sum_k lambda_k m_k sums |W| + 1 terms, so its error is at most
+  // (|W| + 1) u (|v| + sum_k |lambda_k|) (u = eps / 2, the unit roundoff; the lambda_k solve
+  // the working set's equations to the same order), and the product with the unit normal
+  // adds n u |w|. The terms lambda_k m_k exceed |u| far where a nearly dependent working set
+  // makes them cancel. Two partial sums, so that each addition waits on the one before it
+  // only every other entry. O(|W|).
   double held_rounding() const noexcept {
     double even = 0.0;
     double odd = 0.0;
@@ -540,13 +554,15 @@ class DualActiveSetSolver {
       odd += std::abs(lambda_[k + 1]);
     }
     if (k < active_count_) even += std::abs(lambda_[k]);
-    return floor_ + kRoundingFloor * (even + odd);
+    const double unit_roundoff = 0.5 * std::numeric_limits<double>::epsilon();
+    return unit_roundoff * ((active_count_ + 1) * (v_norm_ + even + odd) + n_ * w_norm_);
   }
 
-  // Every row of the working set is held to within `rounding` of its bound in the
-  // least-distance space: below its accepted violation, it meets its tolerance. O(1) when
-  // the rounding is below tol min_i 1 / |m_i|, else O(|W|).
-  bool held_rows_guarded(double rounding) const noexcept {
+  // Every row of the working set is held to within its accepted violation: its rounding
+  // (held_rounding()) is below it. O(1) when the rounding is below tol min_i 1 / |m_i|, else
+  // a second pass over the working set.
+  bool held_rows_guarded() const noexcept {
+    const double rounding = held_rounding();
     if (rounding <= primal_tolerance_ * min_inverse_norm_) return true;
     bool guarded = true;
     for (int k = 0; k < active_count_; ++k) guarded &= rounding <= accepted_violation(active_[k]);
@@ -556,7 +572,7 @@ class DualActiveSetSolver {
   // Sets the held bounds; if a row still misses, up to kVerifyRefinements steps of
   // refine_primal() (each followed by setting the bounds again). True once every checked
   // row meets its tolerance.
-  bool refined_within_tolerance(const Problem& p) noexcept {
+  [[gnu::cold]] bool refined_within_tolerance(const Problem& p) noexcept {
     set_held_bounds(p);
     for (int step = 0; step < kVerifyRefinements; ++step) {
       if (all_within_tolerance(p)) return true;
@@ -573,7 +589,7 @@ class DualActiveSetSolver {
   // x moves by R^-1 dw and lambda by (M_W M_W')^-1 r, each as an update: x is not formed
   // again from w, whose rounding (eps |v| and more, amplified by R^-1) is what is refined
   // away. O(|W| n + n^2).
-  void refine_primal(const Problem& p) noexcept {
+  [[gnu::cold]] void refine_primal(const Problem& p) noexcept {
     const int r = active_count_;
     for (int k = 0; k < r; ++k) {
       const int c = active_[k];
@@ -602,14 +618,14 @@ class DualActiveSetSolver {
   }
 
   // x_j := its bound for every bound in the working set.
-  void set_held_bounds(const Problem& p) noexcept {
+  [[gnu::cold]] void set_held_bounds(const Problem& p) noexcept {
     for (int k = 0; k < active_count_; ++k) {
       const int c = active_[k];
       if (c < n_) x_[c] = side_[c] == Side::kUpper ? p.ub[c] : p.lb[c];  // kLower and kEquality: lb
     }
   }
 
-  bool all_within_tolerance(const Problem& p) const noexcept {
+  [[gnu::cold]] bool all_within_tolerance(const Problem& p) const noexcept {
     for (int c = 0; c < n_ + m_; ++c)
       if (checked_row(p, c) && !within_tolerance(p, c)) return false;
     return true;
@@ -631,7 +647,7 @@ class DualActiveSetSolver {
   // of the working set is held at its bound: its distance from that bound counts, on both
   // sides (a multiplier on a row that is not at its bound breaks complementarity).
   // False for a NaN.
-  bool within_tolerance(const Problem& p, int c) const noexcept {
+  [[gnu::cold]] bool within_tolerance(const Problem& p, int c) const noexcept {
     double value = 0.0;
     double lo = 0.0;
     double hi = 0.0;
@@ -745,21 +761,26 @@ class DualActiveSetSolver {
   // The row outside the working set farthest from its bounds in the least-distance space
   // (the normalized violation), among those violated beyond their tolerance. Rows in the
   // working set and free rows are not evaluated; an unbounded side gives -inf.
+  // Where the floor exceeds the smallest accepted violation of any row (tol min_i 1 / |m_i|),
+  // it may hide a row violated beyond its tolerance: that scan keeps the largest violation
+  // of a scanned row in largest_violation_, and when no row is picked and it stays below
+  // that smallest accepted violation, the floor hid none (verify() checks otherwise). The
+  // other scans keep nothing, and cost what they did.
   Violation most_violated() noexcept {
-    Violation worst;
     const double floor = rounding_floor();
+    return floor <= primal_tolerance_ * min_inverse_norm_ ? scan<false>(floor) : scan<true>(floor);
+  }
+  template <bool kKeepLargest>
+  Violation scan(double floor) noexcept {
+    Violation worst;
     const VariableVector& w = w_;
     double worst_violation = strict_ ? 0.0 : floor;
-    // The largest violation of a scanned row (without a branch: the scan costs what it did):
-    // when no row is picked and it stays below the smallest accepted violation of any row,
-    // the floor hid none beyond its tolerance; otherwise verify() checks in the problem's
-    // units.
     double largest = -kInfinity;
     const auto consider = [&](int i, double value) {
       const double below = lo_[i] - value;
       const double above = value - hi_[i];
       const double violation = std::max(below, above);
-      largest = std::max(largest, violation);
+      if constexpr (kKeepLargest) largest = std::max(largest, violation);
       if (violation > worst_violation && violation > accepted_violation(i)) {
         worst_violation = violation;
         worst.row = i;
@@ -790,7 +811,7 @@ class DualActiveSetSolver {
     }
     for (; i < c; ++i)
       if (wanted(i)) consider(i, row_value(i, w));
-    largest_violation_ = largest;
+    if constexpr (kKeepLargest) largest_violation_ = largest;
     return worst;
   }
 
@@ -800,9 +821,18 @@ class DualActiveSetSolver {
   // in floor_ for verify(), which checks in the problem's units what the floor let pass.
   double rounding_floor() noexcept {
     double w_norm = w_.norm();
-    if (!(w_norm < kInfinity)) w_norm = w_.stableNorm();  // beyond 1e154 the square overflows, the norm need not
+    if (!(w_norm < kInfinity)) w_norm = norm_beyond_overflow(w_);
+    w_norm_ = w_norm;
     floor_ = kRoundingFloor * (w_norm + 2.0 * v_norm_);  // |u| <= |w| + |v|
     return floor_;
+  }
+
+  // |z| where |z|^2 overflowed (entries beyond about 1e154): scaled by its largest entry
+  // first. Out of line, so that the scans it serves keep their size.
+  [[gnu::cold, gnu::noinline]] static double norm_beyond_overflow(const VariableVector& z) noexcept {
+    const double largest = z.cwiseAbs().maxCoeff();
+    if (!(largest < kInfinity)) return largest;  // inf (or NaN)
+    return largest * (z / largest).norm();
   }
 
   // |u|^2 over the soft rows' own coordinates: lambda_k^2 times each row's share.
@@ -1018,8 +1048,8 @@ class DualActiveSetSolver {
   // ---- primal quantities ----------------------------------------------------------------------
 
   // w = u - v with u = -M_W' lambda (the point of the least-distance problem, shifted so
-  // that x = R^-1 w).
-  void compute_u() noexcept {
+  // that x = R^-1 w). Always inlined, as kernels::dot() is: the iteration's full step calls it.
+  [[gnu::always_inline]] void compute_u() noexcept {
     w_ = -v_;
     for (int k = 0; k < active_count_; ++k) {
       const int c = active_[k];
@@ -1096,9 +1126,10 @@ class DualActiveSetSolver {
   VariableVector v_;
   double v_norm_ = 0.0;
   double floor_ = 0.0;                // rounding_floor() of the last scan
+  double w_norm_ = 0.0;               // |w| of the last scan
   bool strict_ = false;               // the scan ignores the floor (verify()'s last tier)
   double largest_violation_ = 0.0;    // of a row outside the working set in the last scan (most_violated())
-  double min_inverse_norm_ = 1.0;     // min 1 / |m_i| over the nonzero hard rows (bounds included)
+  double min_inverse_norm_ = 1.0;     // 1 / max_i |m_i|, at most 1 / |m_i| of every row (bounds included)
 
   // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
   std::array<int, kMaxEntries> active_{};

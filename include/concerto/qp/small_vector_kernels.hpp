@@ -7,8 +7,10 @@
 
 namespace concerto::qp::kernels {
 
-// sum_i a[i] b[i] over n entries (n >= 0).
-[[nodiscard]] inline double dot(const double* a, const double* b, int n) noexcept {
+// sum_i a[i] b[i] over n entries (n >= 0). Always inlined: at its many call sites GCC's
+// inliner, near its growth limits, had left the ones of the iteration's inner steps out of
+// line once the solver grew (7 % on the cold cells of bench/qp_protocol_bench).
+[[nodiscard, gnu::always_inline]] inline double dot(const double* a, const double* b, int n) noexcept {
   if (n < 2) return n == 1 ? a[0] * b[0] : 0.0;  // a bound of a diagonal H: no reduction
   double s0 = 0.0;
   double s1 = 0.0;
