@@ -287,12 +287,14 @@ class DualActiveSetSolver {
     // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
     // another row, so the slack never appears as a variable (DAQP's soft constraints).
     dimension_ = n;
+    double largest_norm = 0.0;
     for (i = 0; i < c; ++i) {
       const double rho = i < n ? 0.0 : p.soft_weight[i - n];
       dimension_ += rho > 0.0 ? 1 : 0;
       const double own = rho > 0.0 ? 1.0 / rho : 0.0;  // the slack coordinate's square
       const double norm = std::sqrt(normals_.row(i).squaredNorm() + own);
       norms_[i] = norm;
+      largest_norm = std::max(largest_norm, norm);
       inverse_norms_[i] = norm > 0.0 ? 1.0 / norm : 0.0;
       soft_share_[i] = norm > 0.0 ? own / (norm * norm) : 0.0;
       if (norm > 0.0) normals_.row(i) *= inverse_norms_[i];
@@ -305,7 +307,7 @@ class DualActiveSetSolver {
     }
     // 1 / max_i |m_i| <= 1 / |m_i| of every nonzero row (a soft row's norm counts its slack
     // coordinate too: a larger norm, a smaller bound; zero rows do not change the maximum).
-    min_inverse_norm_ = 1.0 / norms_.head(c).maxCoeff();
+    min_inverse_norm_ = 1.0 / largest_norm;
   }
 
   // ---- bounds of the least-distance rows -----------------------------------------------------
@@ -543,19 +545,10 @@ class DualActiveSetSolver {
   // (|W| + 1) u (|v| + sum_k |lambda_k|) (u = eps / 2, the unit roundoff; the lambda_k solve
   // the working set's equations to the same order), and the product with the unit normal
   // adds n u |w|. The terms lambda_k m_k exceed |u| far where a nearly dependent working set
-  // makes them cancel. Two partial sums, so that each addition waits on the one before it
-  // only every other entry. O(|W|).
+  // makes them cancel. O(1): sum_k |lambda_k| is recover_multipliers()'s.
   double held_rounding() const noexcept {
-    double even = 0.0;
-    double odd = 0.0;
-    int k = 0;
-    for (; k + 2 <= active_count_; k += 2) {
-      even += std::abs(lambda_[k]);
-      odd += std::abs(lambda_[k + 1]);
-    }
-    if (k < active_count_) even += std::abs(lambda_[k]);
     const double unit_roundoff = 0.5 * std::numeric_limits<double>::epsilon();
-    return unit_roundoff * ((active_count_ + 1) * (v_norm_ + even + odd) + n_ * w_norm_);
+    return unit_roundoff * ((active_count_ + 1) * (v_norm_ + lambda_sum_) + n_ * w_norm_);
   }
 
   // Every row of the working set is held to within its accepted violation: its rounding
@@ -1048,8 +1041,8 @@ class DualActiveSetSolver {
   // ---- primal quantities ----------------------------------------------------------------------
 
   // w = u - v with u = -M_W' lambda (the point of the least-distance problem, shifted so
-  // that x = R^-1 w). Always inlined, as kernels::dot() is: the iteration's full step calls it.
-  [[gnu::always_inline]] void compute_u() noexcept {
+  // that x = R^-1 w).
+  void compute_u() noexcept {
     w_ = -v_;
     for (int k = 0; k < active_count_; ++k) {
       const int c = active_[k];
@@ -1077,15 +1070,19 @@ class DualActiveSetSolver {
     for (int i = 0; i < n_; ++i) x_[i] = kernels::dot(address(r_inverse_, i, i), w.data() + i, span_end_[i] - i);
   }
   // z_j = lambda / |m_j| for bounds, y_i likewise for rows.
+  // Also keeps sum_k |lambda_k| in lambda_sum_ for held_rounding(), in the same pass.
   void recover_multipliers() noexcept {
     bound_multipliers_.setZero(n_);
     row_multipliers_.setZero(m_);
+    double sum = 0.0;
     for (int k = 0; k < active_count_; ++k) {
       const int c = active_[k];
+      sum += std::abs(lambda_[k]);
       const double value = lambda_[k] * inverse_norms_[c];
       if (c < n_) bound_multipliers_[c] = value;
       else row_multipliers_[c - n_] = value;
     }
+    lambda_sum_ = sum;
   }
 
   static constexpr int kStallLimit = 10;              // full steps without progress before refactorizing
@@ -1127,6 +1124,7 @@ class DualActiveSetSolver {
   double v_norm_ = 0.0;
   double floor_ = 0.0;                // rounding_floor() of the last scan
   double w_norm_ = 0.0;               // |w| of the last scan
+  double lambda_sum_ = 0.0;           // sum_k |lambda_k| at recover_multipliers()
   bool strict_ = false;               // the scan ignores the floor (verify()'s last tier)
   double largest_violation_ = 0.0;    // of a row outside the working set in the last scan (most_violated())
   double min_inverse_norm_ = 1.0;     // 1 / max_i |m_i|, at most 1 / |m_i| of every row (bounds included)
