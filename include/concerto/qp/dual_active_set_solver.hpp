@@ -481,9 +481,9 @@ class DualActiveSetSolver {
   // common case costs O(|W|):
   //   1. the objective is finite; the floor is below tol min_i 1 / |m_i| (the smallest
   //      accepted violation of any row), or no row outside the working set was violated by
-  //      more than that in the last scan (most_violated() keeps its largest violation where
-  //      the floor is above it); and the held rows' rounding is below their accepted
-  //      violations (held_rows_guarded(), O(|W|)): the iteration's test stands;
+  //      more than that in the last scan (most_violated() records it where the floor is
+  //      above it); and the held rows' rounding is below their accepted violations
+  //      (held_rows_guarded(), O(1) or O(|W|)): the iteration's test stands;
   //   2. otherwise each row whose accepted violation the floor (outside the working set)
   //      or the held rounding (in it) exceeds, as with data far apart in magnitude (a large
   //      f or bound beside a small H, rows of very different norms) or a nearly dependent
@@ -499,7 +499,7 @@ class DualActiveSetSolver {
   // x changes only in tier 3, so an answer that met its tolerances is the one it was.
   QpStatus verify(const Problem& p, const QpSettings& settings) noexcept {
     const double smallest_accepted = primal_tolerance_ * min_inverse_norm_;
-    if (std::abs(objective_) < kInfinity && (floor_ <= smallest_accepted || largest_violation_ <= smallest_accepted) &&
+    if (std::abs(objective_) < kInfinity && (floor_ <= smallest_accepted || !beyond_smallest_) &&
         held_rows_guarded())
       return QpStatus::kOptimal;
     return verify_in_units(p, settings);
@@ -755,10 +755,10 @@ class DualActiveSetSolver {
   // (the normalized violation), among those violated beyond their tolerance. Rows in the
   // working set and free rows are not evaluated; an unbounded side gives -inf.
   // Where the floor exceeds the smallest accepted violation of any row (tol min_i 1 / |m_i|),
-  // it may hide a row violated beyond its tolerance: that scan keeps the largest violation
-  // of a scanned row in largest_violation_, and when no row is picked and it stays below
-  // that smallest accepted violation, the floor hid none (verify() checks otherwise). The
-  // other scans keep nothing, and cost what they did.
+  // it may hide a row violated beyond its tolerance: that scan records in beyond_smallest_
+  // whether a scanned row was violated by more than that smallest accepted violation, and
+  // when no row is picked and none was, the floor hid none (verify() checks otherwise). The
+  // other scans record nothing, and cost what they did.
   Violation most_violated() noexcept {
     const double floor = rounding_floor();
     return floor <= primal_tolerance_ * min_inverse_norm_ ? scan<false>(floor) : scan<true>(floor);
@@ -768,12 +768,13 @@ class DualActiveSetSolver {
     Violation worst;
     const VariableVector& w = w_;
     double worst_violation = strict_ ? 0.0 : floor;
-    double largest = -kInfinity;
+    const double smallest_accepted = primal_tolerance_ * min_inverse_norm_;
+    bool exceeded = false;  // an or, not a max: each row waits one cycle on the one before, not four
     const auto consider = [&](int i, double value) {
       const double below = lo_[i] - value;
       const double above = value - hi_[i];
       const double violation = std::max(below, above);
-      if constexpr (kKeepLargest) largest = std::max(largest, violation);
+      if constexpr (kKeepLargest) exceeded |= violation > smallest_accepted;
       if (violation > worst_violation && violation > accepted_violation(i)) {
         worst_violation = violation;
         worst.row = i;
@@ -804,7 +805,7 @@ class DualActiveSetSolver {
     }
     for (; i < c; ++i)
       if (wanted(i)) consider(i, row_value(i, w));
-    if constexpr (kKeepLargest) largest_violation_ = largest;
+    if constexpr (kKeepLargest) beyond_smallest_ = exceeded;
     return worst;
   }
 
@@ -1126,7 +1127,7 @@ class DualActiveSetSolver {
   double w_norm_ = 0.0;               // |w| of the last scan
   double lambda_sum_ = 0.0;           // sum_k |lambda_k| at recover_multipliers()
   bool strict_ = false;               // the scan ignores the floor (verify()'s last tier)
-  double largest_violation_ = 0.0;    // of a row outside the working set in the last scan (most_violated())
+  bool beyond_smallest_ = false;      // scan<true>: a row outside the working set violated by more than tol min_i 1 / |m_i|
   double min_inverse_norm_ = 1.0;     // 1 / max_i |m_i|, at most 1 / |m_i| of every row (bounds included)
 
   // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
