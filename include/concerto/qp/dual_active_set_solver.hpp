@@ -763,7 +763,7 @@ class DualActiveSetSolver {
     const double floor = rounding_floor();
     return floor <= primal_tolerance_ * min_inverse_norm_ ? scan<false>(floor) : scan<true>(floor);
   }
-  template <bool kKeepLargest>
+  template <bool kRecordBeyond>
   Violation scan(double floor) noexcept {
     Violation worst;
     const VariableVector& w = w_;
@@ -774,7 +774,7 @@ class DualActiveSetSolver {
       const double below = lo_[i] - value;
       const double above = value - hi_[i];
       const double violation = std::max(below, above);
-      if constexpr (kKeepLargest) exceeded |= violation > smallest_accepted;
+      if constexpr (kRecordBeyond) exceeded |= violation > smallest_accepted;
       if (violation > worst_violation && violation > accepted_violation(i)) {
         worst_violation = violation;
         worst.row = i;
@@ -805,7 +805,7 @@ class DualActiveSetSolver {
     }
     for (; i < c; ++i)
       if (wanted(i)) consider(i, row_value(i, w));
-    if constexpr (kKeepLargest) beyond_smallest_ = exceeded;
+    if constexpr (kRecordBeyond) beyond_smallest_ = exceeded;
     return worst;
   }
 
