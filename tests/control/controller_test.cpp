@@ -551,6 +551,27 @@ TEST(Controller, InvalidParametersAtConstructionCommandNothing) {
   EXPECT_EQ(cell.controller->parameters().cycle_time, 0.001);
 }
 
+// Joint limits or QP settings that fail their checks when commanding would start: nothing
+// is commanded, the report says why.
+TEST(Controller, InvalidLimitsOrSolverSettingsCommandNothing) {
+  {
+    Cell cell;
+    cell.controller->robot<0>().limits.velocity_max[3] = 0.0;
+    const auto& r = cell.step();
+    EXPECT_EQ(r.status, control::CycleStatus::kNotStarted);
+    EXPECT_NE(r.faults & control::kConfigurationInvalid, 0u);
+    EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kNone);
+  }
+  {
+    Cell cell;
+    cell.controller->qp_settings().primal_tolerance = std::numeric_limits<double>::quiet_NaN();
+    const auto& r = cell.step();
+    EXPECT_EQ(r.status, control::CycleStatus::kNotStarted);
+    EXPECT_NE(r.faults & control::kConfigurationInvalid, 0u);
+    EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kNone);
+  }
+}
+
 TEST(Controller, AnInvalidParameterSetIsIgnored) {
   Cell cell;
   control::ControllerParameters p = cell.controller->parameters();

@@ -35,8 +35,8 @@ namespace concerto::control {
 // QP's task-row capacity; kLevels its priority levels; Robots: control::Robot<G, slot>...
 //
 // One update(now, io):
-//  0. configuration: until the parameters and every robot's joint limits pass their
-//     checks, nothing is commanded (kNotStarted, kConfigurationInvalid).
+//  0. configuration: until the parameters, the QP settings and every robot's joint limits
+//     pass their checks, nothing is commanded (kNotStarted, kConfigurationInvalid).
 //  1. inputs: every joint state (and the wrench of a robot whose skills read one) checked
 //     for validity, finiteness and age; a force above max_force or a torque above
 //     max_torque is a spike; a reading that moved further since the last one than its joint
@@ -244,7 +244,7 @@ class Controller {
   }
 
   [[nodiscard]] bool configuration_valid() noexcept {
-    bool ok = parameters_valid_;
+    bool ok = parameters_valid_ && settings_.check() == qp::QpSettingsCheck::kOk;
     for_each_robot([&]<int I>(auto& r) { ok = ok && r.limits.check() == task::JointLimitsCheck::kOk; });
     return ok;
   }

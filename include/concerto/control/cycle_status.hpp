@@ -21,12 +21,13 @@ enum FaultBit : std::uint32_t {
   kWrenchInvalid = 1u << 1,      // latched: likewise for a wrench a robot's skills read
   kWrenchLimit = 1u << 2,        // latched: a force or torque above its configured maximum (a spike or a collision)
   kBeyondHardLimit = 1u << 3,    // latched: a joint measured beyond its limit plus the hard margin
-  kSolveFailed = 1u << 4,        // this cycle: infeasible, iteration cap or numerical failure (fallback)
+  kSolveFailed = 1u << 4,        // this cycle: any QP status but optimal (infeasible, iteration cap, numerical
+                                 // failure, invalid input or settings, an inaccurate answer): the fallback
   kFallbackLimit = 1u << 5,      // latched: too many failed solves in a row
   kOverrunLimit = 1u << 6,       // latched: too many cycles in a row over the compute budget
   kCapacity = 1u << 7,           // latched: the rows did not fit the QP (a configuration error)
   kMeasurementJump = 1u << 8,    // latched: a joint's reading moved further than the joint can between two samples
-  kConfigurationInvalid = 1u << 9,  // not started: the parameters or a robot's joint limits fail their check
+  kConfigurationInvalid = 1u << 9,  // not started: the parameters, the QP settings or a robot's joint limits fail their check
 };
 inline constexpr std::uint32_t kLatchedFaults = kJointStateInvalid | kWrenchInvalid | kWrenchLimit | kBeyondHardLimit |
                                                 kFallbackLimit | kOverrunLimit | kCapacity | kMeasurementJump;
