@@ -16,7 +16,7 @@
 #include <benchmark/benchmark.h>
 
 #include "concerto/kinematics/chain_kinematics.hpp"
-#include "concerto/kinematics/flange_wrench_estimator.hpp"
+#include "concerto/sensing/flange_wrench_estimator.hpp"
 #include "fri/iiwa_codec.hpp"
 #include "fri/iiwa_session.hpp"
 #include "fri/little_endian.hpp"

@@ -30,7 +30,7 @@
 #include "apps/fri_assembly.hpp"
 #include "apps/output_folder.hpp"
 #include "apps/qp_dump.hpp"
-#include "concerto/control/spsc_ring.hpp"
+#include "concerto/core/spsc_ring.hpp"
 #include "rt/realtime_setup.hpp"
 
 namespace {
@@ -679,9 +679,9 @@ void print_state_change(const StateChange& c) {
 template <class Run, class BeforeLoop>
 AssemblySummary run_assembly(Run& run, StagedFile& trace, std::uint64_t& rows, CycleQpDump* dump,
                              BeforeLoop&& before_loop) {
-  auto ring = std::make_unique<concerto::control::SpscRing<TraceRecord, 8192>>();
+  auto ring = std::make_unique<concerto::SpscRing<TraceRecord, 8192>>();
   // A run has a few dozen state changes; the writer prints them as they come.
-  auto changes = std::make_unique<concerto::control::SpscRing<StateChange, 256>>();
+  auto changes = std::make_unique<concerto::SpscRing<StateChange, 256>>();
   std::atomic<bool> running{true};
   std::thread writer([&] {
     TraceRecord r;

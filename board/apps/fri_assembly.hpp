@@ -20,7 +20,7 @@
 #include "cell/dual_arm_cell.hpp"
 #include "cell/gripper_signals.hpp"
 #include "concerto/kinematics/chain_kinematics.hpp"
-#include "concerto/kinematics/flange_wrench_estimator.hpp"
+#include "concerto/sensing/flange_wrench_estimator.hpp"
 #include "sim/assembly_arm.hpp"
 #include "fri/dual_arm_link.hpp"
 #include "fri/simulated_krc.hpp"

@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstdint>
 
-#include "concerto/port/periodic_schedule.hpp"
+#include "concerto/core/periodic_schedule.hpp"
 
 namespace concerto::board {
 

@@ -56,7 +56,7 @@
 #include <cstdint>
 
 #include "concerto/port/joint_command.hpp"
-#include "concerto/port/periodic_schedule.hpp"
+#include "concerto/core/periodic_schedule.hpp"
 #include "concerto/port/wrench.hpp"
 #include "fri/iiwa_session.hpp"
 #include "fri/lwr4_codec.hpp"

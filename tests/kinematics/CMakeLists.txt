@@ -14,9 +14,3 @@ if(TARGET concerto-kin)
   target_compile_definitions(concerto_kin_test PRIVATE CONCERTO_KIN_PATH="$<TARGET_FILE:concerto-kin>")
   add_dependencies(concerto_kin_test concerto-kin)
 endif()
-
-# The iiwa flange wrench from external joint torques: known wrenches recovered through
-# tau = J' W away from singularities, tare, low-pass closed form, bounded near a
-# singularity, non-finite input, no heap.
-concerto_add_test(flange_wrench_estimator_test flange_wrench_estimator_test.cpp)
-target_link_libraries(flange_wrench_estimator_test PRIVATE concerto_allocation_counter)

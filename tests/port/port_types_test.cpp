@@ -8,7 +8,7 @@
 
 #include "concerto/port/joint_command.hpp"
 #include "concerto/port/joint_state.hpp"
-#include "concerto/port/periodic_schedule.hpp"
+#include "concerto/core/periodic_schedule.hpp"
 #include "concerto/port/wrench.hpp"
 
 namespace concerto {

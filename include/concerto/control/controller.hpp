@@ -18,7 +18,7 @@
 #include "concerto/control/controller_parameters.hpp"
 #include "concerto/control/cycle_report.hpp"
 #include "concerto/control/cycle_status.hpp"
-#include "concerto/control/parameter_handoff.hpp"
+#include "concerto/core/parameter_handoff.hpp"
 #include "concerto/control/provided_inputs.hpp"
 #include "concerto/control/safe_stop.hpp"
 #include "concerto/expr/eval_context.hpp"

@@ -8,7 +8,7 @@
 #include "concerto/expr/expression.hpp"
 #include "concerto/expr/rotation_ops.hpp"
 #include "concerto/expr/vector_ops.hpp"
-#include "concerto/math/so3.hpp"
+#include "concerto/core/so3.hpp"
 
 namespace concerto::expr {
 

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "concerto/math/frame.hpp"
+#include "concerto/core/frame.hpp"
 
 namespace concerto::expr {
 

@@ -9,7 +9,7 @@
 #include "concerto/expr/constant.hpp"
 #include "concerto/expr/expression.hpp"
 #include "concerto/expr/vector_ops.hpp"
-#include "concerto/math/so3.hpp"
+#include "concerto/core/so3.hpp"
 
 namespace concerto::expr {
 

@@ -11,8 +11,8 @@
 
 #include "concerto/kinematics/joint_axis.hpp"
 #include "concerto/kinematics/serial_chain.hpp"
-#include "concerto/math/frame.hpp"
-#include "concerto/math/so3.hpp"
+#include "concerto/core/frame.hpp"
+#include "concerto/core/so3.hpp"
 
 namespace concerto {
 

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "concerto/expr.hpp"
-#include "concerto/math/so3.hpp"
+#include "concerto/core/so3.hpp"
 #include "concerto/skill/skill_type.hpp"
 #include "concerto/skill/profiled_motion.hpp"
 #include "concerto/task/position_constraint.hpp"

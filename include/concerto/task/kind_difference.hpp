@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 
 #include "concerto/expr/kinds.hpp"
-#include "concerto/math/so3.hpp"
+#include "concerto/core/so3.hpp"
 
 namespace concerto::task {
 

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "concerto/math/so3.hpp"
-#include "finite_difference.hpp"
+#include "concerto/core/so3.hpp"
+#include "expr/finite_difference.hpp"
 
 namespace concerto::test {
 namespace {

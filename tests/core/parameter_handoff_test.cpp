@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "concerto/control/parameter_handoff.hpp"
+#include "concerto/core/parameter_handoff.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace concerto::test {
@@ -19,7 +19,7 @@ struct Stamped {
 };
 
 TEST(ParameterHandoff, SingleThreadTakesTheNewestOnce) {
-  control::ParameterHandoff<Stamped> h(Stamped{7, 7.0, 7});
+  ParameterHandoff<Stamped> h(Stamped{7, 7.0, 7});
   EXPECT_FALSE(h.take());
   EXPECT_EQ(h.current().a, 7u);
   h.publish({1, 1.0, 1});
@@ -31,7 +31,7 @@ TEST(ParameterHandoff, SingleThreadTakesTheNewestOnce) {
 }
 
 TEST(ParameterHandoff, ReaderNeverSeesATornOrOlderSet) {
-  control::ParameterHandoff<Stamped> h;
+  ParameterHandoff<Stamped> h;
   constexpr std::uint64_t kSets = 200000;
   std::atomic<bool> done{false};
   std::atomic<bool> started{false};

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <type_traits>
 
-namespace concerto::control {
+namespace concerto {
 
 // Triple buffer: the writer fills its back buffer and swaps it with the middle one (marked
 // fresh); the reader, seeing fresh, swaps the middle one with its front buffer. Each side
@@ -50,4 +50,4 @@ class ParameterHandoff {
   std::atomic<std::uint8_t> middle_{2};  // exchanged, with the fresh bit
 };
 
-}  // namespace concerto::control
+}  // namespace concerto

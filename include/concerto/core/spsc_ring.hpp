@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <type_traits>
 
-namespace concerto::control {
+namespace concerto {
 
 // One producer thread calls push(), one consumer thread calls pop(); both are wait-free,
 // never allocate and never block. A push into a full ring drops the record and counts it
@@ -62,4 +62,4 @@ class SpscRing {
   std::array<T, kCapacity> slots_{};
 };
 
-}  // namespace concerto::control
+}  // namespace concerto

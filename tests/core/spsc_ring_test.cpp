@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "concerto/control/spsc_ring.hpp"
+#include "concerto/core/spsc_ring.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace concerto::test {
@@ -20,7 +20,7 @@ struct Record {
 };
 
 TEST(SpscRing, FifoFullEmptyAndDrops) {
-  control::SpscRing<Record, 4> ring;
+  SpscRing<Record, 4> ring;
   Record r{};
   EXPECT_FALSE(ring.pop(r));
   for (std::uint64_t i = 0; i < 4; ++i) EXPECT_TRUE(ring.push({i, 0.5 * static_cast<double>(i)}));
@@ -46,7 +46,7 @@ TEST(SpscRing, FifoFullEmptyAndDrops) {
 
 TEST(SpscRing, TwoThreadsLoseNothingButTheCountedDrops) {
   constexpr std::uint64_t kRecords = 1'000'000;
-  auto ring = std::make_unique<control::SpscRing<Record, 1024>>();
+  auto ring = std::make_unique<SpscRing<Record, 1024>>();
   std::uint64_t received = 0, out_of_order = 0, last = 0;
   bool first = true;
   std::atomic<bool> done{false};
@@ -76,7 +76,7 @@ TEST(SpscRing, TwoThreadsLoseNothingButTheCountedDrops) {
 }
 
 TEST(SpscRing, PushAndPopDoNotAllocate) {
-  auto ring = std::make_unique<control::SpscRing<Record, 256>>();
+  auto ring = std::make_unique<SpscRing<Record, 256>>();
   Record r{};
   CountingScope scope;
   for (std::uint64_t i = 0; i < 10'000; ++i) {

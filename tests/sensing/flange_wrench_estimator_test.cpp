@@ -3,7 +3,7 @@
 // singularities, the tare, the low-pass against its closed form, the damped estimate near a
 // singularity, non-finite input, and no heap.
 
-#include "concerto/kinematics/flange_wrench_estimator.hpp"
+#include "concerto/sensing/flange_wrench_estimator.hpp"
 
 #include <cmath>
 #include <cstdint>
