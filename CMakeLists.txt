@@ -7,9 +7,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(CONCERTO_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(CONCERTO_BUILD_BENCH "Build the Google Benchmark and latency tools" ON)
-option(CONCERTO_BUILD_BOARD "Build the board targets and host tools" ON)
+# Tests, benchmarks and the board (demo, host tools) default ON only when concerto is the
+# top-level project: a project that brings it in with add_subdirectory(concerto) gets the
+# libraries alone and needs only Eigen (GoogleTest, Google Benchmark and Orocos KDL are
+# looked for only behind these options, in tests/ and bench/).
+option(CONCERTO_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(CONCERTO_BUILD_BENCH "Build the Google Benchmark and latency tools" ${PROJECT_IS_TOP_LEVEL})
+option(CONCERTO_BUILD_BOARD "Build the board targets and host tools" ${PROJECT_IS_TOP_LEVEL})
 # Off for a user's build (a newer compiler's new warning must not break it); CI turns it on
 # (CONCERTO_WARNINGS_AS_ERRORS=ON in the environment of scripts/test and scripts/firmware).
 option(CONCERTO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
@@ -52,8 +56,15 @@ target_include_directories(concerto_core INTERFACE
 target_link_libraries(concerto_core INTERFACE Eigen3::Eigen)
 target_compile_features(concerto_core INTERFACE cxx_std_20)
 
-add_subdirectory(lib)      # concerto::concerto: core + file formats and diagnostics (not RT)
-add_subdirectory(port)     # concerto::fri: hardware I/O backends
+# The installed package (find_package(concerto)) exports these targets, each installed by
+# its folder's CMakeLists.txt into the export set concertoTargets:
+#   concerto::core, concerto::concerto                     include/, lib/
+#   concerto::fri, concerto::fri_sim                       port/fri/, port/fri/sim/
+#   concerto::socketcan, concerto::socketcan_sim           port/socketcan/, port/socketcan/sim/
+#   concerto::robots                                       board/robots/
+add_subdirectory(lib)          # concerto::concerto: core + file formats and diagnostics (not RT)
+add_subdirectory(port)         # hardware I/O backends and, apart, their simulations
+add_subdirectory(board/robots) # concerto::robots: the shipped robots (data), with or without the board
 if(CONCERTO_BUILD_BOARD)
   add_subdirectory(board)
 endif()
@@ -70,6 +81,7 @@ install(DIRECTORY include/concerto DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS concerto_core concerto EXPORT concertoTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Port, sim and robot targets are installed into concertoTargets by their own folders.
 install(EXPORT concertoTargets NAMESPACE concerto:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concerto)
 configure_package_config_file(cmake/concertoConfig.cmake.in ${PROJECT_BINARY_DIR}/concertoConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concerto)

@@ -34,7 +34,7 @@ target_link_libraries(fri_session_bench PRIVATE benchmark::benchmark concerto_fr
 # under load: replies on time, late and missing (board/README.md: the measurement behind
 # the choice).
 add_executable(concerto-fri-backlog fri_backlog.cpp)
-target_link_libraries(concerto-fri-backlog PRIVATE concerto_fri Threads::Threads concerto_warnings)
+target_link_libraries(concerto-fri-backlog PRIVATE concerto_fri_sim Threads::Threads concerto_warnings)
 
 # Whole cycles of the nested skill composition of the skill-model issue: assembly and solve.
 add_executable(skill_cycle_bench skill_cycle_bench.cpp)
@@ -45,7 +45,7 @@ target_link_libraries(skill_cycle_bench PRIVATE concerto concerto_robots concert
 # drives: drain, TPDO decode, heartbeats, CiA 402 state machines, SYNC and RPDO encode),
 # with the bus replayed and, separately, with the simulated drives in the loop.
 add_executable(canopen_master_bench canopen_master_bench.cpp)
-target_link_libraries(canopen_master_bench PRIVATE benchmark::benchmark concerto_socketcan concerto_warnings)
+target_link_libraries(canopen_master_bench PRIVATE benchmark::benchmark concerto_socketcan_sim concerto_warnings)
 
 # concerto-latency: the dual-arm controller cycle in its busiest state, optionally paced at
 # 1 kHz on a real-time thread, and with every sampled solve cold (the bound the warm start hides).

@@ -16,8 +16,8 @@
 #include <benchmark/benchmark.h>
 
 #include "socketcan/canopen_master.hpp"
-#include "socketcan/in_process_bus.hpp"
-#include "socketcan/simulated_drive.hpp"
+#include "socketcan/sim/in_process_bus.hpp"
+#include "socketcan/sim/simulated_drive.hpp"
 
 namespace {
 

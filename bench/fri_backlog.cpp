@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "fri/dual_arm_link.hpp"
-#include "fri/simulated_sunrise.hpp"
+#include "fri/sim/simulated_sunrise.hpp"
 
 namespace {
 

@@ -23,8 +23,8 @@
 #include "fri/lwr4_codec.hpp"
 #include "fri/lwr4_session.hpp"
 #include "fri/protobuf_wire.hpp"
-#include "robots/kuka_iiwa14.hpp"
-#include "robots/kuka_lwr4.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_lwr4.hpp"
 
 namespace {
 

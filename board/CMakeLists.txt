@@ -1,8 +1,6 @@
-# Complete targets: robot descriptions (data), applications and host tools.
-add_library(concerto_robots INTERFACE)
-add_library(concerto::robots ALIAS concerto_robots)
-target_include_directories(concerto_robots INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(concerto_robots INTERFACE concerto_core)
+# Complete targets: applications, the cell's simulation, real-time set-up and host tools.
+# The robot descriptions (robots/, concerto::robots) are added by the top level whether or
+# not the board is built: they are part of the installed package.
 
 # The dual-arm compressor assembly cell (board/README.md) and its simulation: the library
 # the demo, its integration test and the latency tool share.
@@ -14,13 +12,13 @@ target_link_libraries(concerto_board_assembly PUBLIC concerto concerto_robots PR
 # A 7-joint arm on CiA 402 drives over three CAN buses (issue 7's board), in simulation.
 add_library(concerto_board_can_arm STATIC apps/can_arm_simulation.cpp)
 target_include_directories(concerto_board_can_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(concerto_board_can_arm PUBLIC concerto concerto_robots concerto_socketcan PRIVATE concerto_warnings)
+target_link_libraries(concerto_board_can_arm PUBLIC concerto concerto_robots concerto_socketcan_sim PRIVATE concerto_warnings)
 
 # The same assembly over KUKA FRI: each arm behind a simulated controller on loopback UDP,
 # the cycle clocked by the iiwa's packets (concerto-demo --port fri).
 add_library(concerto_board_fri_assembly STATIC apps/fri_assembly.cpp)
 target_include_directories(concerto_board_fri_assembly PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(concerto_board_fri_assembly PUBLIC concerto_board_assembly concerto_fri Threads::Threads
+target_link_libraries(concerto_board_fri_assembly PUBLIC concerto_board_assembly concerto_fri_sim Threads::Threads
                       PRIVATE concerto_warnings)
 
 # Real-time set-up and pacing (Linux): the latency tool and the hardware runners.

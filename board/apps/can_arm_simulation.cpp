@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
 
 namespace concerto::board {
 namespace {

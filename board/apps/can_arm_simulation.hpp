@@ -13,8 +13,8 @@
 #include "concerto/skill/hold.hpp"
 #include "concerto/skill/joint_motion.hpp"
 #include "socketcan/canopen_master.hpp"
-#include "socketcan/in_process_bus.hpp"
-#include "socketcan/simulated_drive.hpp"
+#include "socketcan/sim/in_process_bus.hpp"
+#include "socketcan/sim/simulated_drive.hpp"
 
 namespace concerto::board {
 

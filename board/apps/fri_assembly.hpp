@@ -23,8 +23,8 @@
 #include "concerto/sensing/flange_wrench_estimator.hpp"
 #include "sim/assembly_arm.hpp"
 #include "fri/dual_arm_link.hpp"
-#include "fri/simulated_krc.hpp"
-#include "fri/simulated_sunrise.hpp"
+#include "fri/sim/simulated_krc.hpp"
+#include "fri/sim/simulated_sunrise.hpp"
 
 namespace concerto::board {
 

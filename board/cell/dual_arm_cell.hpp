@@ -20,8 +20,8 @@
 #include "concerto/skill/guarded_motion.hpp"
 #include "concerto/skill/hold.hpp"
 #include "concerto/skill/weight_scaling.hpp"
-#include "robots/kuka_iiwa14.hpp"
-#include "robots/kuka_lwr4.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_lwr4.hpp"
 #include "sim/gripper.hpp"
 
 namespace concerto::board::cell {

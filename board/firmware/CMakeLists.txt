@@ -22,7 +22,7 @@ find_path(CONCERTO_EIGEN_DIR Eigen/Core PATHS /usr/include/eigen3 NO_CMAKE_FIND_
 # give the per-function frames and the call graph tools/stack_budget.py sums; no FMA
 # contraction, as on the host reference, so both compute the same roundings.
 add_library(concerto_m7_application OBJECT arm_application.cpp m7/firmware_main.cpp m7/startup.cpp m7/semihosting.cpp)
-target_include_directories(concerto_m7_application PRIVATE ${concerto_root}/include ${concerto_root}/board
+target_include_directories(concerto_m7_application PRIVATE ${concerto_root}/include ${concerto_root}/board ${concerto_root}/board/robots/include
                            ${CMAKE_CURRENT_SOURCE_DIR}/m7 ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(concerto_m7_application SYSTEM PRIVATE ${CONCERTO_EIGEN_DIR})
 target_compile_options(concerto_m7_application PRIVATE -ffp-contract=off -fstack-usage -fcallgraph-info=su

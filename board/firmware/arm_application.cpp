@@ -20,7 +20,7 @@
 #include "concerto/skill/collision_avoidance.hpp"
 #include "concerto/skill/hold.hpp"
 #include "concerto/skill/weight_scaling.hpp"
-#include "robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
 
 namespace concerto::board::firmware {
 namespace {

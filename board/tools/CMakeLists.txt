@@ -18,5 +18,5 @@ install(TARGETS concerto-qp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # [--seconds S]: prints every field of a KUKA FRI datagram (iiwa or LWR4), re-encodes it, or
 # runs a simulated robot controller over UDP for manual tests.
 add_executable(concerto-fri concerto_fri.cpp)
-target_link_libraries(concerto-fri PRIVATE concerto_fri concerto_warnings)
+target_link_libraries(concerto-fri PRIVATE concerto_fri_sim concerto_warnings)
 install(TARGETS concerto-fri RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

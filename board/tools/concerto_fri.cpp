@@ -25,8 +25,8 @@
 #include "fri/little_endian.hpp"
 #include "fri/lwr4_codec.hpp"
 #include "fri/lwr4_messages.hpp"
-#include "fri/simulated_krc.hpp"
-#include "fri/simulated_sunrise.hpp"
+#include "fri/sim/simulated_krc.hpp"
+#include "fri/sim/simulated_sunrise.hpp"
 
 namespace {
 

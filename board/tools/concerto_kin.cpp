@@ -11,8 +11,8 @@
 
 #include "concerto/io/chain_file.hpp"
 #include "concerto/kinematics/chain_kinematics.hpp"
-#include "robots/kuka_iiwa14.hpp"
-#include "robots/kuka_lwr4.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_lwr4.hpp"
 
 namespace {
 

@@ -19,8 +19,8 @@
 #include <gtest/gtest.h>
 
 #include "concerto/expr.hpp"
-#include "robots/kuka_iiwa14.hpp"
-#include "robots/kuka_lwr4.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_lwr4.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace concerto::test {

@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "socketcan/simulated_drive.hpp"
+#include "socketcan/sim/simulated_drive.hpp"
 
 namespace concerto::socketcan {
 

@@ -9,10 +9,10 @@
 
 #include "socketcan/cob_id.hpp"
 #include "socketcan/drive_state_machine.hpp"
-#include "socketcan/in_process_bus.hpp"
+#include "socketcan/sim/in_process_bus.hpp"
 #include "socketcan/nmt.hpp"
 #include "socketcan/pdo_mapping.hpp"
-#include "socketcan/simulated_drive.hpp"
+#include "socketcan/sim/simulated_drive.hpp"
 
 namespace concerto::socketcan {
 namespace {

@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "socketcan/canopen_master.hpp"
-#include "socketcan/in_process_bus.hpp"
-#include "socketcan/simulated_drive.hpp"
+#include "socketcan/sim/in_process_bus.hpp"
+#include "socketcan/sim/simulated_drive.hpp"
 #include "bus_cycle.hpp"
 
 namespace concerto::socketcan {

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "socketcan/in_process_bus.hpp"
+#include "socketcan/sim/in_process_bus.hpp"
 
 namespace concerto::socketcan {
 namespace {

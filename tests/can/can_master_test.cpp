@@ -13,9 +13,9 @@
 #include <gtest/gtest.h>
 
 #include "socketcan/canopen_master.hpp"
-#include "socketcan/in_process_bus.hpp"
+#include "socketcan/sim/in_process_bus.hpp"
 #include "socketcan/sdo_abort.hpp"
-#include "socketcan/simulated_drive.hpp"
+#include "socketcan/sim/simulated_drive.hpp"
 #include "bus_cycle.hpp"
 #include "support/allocation_counter.hpp"
 

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "socketcan/canopen_master.hpp"
-#include "socketcan/in_process_bus.hpp"
+#include "socketcan/sim/in_process_bus.hpp"
 
 namespace concerto::socketcan {
 namespace {

@@ -1,7 +1,8 @@
 # Compile-fail tests: each source must fail to compile with the named static_assert text
 # (so a typo or an unrelated error cannot pass), and its twin must compile.
 get_target_property(concerto_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-set(concerto_check_flags -std=c++20 -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/board)
+set(concerto_check_flags -std=c++20 -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/board
+    -I${PROJECT_SOURCE_DIR}/board/robots/include)
 foreach(dir IN LISTS concerto_eigen_dirs)
   list(APPEND concerto_check_flags -isystem ${dir})
 endforeach()

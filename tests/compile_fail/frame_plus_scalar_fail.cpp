@@ -1,6 +1,6 @@
 // Must not compile: a frame plus a scalar has no meaning.
 #include "concerto/expr.hpp"
-#include "robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
 
 using namespace concerto::expr;
 using Iiwa = JointGroup<0, 7>;

@@ -14,7 +14,7 @@
 #include "concerto/fsm/machine.hpp"
 #include "concerto/skill/cartesian_motion.hpp"
 #include "concerto/skill/hold.hpp"
-#include "robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace concerto::test {

@@ -13,8 +13,8 @@
 
 #include "concerto/expr.hpp"
 #include "finite_difference.hpp"
-#include "robots/kuka_iiwa14.hpp"
-#include "robots/kuka_lwr4.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_lwr4.hpp"
 
 namespace concerto::test {
 

@@ -23,7 +23,8 @@ get_target_property(concerto_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTOR
 if(CONCERTO_ARM_CXX)
   set(arm_flags -std=c++20 -O2 -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb ${concerto_firmware_flags}
       -Wall -Wextra -Wpedantic -Wshadow $<$<BOOL:${CONCERTO_WARNINGS_AS_ERRORS}>:-Werror>
-      -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/board -I${CMAKE_CURRENT_BINARY_DIR}/generated)
+      -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_SOURCE_DIR}/board -I${PROJECT_SOURCE_DIR}/board/robots/include
+      -I${CMAKE_CURRENT_BINARY_DIR}/generated)
   foreach(dir IN LISTS concerto_eigen_dirs)
     list(APPEND arm_flags -isystem ${dir})
   endforeach()

@@ -2,8 +2,8 @@
 // code (both robots' kinematics and a mixed expression), built without exceptions or RTTI
 // for the host and for a Cortex-M7.
 #include "concerto_all_core_headers.hpp"
-#include "robots/kuka_iiwa14.hpp"
-#include "robots/kuka_lwr4.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_lwr4.hpp"
 
 namespace {
 

@@ -42,7 +42,7 @@ concerto_add_fuzzer(fri_iiwa_session_fuzzer fri_iiwa_session_fuzzer.cpp ${PROJEC
 # Bounded like the others by CONCERTO_FUZZ_SECONDS (45 s by default).
 add_executable(can_frame_fuzzer can_frame_fuzzer.cpp ${PROJECT_SOURCE_DIR}/port/socketcan/error_frame.cpp
                ${PROJECT_SOURCE_DIR}/port/socketcan/frame_transport.cpp ${PROJECT_SOURCE_DIR}/port/socketcan/master_config.cpp
-               ${PROJECT_SOURCE_DIR}/port/socketcan/sdo_client.cpp ${PROJECT_SOURCE_DIR}/port/socketcan/simulated_drive.cpp)
+               ${PROJECT_SOURCE_DIR}/port/socketcan/sdo_client.cpp ${PROJECT_SOURCE_DIR}/port/socketcan/sim/simulated_drive.cpp)
 target_compile_options(can_frame_fuzzer PRIVATE -fsanitize=fuzzer)
 target_link_options(can_frame_fuzzer PRIVATE -fsanitize=fuzzer)
 target_compile_definitions(can_frame_fuzzer PRIVATE _GLIBCXX_ASSERTIONS)  # std::array bounds inside a frame

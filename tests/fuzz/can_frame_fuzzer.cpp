@@ -24,11 +24,11 @@
 #include "socketcan/emergency.hpp"
 #include "socketcan/error_frame.hpp"
 #include "socketcan/heartbeat_consumer.hpp"
-#include "socketcan/in_process_bus.hpp"
+#include "socketcan/sim/in_process_bus.hpp"
 #include "socketcan/pdo_mapping.hpp"
 #include "socketcan/sdo_client.hpp"
 #include "socketcan/sdo_frame.hpp"
-#include "socketcan/simulated_drive.hpp"
+#include "socketcan/sim/simulated_drive.hpp"
 
 namespace {
 

@@ -1,9 +1,35 @@
-# find_package(concerto) works: install this build into a scratch prefix, then configure
-# and build a tiny consumer project against the installed package.
-set(prefix ${CMAKE_CURRENT_BINARY_DIR}/prefix)
-set(consumer_build ${CMAKE_CURRENT_BINARY_DIR}/consumer-build)
+# The package as users take it. Each check runs in under a minute (every CI build runs them).
+set(consumer_programs concerto_consumer concerto_consumer_robot concerto_consumer_fri concerto_consumer_can)
+
+# find_package(concerto): install this build into a scratch prefix, then configure, build and
+# run a consumer project (consumer/) with a program per exported target group: concerto::
+# concerto, concerto::robots, concerto::fri + fri_sim, concerto::socketcan + socketcan_sim.
 add_test(NAME install.find_package_consumer
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${prefix}
-                 -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DCONSUMER_BUILD=${consumer_build}
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/prefix
+                 -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DCONSUMER_BUILD=${CMAKE_CURRENT_BINARY_DIR}/consumer-build "-DPROGRAMS=${consumer_programs}"
                  -DCXX=${CMAKE_CXX_COMPILER} -DGENERATOR=${CMAKE_GENERATOR} -DSANITIZE=${CONCERTO_SANITIZE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
+
+# add_subdirectory(concerto): a consumer project (subdirectory_consumer/) that builds the
+# source tree with its defaults below a top-level project (tests, bench, board off) and with
+# GTest, benchmark and KDL unfindable, then the same programs.
+add_test(NAME install.add_subdirectory_consumer
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/subdirectory_consumer
+                 -DCONSUMER_BUILD=${CMAKE_CURRENT_BINARY_DIR}/subdirectory-consumer-build "-DPROGRAMS=${consumer_programs}"
+                 -DCXX=${CMAKE_CXX_COMPILER} -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/subdirectory_consume.cmake)
+set_tests_properties(install.find_package_consumer install.add_subdirectory_consumer PROPERTIES TIMEOUT 120)
+
+# The production port libraries hold no simulation: `nm -C` over each archive finds no symbol
+# of the simulated controllers, arm, drive, faulty link or in-process bus; the same check on
+# each sim library must find them (so a pattern that matches nothing cannot pass).
+foreach(check IN ITEMS "concerto_fri none" "concerto_socketcan none" "concerto_fri_sim some" "concerto_socketcan_sim some")
+  string(REPLACE " " ";" check "${check}")
+  list(GET check 0 library)
+  list(GET check 1 expect)
+  add_test(NAME install.sim_symbols.${library}
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DARCHIVE=$<TARGET_FILE:${library}> -DEXPECT=${expect}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_symbols_in_archive.cmake)
+endforeach()

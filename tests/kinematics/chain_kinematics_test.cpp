@@ -17,8 +17,8 @@
 #include <kdl/jntarray.hpp>
 
 #include "concerto/io/chain_file.hpp"
-#include "robots/kuka_iiwa14.hpp"
-#include "robots/kuka_lwr4.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_lwr4.hpp"
 #include "support/kdl_chain.hpp"
 #include "support/kinematics_reference.hpp"
 #include "support/shared_data.hpp"

@@ -44,14 +44,14 @@ target_compile_definitions(fri_iiwa_oracle_test PRIVATE
 # KUKA's SDK behaves is no violation.
 find_package(Threads REQUIRED)
 concerto_add_test(fri_iiwa_simulation_test THREADED fri_iiwa_simulation_test.cpp)
-target_link_libraries(fri_iiwa_simulation_test PRIVATE concerto_fri Threads::Threads)
+target_link_libraries(fri_iiwa_simulation_test PRIVATE concerto_fri_sim Threads::Threads)
 
 # Full FRI 1.0 (LWR4) sessions on loopback against the simulated KRC: the quality ramp,
 # command mode, drops and re-entries, with loss, bursts, duplicates, reordering, delay,
 # garbled datagrams and a stranger; the KRC's checks shown to catch broken remote sides, and
 # a remote side written the way FRILibrary behaves to be no violation.
 concerto_add_test(fri_lwr4_simulation_test THREADED fri_lwr4_simulation_test.cpp)
-target_link_libraries(fri_lwr4_simulation_test PRIVATE concerto_fri Threads::Threads)
+target_link_libraries(fri_lwr4_simulation_test PRIVATE concerto_fri_sim Threads::Threads)
 
 # The concerto-fri tool as a process: golden datagrams decoded field by field and re-encoded
 # byte for byte, LWR4 datagrams with the reorder shown, bad input (exit 2), --help, and sim

@@ -25,7 +25,7 @@
 
 #include "fri/iiwa_codec.hpp"
 #include "fri/iiwa_session.hpp"
-#include "fri/simulated_sunrise.hpp"
+#include "fri/sim/simulated_sunrise.hpp"
 #include "fri/udp_endpoint.hpp"
 
 namespace concerto::fri {

@@ -24,7 +24,7 @@
 
 #include "fri/lwr4_codec.hpp"
 #include "fri/lwr4_session.hpp"
-#include "fri/simulated_krc.hpp"
+#include "fri/sim/simulated_krc.hpp"
 #include "fri/udp_endpoint.hpp"
 
 namespace concerto::fri::lwr4 {

@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "concerto/kinematics/chain_kinematics.hpp"
-#include "robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace concerto {

@@ -14,8 +14,8 @@
 #include "concerto/qp/hierarchical_solver.hpp"
 #include "concerto/task/qp_assembly.hpp"
 #include "concerto/task/task_row_writer.hpp"
-#include "robots/kuka_iiwa14.hpp"
-#include "robots/kuka_lwr4.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_lwr4.hpp"
 
 namespace concerto::test {
 

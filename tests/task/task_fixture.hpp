@@ -9,7 +9,7 @@
 #include "concerto/expr.hpp"
 #include "concerto/qp/hierarchical_problem.hpp"
 #include "concerto/task/task_row_writer.hpp"
-#include "robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
 
 namespace concerto::test {
 

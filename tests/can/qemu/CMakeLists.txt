@@ -6,11 +6,15 @@
 # The guest binary is static (the initramfs has no libc for it) and never sanitized (the
 # sanitizer runtimes do not link statically): the port's sources are compiled into it with
 # the sanitizer flags of a CONCERTO_SANITIZE build turned off, rather than linking the
-# (then sanitized) concerto_socketcan.
-get_target_property(concerto_socketcan_sources concerto_socketcan SOURCES)
-get_target_property(concerto_socketcan_dir concerto_socketcan SOURCE_DIR)
-list(TRANSFORM concerto_socketcan_sources PREPEND ${concerto_socketcan_dir}/)
-add_executable(vcan_guest vcan_guest.cpp ${concerto_socketcan_sources})
+# (then sanitized) concerto_socketcan and concerto_socketcan_sim.
+set(vcan_guest_port_sources "")
+foreach(port_library concerto_socketcan concerto_socketcan_sim)
+  get_target_property(sources ${port_library} SOURCES)
+  get_target_property(dir ${port_library} SOURCE_DIR)
+  list(TRANSFORM sources PREPEND ${dir}/)
+  list(APPEND vcan_guest_port_sources ${sources})
+endforeach()
+add_executable(vcan_guest vcan_guest.cpp ${vcan_guest_port_sources})
 target_include_directories(vcan_guest PRIVATE ${PROJECT_SOURCE_DIR}/port ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vcan_guest PRIVATE concerto_core concerto_warnings)
 target_link_options(vcan_guest PRIVATE -static)

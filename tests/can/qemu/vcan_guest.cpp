@@ -25,7 +25,7 @@
 #include <linux/can.h>
 
 #include "socketcan/canopen_master.hpp"
-#include "socketcan/simulated_drive.hpp"
+#include "socketcan/sim/simulated_drive.hpp"
 #include "socketcan/socketcan_transport.hpp"
 #include "vcan_plan.hpp"
 

@@ -30,7 +30,7 @@ target_include_directories(aarch64_gtest PRIVATE ${gtest_dir} ${gmock_dir})
 target_link_libraries(aarch64_gtest PUBLIC Threads::Threads)
 
 add_library(aarch64_support INTERFACE)
-target_include_directories(aarch64_support INTERFACE ${root}/include ${root}/board ${root}/tests)
+target_include_directories(aarch64_support INTERFACE ${root}/include ${root}/board ${root}/board/robots/include ${root}/tests)
 target_include_directories(aarch64_support SYSTEM INTERFACE ${CONCERTO_EIGEN_DIR})
 target_compile_options(aarch64_support INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                          $<$<BOOL:${CONCERTO_WARNINGS_AS_ERRORS}>:-Werror>)

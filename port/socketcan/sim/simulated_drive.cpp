@@ -1,4 +1,4 @@
-#include "socketcan/simulated_drive.hpp"
+#include "socketcan/sim/simulated_drive.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "fri/simulated_krc.hpp"
+#include "fri/sim/simulated_krc.hpp"
 
 #include <algorithm>
 #include <cmath>

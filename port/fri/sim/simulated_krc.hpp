@@ -40,10 +40,10 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "fri/faulty_link.hpp"
+#include "fri/sim/faulty_link.hpp"
 #include "fri/lwr4_messages.hpp"
-#include "fri/simulated_arm.hpp"
-#include "fri/simulated_sunrise.hpp"
+#include "fri/sim/simulated_arm.hpp"
+#include "fri/sim/simulated_sunrise.hpp"
 #include "fri/udp_endpoint.hpp"
 
 namespace concerto::fri::lwr4 {

@@ -51,9 +51,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "fri/faulty_link.hpp"
+#include "fri/sim/faulty_link.hpp"
 #include "fri/iiwa_messages.hpp"
-#include "fri/simulated_arm.hpp"
+#include "fri/sim/simulated_arm.hpp"
 #include "fri/udp_endpoint.hpp"
 
 namespace concerto::fri {

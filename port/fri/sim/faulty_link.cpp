@@ -1,4 +1,4 @@
-#include "fri/faulty_link.hpp"
+#include "fri/sim/faulty_link.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "fri/simulated_sunrise.hpp"
+#include "fri/sim/simulated_sunrise.hpp"
 
 #include <algorithm>
 #include <cmath>
