@@ -93,7 +93,7 @@ RunResult run_once(const Options& o, fri::IiwaBacklog policy) {
     report = sunrise->run();
     done.store(true, std::memory_order_release);
   });
-  const JointCommand<fri::kIiwaJoints> hold;  // kNone: the session holds the position
+  const JointCommand<fri::iiwa::kJoints> hold;  // kNone: the session holds the position
   const JointCommand<fri::lwr4::kJoints> lwr_hold;
   while (!done.load(std::memory_order_acquire)) {
     fri::CycleTick tick;

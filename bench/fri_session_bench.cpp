@@ -68,7 +68,7 @@ fri::MonitoringMessage commanding_active_monitoring() {
   m.has_robot_info = true;
   fri::RobotInfo& robot = m.robot_info;
   robot.has_number_of_joints = true;
-  robot.number_of_joints = fri::kIiwaJoints;
+  robot.number_of_joints = fri::iiwa::kJoints;
   robot.has_safety_state = true;
   robot.safety_state = fri::SafetyState::kNormal;
   robot.drive_state.fill(fri::DriveState::kActive);
@@ -161,9 +161,9 @@ class IiwaMonitoringStream {
   std::uint32_t next_counter_ = kFirstCounter;
 };
 
-fri::IiwaSessionConfig iiwa_config() {
-  fri::IiwaSessionConfig c;
-  for (int j = 0; j < fri::kIiwaJoints; ++j) {
+fri::iiwa::SessionConfig iiwa_config() {
+  fri::iiwa::SessionConfig c;
+  for (int j = 0; j < fri::iiwa::kJoints; ++j) {
     const auto k = static_cast<std::size_t>(j);
     c.lower_limit[k] = robots::kKukaIiwa14.joint(j)->lower;
     c.upper_limit[k] = robots::kKukaIiwa14.joint(j)->upper;
@@ -178,9 +178,9 @@ fri::IiwaSessionConfig iiwa_config() {
 // reply's encoding. The first cycle starts commanding from the IPO position, like the
 // real session's first COMMANDING_ACTIVE message.
 void BM_IiwaSessionCycle(benchmark::State& state) {
-  const fri::IiwaSessionConfig config = iiwa_config();
+  const fri::iiwa::SessionConfig config = iiwa_config();
   IiwaMonitoringStream stream;
-  if (fri::validate(config) != fri::IiwaConfigStatus::kOk) {
+  if (fri::validate(config) != fri::iiwa::ConfigStatus::kOk) {
     state.SkipWithError("invalid session configuration");
     return;
   }
@@ -192,8 +192,8 @@ void BM_IiwaSessionCycle(benchmark::State& state) {
     state.SkipWithError("more iterations than 5-byte sequence counters");
     return;
   }
-  fri::IiwaSession session(config);
-  JointCommand<fri::kIiwaJoints> desired;
+  fri::iiwa::Session session(config);
+  JointCommand<fri::iiwa::kJoints> desired;
   desired.mode = CommandMode::kPosition;
   TriangleSetPoint set_point;
   fri::CommandMessage reply;
@@ -202,14 +202,14 @@ void BM_IiwaSessionCycle(benchmark::State& state) {
   std::int64_t now_ns = 0;
   for (auto _ : state) {
     now_ns += kMs;
-    const fri::IiwaMessageNote message = session.on_datagram(stream.next(), stream.size(), now_ns);
+    const fri::iiwa::MessageNote message = session.on_datagram(stream.next(), stream.size(), now_ns);
     const double offset = set_point.next();
     for (std::size_t k = 0; k < fri::kIiwaJointCount; ++k) desired.position[k] = kArmPose[k] + offset;
-    const fri::IiwaReplyNote note = session.make_reply(desired, reply);
+    const fri::iiwa::ReplyNote note = session.make_reply(desired, reply);
     const fri::EncodeResult encoded = fri::encode_command(reply, reply_bytes.data(), reply_bytes.size());
-    if (message != fri::IiwaMessageNote::kReplyDue || note != fri::IiwaReplyNote::kAsCommanded || !encoded.ok()) {
-      state.SkipWithError(message != fri::IiwaMessageNote::kReplyDue ? fri::to_string(message)
-                          : note != fri::IiwaReplyNote::kAsCommanded  ? fri::to_string(note)
+    if (message != fri::iiwa::MessageNote::kReplyDue || note != fri::iiwa::ReplyNote::kAsCommanded || !encoded.ok()) {
+      state.SkipWithError(message != fri::iiwa::MessageNote::kReplyDue ? fri::to_string(message)
+                          : note != fri::iiwa::ReplyNote::kAsCommanded  ? fri::to_string(note)
                                                                       : fri::to_string(encoded.status));
       break;
     }

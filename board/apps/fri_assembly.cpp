@@ -245,12 +245,12 @@ void FriAssembly::sense(const fri::CycleTick& tick) noexcept {
   iiwa.measured = link_->iiwa().joint_state();
   lwr.measured = link_->lwr().joint_state();
   // A robot whose controller does not take this cycle's command (Sunrise outside
-  // COMMANDING_ACTIVE, or silent so that the fallback timer drives the cycle and no reply
-  // goes out; the KRC in monitor mode; either overdue, its message so late that the next
-  // reply could step past the guard) is held where it stands, and restarts from rest.
-  iiwa.accepts_commands = link_->iiwa().session_state() == fri::SessionState::kCommandingActive &&
-                          !tick.timer_driven && !tick.iiwa_overdue;
-  lwr.accepts_commands = link_->lwr().accepts_commands() && !tick.lwr_overdue;
+  // COMMANDING_ACTIVE, in a safety stop or with a drive not active, or silent so that the
+  // fallback timer drives the cycle and no reply goes out; the KRC in monitor mode or with a
+  // drive unpowered; either overdue, its message so late that the next reply could step past
+  // the guard) is held where it stands, and restarts from rest.
+  iiwa.accepts_commands = iiwa_takes_commands(link_->iiwa(), tick);
+  lwr.accepts_commands = lwr_takes_commands(link_->lwr(), tick);
   lwr.wrench = link_->lwr_wrench();
   // Each new iiwa sample once through the estimator (its tare and filter count samples).
   if (iiwa.measured.valid && iiwa.measured.stamp_ns != last_iiwa_stamp_) {

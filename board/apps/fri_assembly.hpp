@@ -45,7 +45,7 @@ struct FriAssemblyOptions {
   const char* iiwa_controller = nullptr;
   const char* lwr_controller = nullptr;
   const char* bind_address = "0.0.0.0";
-  std::uint16_t iiwa_port = fri::kIiwaDefaultPort;
+  std::uint16_t iiwa_port = fri::iiwa::kDefaultPort;
   std::uint16_t lwr_port = fri::lwr4::kDefaultPort;
 
   [[nodiscard]] bool real_controllers() const noexcept { return iiwa_controller != nullptr && lwr_controller != nullptr; }
@@ -96,6 +96,19 @@ class FriArmWorld final : public fri::SimulatedArm {
   double moment_sigma_ = 0.02;
   [[nodiscard]] double gaussian() noexcept;
 };
+
+// Whether a robot takes this cycle's command (RobotChannel::accepts_commands; held where it
+// stands otherwise, and restarted from rest): its controller executes commands now (the
+// session's accepts_commands(): the iiwa in COMMANDING_ACTIVE with safety NORMAL and every
+// drive ACTIVE, the LWR4 in command mode with every drive powered) and this cycle's reply
+// reaches it in time (the iiwa's packet clocked the cycle, not the fallback timer; neither
+// overdue).
+[[nodiscard]] inline bool iiwa_takes_commands(const fri::iiwa::Session& session, const fri::CycleTick& tick) noexcept {
+  return session.accepts_commands() && !tick.timer_driven && !tick.iiwa_overdue;
+}
+[[nodiscard]] inline bool lwr_takes_commands(const fri::lwr4::Session& session, const fri::CycleTick& tick) noexcept {
+  return session.accepts_commands() && !tick.lwr_overdue;
+}
 
 class FriAssembly {
  public:

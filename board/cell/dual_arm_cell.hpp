@@ -13,6 +13,8 @@
 #include "concerto/fsm/machine.hpp"
 #include "concerto/fsm/master_slave_coupling.hpp"
 #include "concerto/geometry/capsule_distance.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_lwr4.hpp"
 #include "concerto/skill/admittance.hpp"
 #include "concerto/skill/cartesian_motion.hpp"
 #include "concerto/skill/collision_avoidance.hpp"
@@ -20,9 +22,7 @@
 #include "concerto/skill/guarded_motion.hpp"
 #include "concerto/skill/hold.hpp"
 #include "concerto/skill/weight_scaling.hpp"
-#include "concerto/robots/kuka_iiwa14.hpp"
-#include "concerto/robots/kuka_lwr4.hpp"
-#include "sim/gripper.hpp"
+#include "cell/gripper_port.hpp"
 
 namespace concerto::board::cell {
 

@@ -8,7 +8,7 @@
 
 #include <cstdint>
 
-#include "sim/gripper.hpp"
+#include "cell/gripper_port.hpp"
 
 namespace concerto::board::cell {
 

@@ -1,19 +1,11 @@
 // A simulated parallel gripper: close and open commands, the motion taking a fixed time,
-// and a completion flag; a rotor under its fingers when it closes is grasped.
+// and a completion flag, on the cell's GripperPort; a rotor under its fingers when it
+// closes is grasped.
 #pragma once
 
-#include <cstdint>
+#include "cell/gripper_port.hpp"
 
 namespace concerto::board {
-
-enum class GripperCommand : std::uint8_t { kNone, kClose, kOpen };
-
-// The application's side of one gripper: what it asks for and what the gripper reports.
-struct GripperPort {
-  GripperCommand command = GripperCommand::kNone;  // set by a state's entry action
-  bool done = false;                               // the last command completed
-  bool closed = false;                             // the fingers are closed
-};
 
 // A command takes `stroke_time` (s) from the cycle the gripper first sees it; then done.
 class Gripper {

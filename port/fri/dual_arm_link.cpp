@@ -37,7 +37,7 @@ DualArmLink::DualArmLink(const DualArmLinkConfig& config) noexcept
     : config_(config), iiwa_(config.iiwa), lwr_(config.lwr), timer_(config.timer_period_ns) {}
 
 DualArmLinkStatus DualArmLink::open() noexcept {
-  if (validate(config_.iiwa) != IiwaConfigStatus::kOk) return DualArmLinkStatus::kBadIiwaConfig;
+  if (validate(config_.iiwa) != iiwa::ConfigStatus::kOk) return DualArmLinkStatus::kBadIiwaConfig;
   if (config_.timer_period_ns < kMinPeriodNs || config_.timer_period_ns > kMaxPeriodNs) {
     return DualArmLinkStatus::kBadPeriod;
   }
@@ -132,8 +132,8 @@ void DualArmLink::begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_d
 }
 
 // A valid message pins the iiwa's controller; IDLE (its session over) releases it.
-void DualArmLink::follow_iiwa_pin(IiwaMessageNote note) noexcept {
-  if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kNoReplyDue) return;
+void DualArmLink::follow_iiwa_pin(iiwa::MessageNote note) noexcept {
+  if (note != iiwa::MessageNote::kReplyDue && note != iiwa::MessageNote::kNoReplyDue) return;
   if (iiwa_.session_state() == SessionState::kIdle) {
     iiwa_udp_.release_pin();
   } else if (!iiwa_udp_.pinned()) {
@@ -173,16 +173,16 @@ bool DualArmLink::drain_iiwa(std::int64_t now_ns, bool& cycle_due) noexcept {
       reply_iiwa(iiwa_command_);
       counters_.iiwa_backlog_replies += counters_.iiwa_replies - before;
     }
-    const IiwaMessageNote note = iiwa_.on_datagram(buffer_, size, now_ns);
+    const iiwa::MessageNote note = iiwa_.on_datagram(buffer_, size, now_ns);
     follow_iiwa_pin(note);
-    if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kNoReplyDue) continue;
+    if (note != iiwa::MessageNote::kReplyDue && note != iiwa::MessageNote::kNoReplyDue) continue;
     if (config_.clock == CycleClock::kLocalTimer) {
-      if (note == IiwaMessageNote::kReplyDue) reply_iiwa(carried_forward(iiwa_command_, now_ns, cycle_period_ns()));
+      if (note == iiwa::MessageNote::kReplyDue) reply_iiwa(carried_forward(iiwa_command_, now_ns, cycle_period_ns()));
       continue;
     }
     // The fallback timer waits for fallback_after_ns of silence from here.
     timer_.set_deadline(now_ns + fallback_after_ns());
-    if (note == IiwaMessageNote::kReplyDue) {
+    if (note == iiwa::MessageNote::kReplyDue) {
       cycle_due = true;
       iiwa_reply_pending_ = true;
     }
@@ -227,8 +227,8 @@ bool DualArmLink::drain_lwr(std::int64_t now_ns) noexcept {
   }
 }
 
-void DualArmLink::reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept {
-  if (iiwa_.make_reply(command, iiwa_reply_) == IiwaReplyNote::kNotDue) return;
+void DualArmLink::reply_iiwa(const JointCommand<iiwa::kJoints>& command) noexcept {
+  if (iiwa_.make_reply(command, iiwa_reply_) == iiwa::ReplyNote::kNotDue) return;
   iiwa_overdue_ = false;
   const EncodeResult encoded = encode_command(iiwa_reply_, send_buffer_, sizeof send_buffer_);
   if (!encoded.ok() || iiwa_udp_.reply(send_buffer_, encoded.size) != UdpStatus::kOk) {
@@ -238,7 +238,7 @@ void DualArmLink::reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept 
   }
 }
 
-void DualArmLink::send(const JointCommand<kIiwaJoints>& iiwa, const JointCommand<lwr4::kJoints>& lwr) noexcept {
+void DualArmLink::send(const JointCommand<iiwa::kJoints>& iiwa, const JointCommand<lwr4::kJoints>& lwr) noexcept {
   iiwa_command_ = iiwa;
   lwr_command_ = lwr;
   if (iiwa_reply_pending_) {

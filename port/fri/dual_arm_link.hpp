@@ -6,7 +6,7 @@
 //    a reply; the iiwa's reply leaves after the controller ran (send()), so its command is
 //    the cycle's. The cycle's period, and the controller's dt, is the iiwa's sendPeriod x
 //    receiveMultiplier. Should the iiwa fall silent for fallback_after_ns (by default
-//    IiwaSessionConfig::lost_after_periods periods), a local timer at that period takes over
+//    iiwa::SessionConfig::lost_after_periods periods), a local timer at that period takes over
 //    (cycles flagged timer_driven) until its packets return: the controller keeps running,
 //    sees the iiwa's sample age and latches its fault, and brings the LWR4 to a standstill
 //    through its replies.
@@ -43,7 +43,7 @@
 // The controllers' addresses and ports: with a controller port of 0 (any, as for real
 // controllers, whose source ports are not known beforehand) each endpoint is pinned to the
 // source of its robot's first valid message (accepted by its session) and released after
-// the connection-loss silence (IiwaSessionConfig::lost_after_periods of the iiwa's periods,
+// the connection-loss silence (iiwa::SessionConfig::lost_after_periods of the iiwa's periods,
 // lwr4::SessionConfig::lost_after_periods of the LWR4's) or when the iiwa's session is
 // IDLE or the LWR4's FRI is OFF, so a restarted controller on a new port is taken again;
 // datagrams from anyone else are counted (foreign_datagrams()) and ignored.
@@ -70,20 +70,20 @@ enum class CycleClock : std::uint8_t { kIiwaPackets, kLocalTimer };
 // kIiwaPackets: what a backlog of due iiwa messages gets.
 enum class IiwaBacklog : std::uint8_t {
   kAnswerEach,    // every due message answered, in order (KUKA's client; the default)
-  kAnswerNewest,  // only the newest: the older get no reply (IiwaSession::skipped_replies)
+  kAnswerNewest,  // only the newest: the older get no reply (iiwa::Session::skipped_replies)
 };
 
 struct DualArmLinkConfig {
-  UdpConfig iiwa_udp;  // bind_port kIiwaDefaultPort on a real cell
+  UdpConfig iiwa_udp;  // bind_port iiwa::kDefaultPort on a real cell
   UdpConfig lwr_udp;   // bind_port lwr4::kDefaultPort
-  IiwaSessionConfig iiwa;
+  iiwa::SessionConfig iiwa;
   lwr4::SessionConfig lwr;
   CycleClock clock = CycleClock::kIiwaPackets;
   // ns: the timer's period (kLocalTimer), and the cycle's period under kIiwaPackets until
   // the iiwa's first message tells its own.
   std::int64_t timer_period_ns = 1'000'000;
   // kIiwaPackets: how long the iiwa may stay silent before the fallback timer drives the
-  // cycle (ns; 0: IiwaSessionConfig::lost_after_periods of its periods). Until then the
+  // cycle (ns; 0: iiwa::SessionConfig::lost_after_periods of its periods). Until then the
   // cell waits for its clock; set it to the controller's sample age limit, so the timer
   // starts when the iiwa's silence becomes a fault the controller acts on.
   std::int64_t fallback_after_ns = 0;
@@ -92,7 +92,7 @@ struct DualArmLinkConfig {
 
 enum class DualArmLinkStatus : std::uint8_t {
   kOk,
-  kBadIiwaConfig,  // validate(IiwaSessionConfig) failed
+  kBadIiwaConfig,  // validate(iiwa::SessionConfig) failed
   kBadPeriod,      // timer_period_ns < 100 us or above 1 s
   kIiwaSocket,     // the iiwa's endpoint did not open (see iiwa_endpoint().last_errno())
   kLwrSocket,      // the LWR4's
@@ -144,12 +144,12 @@ class DualArmLink {
 
   // The controller's commands of this cycle: the iiwa's reply, when its packet clocked the
   // cycle, leaves now; both are kept for the replies until the next send().
-  void send(const JointCommand<kIiwaJoints>& iiwa, const JointCommand<lwr4::kJoints>& lwr) noexcept;
+  void send(const JointCommand<iiwa::kJoints>& iiwa, const JointCommand<lwr4::kJoints>& lwr) noexcept;
 
   // Digital outputs in the replies from now on: the iiwa's boolean_outputs[index]
-  // (IiwaSessionConfig; written only while the Sunrise controller lists it: the status
+  // (iiwa::SessionConfig; written only while the Sunrise controller lists it: the status
   // says, a refusal is counted by the session), the LWR4's KRL flags.
-  [[nodiscard]] IiwaIoStatus set_iiwa_boolean_output(std::size_t index, bool value) noexcept {
+  [[nodiscard]] iiwa::IoStatus set_iiwa_boolean_output(std::size_t index, bool value) noexcept {
     return iiwa_.set_boolean_output(index, value);
   }
   void set_lwr_krl_booleans(std::uint16_t flags) noexcept { lwr_.set_krl_booleans(flags); }
@@ -158,7 +158,7 @@ class DualArmLink {
   // kIiwaPackets, else timer_period_ns. The controller's dt.
   [[nodiscard]] std::int64_t cycle_period_ns() const noexcept;
 
-  [[nodiscard]] const IiwaSession& iiwa() const noexcept { return iiwa_; }
+  [[nodiscard]] const iiwa::Session& iiwa() const noexcept { return iiwa_; }
   [[nodiscard]] const lwr4::Session& lwr() const noexcept { return lwr_; }
   // The LWR4's last accepted measurement and its KRC's wrench estimate at the flange (TCP at
   // the flange, flange coordinates, N and N m, stamped with its arrival; invalid until one).
@@ -178,23 +178,23 @@ class DualArmLink {
   bool drain_lwr(std::int64_t now_ns) noexcept;
   // The pins of both endpoints after a message their session accepted (the release after
   // the silence is judged in the drains, once the queue is read).
-  void follow_iiwa_pin(IiwaMessageNote note) noexcept;
+  void follow_iiwa_pin(iiwa::MessageNote note) noexcept;
   void follow_lwr_pin() noexcept;
-  void reply_iiwa(const JointCommand<kIiwaJoints>& command) noexcept;
+  void reply_iiwa(const JointCommand<iiwa::kJoints>& command) noexcept;
   void begin_cycle(CycleTick& tick, std::int64_t now_ns, bool timer_driven) noexcept;
   [[nodiscard]] std::int64_t fallback_after_ns() const noexcept;
 
   DualArmLinkConfig config_;
   UdpEndpoint iiwa_udp_;
   UdpEndpoint lwr_udp_;
-  IiwaSession iiwa_;
+  iiwa::Session iiwa_;
   lwr4::Session lwr_;
   lwr4::Measurement lwr_message_;
   lwr4::Measurement lwr_scratch_;  // decode buffer: a datagram that fails leaves lwr_message_ intact
   Wrench lwr_wrench_;
   CommandMessage iiwa_reply_;
   lwr4::Command lwr_reply_;
-  JointCommand<kIiwaJoints> iiwa_command_;
+  JointCommand<iiwa::kJoints> iiwa_command_;
   JointCommand<lwr4::kJoints> lwr_command_;
   std::uint8_t buffer_[kMaxDatagramSize]{};       // the datagram received
   std::uint8_t send_buffer_[kMaxDatagramSize]{};  // the reply encoded (a backlog's reply goes out between a receive and its decode)

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstring>
 
-namespace concerto::fri {
+namespace concerto::fri::iiwa {
 namespace {
 
-bool all_finite(const IiwaJointArray& values) noexcept {
+bool all_finite(const JointArray& values) noexcept {
   return std::all_of(values.begin(), values.end(), [](double x) { return std::isfinite(x); });
 }
 
@@ -19,18 +19,29 @@ bool is_commanding(SessionState s) noexcept {
   return s == SessionState::kCommandingWait || s == SessionState::kCommandingActive;
 }
 
+// RobotInfo says the robot can move: safety NORMAL and every drive ACTIVE. Anything it
+// does not say (no RobotInfo, no safety state, fewer drive states than joints) is no.
+bool robot_ready(const MonitoringMessage& m) noexcept {
+  if (!m.has_robot_info) return false;
+  const RobotInfo& info = m.robot_info;
+  if (!info.has_safety_state || info.safety_state != SafetyState::kNormal) return false;
+  if (info.drive_state_count != kIiwaJointCount) return false;
+  return std::all_of(info.drive_state.begin(), info.drive_state.end(),
+                     [](DriveState d) { return d == DriveState::kActive; });
+}
+
 }  // namespace
 
-IiwaConfigStatus validate(const IiwaSessionConfig& config) noexcept {
+ConfigStatus validate(const SessionConfig& config) noexcept {
   for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
     if (!std::isfinite(config.lower_limit[k]) || !std::isfinite(config.upper_limit[k]) ||
         config.lower_limit[k] > config.upper_limit[k]) {
-      return IiwaConfigStatus::kBadLimits;
+      return ConfigStatus::kBadLimits;
     }
-    if (!std::isfinite(config.max_torque[k]) || config.max_torque[k] < 0.0) return IiwaConfigStatus::kBadTorque;
+    if (!std::isfinite(config.max_torque[k]) || config.max_torque[k] < 0.0) return ConfigStatus::kBadTorque;
   }
-  if (!std::isfinite(config.max_step) || !(config.max_step > 0.0)) return IiwaConfigStatus::kBadStep;
-  if (config.lost_after_periods < 1) return IiwaConfigStatus::kBadLossPeriods;
+  if (!std::isfinite(config.max_step) || !(config.max_step > 0.0)) return ConfigStatus::kBadStep;
+  if (config.lost_after_periods < 1) return ConfigStatus::kBadLossPeriods;
   const auto bad_names = [](const std::array<const char*, kMaxBooleanIos>& names) {
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (names[i] == nullptr) continue;
@@ -41,69 +52,69 @@ IiwaConfigStatus validate(const IiwaSessionConfig& config) noexcept {
     }
     return false;
   };
-  if (bad_names(config.boolean_outputs) || bad_names(config.boolean_inputs)) return IiwaConfigStatus::kBadIoName;
-  return IiwaConfigStatus::kOk;
+  if (bad_names(config.boolean_outputs) || bad_names(config.boolean_inputs)) return ConfigStatus::kBadIoName;
+  return ConfigStatus::kOk;
 }
 
-const char* to_string(IiwaConfigStatus status) noexcept {
+const char* to_string(ConfigStatus status) noexcept {
   switch (status) {
-    case IiwaConfigStatus::kOk: return "ok";
-    case IiwaConfigStatus::kBadLimits: return "joint limits not finite or lower above upper";
-    case IiwaConfigStatus::kBadStep: return "max_step not finite or not positive";
-    case IiwaConfigStatus::kBadTorque: return "max_torque not finite or negative";
-    case IiwaConfigStatus::kBadLossPeriods: return "lost_after_periods below 1";
-    case IiwaConfigStatus::kBadIoName: return "an IO name is empty, longer than 64 bytes, or given twice";
+    case ConfigStatus::kOk: return "ok";
+    case ConfigStatus::kBadLimits: return "joint limits not finite or lower above upper";
+    case ConfigStatus::kBadStep: return "max_step not finite or not positive";
+    case ConfigStatus::kBadTorque: return "max_torque not finite or negative";
+    case ConfigStatus::kBadLossPeriods: return "lost_after_periods below 1";
+    case ConfigStatus::kBadIoName: return "an IO name is empty, longer than 64 bytes, or given twice";
   }
   return "unknown";
 }
 
-const char* to_string(IiwaMessageNote note) noexcept {
+const char* to_string(MessageNote note) noexcept {
   switch (note) {
-    case IiwaMessageNote::kReplyDue: return "reply due";
-    case IiwaMessageNote::kNoReplyDue: return "no reply due";
-    case IiwaMessageNote::kStale: return "stale (duplicate or reordered)";
-    case IiwaMessageNote::kIncomplete: return "incomplete (a field the session state needs is absent or not finite)";
-    case IiwaMessageNote::kMalformed: return "malformed datagram";
+    case MessageNote::kReplyDue: return "reply due";
+    case MessageNote::kNoReplyDue: return "no reply due";
+    case MessageNote::kStale: return "stale (duplicate or reordered)";
+    case MessageNote::kIncomplete: return "incomplete (a field the session state needs is absent or not finite)";
+    case MessageNote::kMalformed: return "malformed datagram";
   }
   return "unknown";
 }
 
-const char* to_string(IiwaIoStatus status) noexcept {
+const char* to_string(IoStatus status) noexcept {
   switch (status) {
-    case IiwaIoStatus::kOk: return "ok";
-    case IiwaIoStatus::kNotConfigured: return "no boolean output configured at this index";
-    case IiwaIoStatus::kNotListed: return "the controller lists no IO of this name";
-    case IiwaIoStatus::kNotAnOutput: return "the controller lists this IO as an input";
-    case IiwaIoStatus::kNotBoolean: return "the controller lists this IO with another type";
+    case IoStatus::kOk: return "ok";
+    case IoStatus::kNotConfigured: return "no boolean output configured at this index";
+    case IoStatus::kNotListed: return "the controller lists no IO of this name";
+    case IoStatus::kNotAnOutput: return "the controller lists this IO as an input";
+    case IoStatus::kNotBoolean: return "the controller lists this IO with another type";
   }
   return "unknown";
 }
 
-const char* to_string(IiwaReplyNote note) noexcept {
+const char* to_string(ReplyNote note) noexcept {
   switch (note) {
-    case IiwaReplyNote::kAsCommanded: return "as commanded";
-    case IiwaReplyNote::kMirrored: return "mirrored commandedJointPosition";
-    case IiwaReplyNote::kIpoPosition: return "ipoData.jointPosition";
-    case IiwaReplyNote::kHeld: return "held (no position command)";
-    case IiwaReplyNote::kStepClamped: return "step clamped";
-    case IiwaReplyNote::kLimitClamped: return "limit clamped";
-    case IiwaReplyNote::kTorqueClamped: return "torque clamped";
-    case IiwaReplyNote::kNotFinite: return "not finite, held";
-    case IiwaReplyNote::kNotDue: return "no reply due";
+    case ReplyNote::kAsCommanded: return "as commanded";
+    case ReplyNote::kMirrored: return "mirrored commandedJointPosition";
+    case ReplyNote::kIpoPosition: return "ipoData.jointPosition";
+    case ReplyNote::kHeld: return "held (no position command)";
+    case ReplyNote::kStepClamped: return "step clamped";
+    case ReplyNote::kLimitClamped: return "limit clamped";
+    case ReplyNote::kTorqueClamped: return "torque clamped";
+    case ReplyNote::kNotFinite: return "not finite, held";
+    case ReplyNote::kNotDue: return "no reply due";
   }
   return "unknown";
 }
 
-IiwaMessageNote IiwaSession::on_datagram(const std::uint8_t* data, std::size_t size, std::int64_t now_ns) noexcept {
+MessageNote Session::on_datagram(const std::uint8_t* data, std::size_t size, std::int64_t now_ns) noexcept {
   last_decode_status_ = decode_monitoring(data, size, message_);
   if (last_decode_status_ != DecodeStatus::kOk) {
     ++malformed_;
-    return IiwaMessageNote::kMalformed;  // the previous message's reply, if due, stays due
+    return MessageNote::kMalformed;  // the previous message's reply, if due, stays due
   }
   return on_monitoring(message_, now_ns);
 }
 
-IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int64_t now_ns) noexcept {
+MessageNote Session::on_monitoring(const MonitoringMessage& m, std::int64_t now_ns) noexcept {
   if (received_) {
     // Serial-number arithmetic on the 32-bit counter, so the wrap at 2^32 is no jump.
     const auto ahead = static_cast<std::int32_t>(m.header.sequence_counter - last_sequence_);
@@ -113,7 +124,7 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
       // counter means nothing against the old one's). A counter ahead goes on as before.
       if (static_cast<std::uint32_t>(-static_cast<std::int64_t>(ahead)) <= kReorderWindow && !connection_lost(now_ns)) {
         ++stale_;
-        return IiwaMessageNote::kStale;
+        return MessageNote::kStale;
       }
       ++resyncs_;
       has_phase_ = false;  // a new count: a new phase
@@ -158,10 +169,11 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
       m.has_ipo_data && m.ipo_data.has_client_command_mode ? m.ipo_data.client_command_mode : ClientCommandMode::kNone;
   read_inputs(m);
   read_outputs(m);
+  robot_ready_ = robot_ready(m);
 
   if (!m.has_connection_info) {
     ++incomplete_;
-    return IiwaMessageNote::kIncomplete;
+    return MessageNote::kIncomplete;
   }
   const ConnectionInfo& info = m.connection_info;
   session_state_ = info.session_state;
@@ -175,7 +187,7 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
   if (session_state_ != SessionState::kCommandingActive) commanding_ = false;
   if (session_state_ == SessionState::kIdle) {
     has_phase_ = false;  // the next session counts from its first message
-    return IiwaMessageNote::kNoReplyDue;
+    return MessageNote::kNoReplyDue;
   }
 
   // The phase counts every message of the controller's, complete or not.
@@ -189,18 +201,18 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
   }  // else: a session state this version does not know: nothing safe to answer
   if (!source_ok) {
     ++incomplete_;
-    return IiwaMessageNote::kIncomplete;
+    return MessageNote::kIncomplete;
   }
-  if (!due) return IiwaMessageNote::kNoReplyDue;
+  if (!due) return MessageNote::kNoReplyDue;
   reply_due_ = true;
-  return IiwaMessageNote::kReplyDue;
+  return MessageNote::kReplyDue;
 }
 
 // The first message after the start, IDLE, a resynchronization or a new multiplier n opens
 // a window of n: its n-th message is due, then every n-th by sequenceCounter. A lost due
 // message is not made up for by the next one (that would answer off the controller's
 // phase); serial arithmetic, so the wrap at 2^32 is no jump.
-bool IiwaSession::due_in_phase(std::uint32_t sequence) noexcept {
+bool Session::due_in_phase(std::uint32_t sequence) noexcept {
   const std::uint32_t n = receive_multiplier_;
   if (!has_phase_ || n != phase_multiplier_) {
     next_due_ = sequence + (n - 1);
@@ -222,7 +234,7 @@ bool same_name(const char* name, const BoundedName& wire) noexcept {
 
 }  // namespace
 
-void IiwaSession::read_inputs(const MonitoringMessage& m) noexcept {
+void Session::read_inputs(const MonitoringMessage& m) noexcept {
   input_seen_.fill(false);
   if (!m.has_monitor_data) return;
   const MessageMonitorData& data = m.monitor_data;
@@ -242,18 +254,18 @@ void IiwaSession::read_inputs(const MonitoringMessage& m) noexcept {
 
 // What the message lists for each configured output, as KUKA's SDK looks an IO up before
 // it writes one: by name; a boolean with a digital value; an output.
-void IiwaSession::read_outputs(const MonitoringMessage& m) noexcept {
+void Session::read_outputs(const MonitoringMessage& m) noexcept {
   for (std::size_t i = 0; i < kMaxBooleanIos; ++i) {
     const char* name = config_.boolean_outputs[i];
-    IiwaIoStatus status = name == nullptr ? IiwaIoStatus::kNotConfigured : IiwaIoStatus::kNotListed;
+    IoStatus status = name == nullptr ? IoStatus::kNotConfigured : IoStatus::kNotListed;
     if (name != nullptr && m.has_monitor_data) {
       const MessageMonitorData& data = m.monitor_data;
       for (std::size_t k = 0; k < data.read_io_request_count && k < data.read_io_request.size(); ++k) {
         const FriIOValue& io = data.read_io_request[k];
         if (!same_name(name, io.name)) continue;
-        status = io.type != IOType::kBoolean || !io.has_digital_value ? IiwaIoStatus::kNotBoolean
-                 : io.direction != IODirection::kOutput              ? IiwaIoStatus::kNotAnOutput
-                                                                      : IiwaIoStatus::kOk;
+        status = io.type != IOType::kBoolean || !io.has_digital_value ? IoStatus::kNotBoolean
+                 : io.direction != IODirection::kOutput              ? IoStatus::kNotAnOutput
+                                                                      : IoStatus::kOk;
         break;
       }
     }
@@ -261,15 +273,15 @@ void IiwaSession::read_outputs(const MonitoringMessage& m) noexcept {
   }
 }
 
-IiwaIoStatus IiwaSession::set_boolean_output(std::size_t index, bool value) noexcept {
-  if (index >= kMaxBooleanIos || config_.boolean_outputs[index] == nullptr) return IiwaIoStatus::kNotConfigured;
+IoStatus Session::set_boolean_output(std::size_t index, bool value) noexcept {
+  if (index >= kMaxBooleanIos || config_.boolean_outputs[index] == nullptr) return IoStatus::kNotConfigured;
   outputs_[index] = value;
-  const IiwaIoStatus status = output_status_[index];
-  if (status != IiwaIoStatus::kOk) ++refused_io_;
+  const IoStatus status = output_status_[index];
+  if (status != IoStatus::kOk) ++refused_io_;
   return status;
 }
 
-bool IiwaSession::boolean_input(std::size_t index, bool& value) const noexcept {
+bool Session::boolean_input(std::size_t index, bool& value) const noexcept {
   if (index >= kMaxBooleanIos || !input_seen_[index]) return false;
   value = inputs_[index];
   return true;
@@ -277,9 +289,9 @@ bool IiwaSession::boolean_input(std::size_t index, bool& value) const noexcept {
 
 // COMMANDING_ACTIVE: every configured boolean output the message answered lists, at its
 // present value; the others never reach the wire.
-void IiwaSession::add_outputs(MessageCommandData& data) const noexcept {
+void Session::add_outputs(MessageCommandData& data) const noexcept {
   for (std::size_t i = 0; i < kMaxBooleanIos && data.write_io_request_count < data.write_io_request.size(); ++i) {
-    if (output_status_[i] != IiwaIoStatus::kOk) continue;
+    if (output_status_[i] != IoStatus::kOk) continue;
     const char* name = config_.boolean_outputs[i];
     FriIOValue& io = data.write_io_request[data.write_io_request_count++];
     io.name.length = std::strlen(name);
@@ -291,8 +303,8 @@ void IiwaSession::add_outputs(MessageCommandData& data) const noexcept {
   }
 }
 
-IiwaReplyNote IiwaSession::make_reply(const JointCommand<kIiwaJoints>& desired, CommandMessage& out) noexcept {
-  if (!reply_due_) return IiwaReplyNote::kNotDue;
+ReplyNote Session::make_reply(const JointCommand<kJoints>& desired, CommandMessage& out) noexcept {
+  if (!reply_due_) return ReplyNote::kNotDue;
   reply_due_ = false;
 
   out = CommandMessage{};
@@ -303,12 +315,12 @@ IiwaReplyNote IiwaSession::make_reply(const JointCommand<kIiwaJoints>& desired, 
   MessageCommandData& data = out.command_data;
 
   torque_.fill(0.0);
-  IiwaReplyNote note = IiwaReplyNote::kMirrored;
+  ReplyNote note = ReplyNote::kMirrored;
   if (is_monitoring(session_state_)) {
     sent_position_ = mirror_position_;
   } else if (session_state_ == SessionState::kCommandingWait) {
     sent_position_ = ipo_position_;
-    note = IiwaReplyNote::kIpoPosition;
+    note = ReplyNote::kIpoPosition;
   } else {
     note = command_active(desired);
     add_outputs(data);
@@ -318,11 +330,11 @@ IiwaReplyNote IiwaSession::make_reply(const JointCommand<kIiwaJoints>& desired, 
   add_mode_fields(data);
 
   ++replies_;
-  if (note >= IiwaReplyNote::kStepClamped) ++faults_;
+  if (note >= ReplyNote::kStepClamped) ++faults_;
   return note;
 }
 
-IiwaReplyNote IiwaSession::command_active(const JointCommand<kIiwaJoints>& desired) noexcept {
+ReplyNote Session::command_active(const JointCommand<kJoints>& desired) noexcept {
   if (!commanding_) {
     sent_position_ = ipo_position_;  // start exactly where the interpolator holds the arm
     commanding_ = true;
@@ -331,9 +343,9 @@ IiwaReplyNote IiwaSession::command_active(const JointCommand<kIiwaJoints>& desir
   const bool moves = desired.mode == CommandMode::kPosition;
   const bool pushes = torque_mode && (desired.mode == CommandMode::kPosition || desired.mode == CommandMode::kTorque);
   if ((moves && !all_finite(desired.position)) || (pushes && !all_finite(desired.torque))) {
-    return IiwaReplyNote::kNotFinite;  // position held, torque zero
+    return ReplyNote::kNotFinite;  // position held, torque zero
   }
-  IiwaReplyNote note = moves ? IiwaReplyNote::kAsCommanded : IiwaReplyNote::kHeld;
+  ReplyNote note = moves ? ReplyNote::kAsCommanded : ReplyNote::kHeld;
   if (moves) {
     for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
       const double previous = sent_position_[k];
@@ -344,7 +356,7 @@ IiwaReplyNote IiwaSession::command_active(const JointCommand<kIiwaJoints>& desir
       double q = desired.position[k];
       if (q < lower || q > upper) {
         q = std::clamp(q, lower, upper);
-        note = std::max(note, IiwaReplyNote::kLimitClamped);
+        note = std::max(note, ReplyNote::kLimitClamped);
       }
       const double step = q - previous;
       if (std::abs(step) > config_.max_step) {
@@ -352,7 +364,7 @@ IiwaReplyNote IiwaSession::command_active(const JointCommand<kIiwaJoints>& desir
         // The sum rounds and may land an ulp beyond the step: back off toward the
         // previous position until the difference, as anyone computes it, is within it.
         while (std::abs(q - previous) > config_.max_step) q = std::nextafter(q, previous);
-        note = std::max(note, IiwaReplyNote::kStepClamped);
+        note = std::max(note, ReplyNote::kStepClamped);
       }
       sent_position_[k] = q;
     }
@@ -361,7 +373,7 @@ IiwaReplyNote IiwaSession::command_active(const JointCommand<kIiwaJoints>& desir
     for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
       const double limit = config_.max_torque[k];
       torque_[k] = std::clamp(desired.torque[k], -limit, limit);
-      if (torque_[k] != desired.torque[k]) note = std::max(note, IiwaReplyNote::kTorqueClamped);
+      if (torque_[k] != desired.torque[k]) note = std::max(note, ReplyNote::kTorqueClamped);
     }
   }
   return note;
@@ -369,7 +381,7 @@ IiwaReplyNote IiwaSession::command_active(const JointCommand<kIiwaJoints>& desir
 
 // Every commanding message carries every field its client command mode needs: TORQUE a
 // jointTorque, WRENCH a six-element Cartesian wrench (zero: JointCommand carries none).
-void IiwaSession::add_mode_fields(MessageCommandData& data) const noexcept {
+void Session::add_mode_fields(MessageCommandData& data) const noexcept {
   if (!is_commanding(session_state_)) return;
   if (client_command_mode_ == ClientCommandMode::kTorque) {
     data.has_joint_torque = true;
@@ -381,7 +393,7 @@ void IiwaSession::add_mode_fields(MessageCommandData& data) const noexcept {
   }
 }
 
-bool IiwaSession::connection_lost(std::int64_t now_ns) const noexcept {
+bool Session::connection_lost(std::int64_t now_ns) const noexcept {
   if (!received_) return true;
   constexpr std::int64_t kNsPerMs = 1'000'000;
   const std::int64_t limit_ns =
@@ -389,4 +401,4 @@ bool IiwaSession::connection_lost(std::int64_t now_ns) const noexcept {
   return now_ns - last_receive_ns_ > limit_ns;
 }
 
-}  // namespace concerto::fri
+}  // namespace concerto::fri::iiwa

@@ -28,22 +28,22 @@
 #include "fri/iiwa_codec.hpp"
 #include "fri/iiwa_messages.hpp"
 
-namespace concerto::fri {
+namespace concerto::fri::iiwa {
 
-inline constexpr int kIiwaJoints = static_cast<int>(kIiwaJointCount);
-inline constexpr std::uint16_t kIiwaDefaultPort = 30200;
+inline constexpr int kJoints = static_cast<int>(kIiwaJointCount);
+inline constexpr std::uint16_t kDefaultPort = 30200;
 
-using IiwaJointArray = std::array<double, kIiwaJointCount>;
+using JointArray = std::array<double, kIiwaJointCount>;
 inline constexpr std::size_t kMaxBooleanIos = 4;  // each of outputs and inputs
 
-struct IiwaSessionConfig {
-  IiwaJointArray lower_limit{};  // rad, the joint-limit guard of the controller's command
-  IiwaJointArray upper_limit{};  // rad
+struct SessionConfig {
+  JointArray lower_limit{};  // rad, the joint-limit guard of the controller's command
+  JointArray upper_limit{};  // rad
   // rad per reply (the robot interpolates between replies, sendPeriod * receiveMultiplier
   // apart); a larger step is clamped to it and counted as a fault.
   double max_step = 0.002;
   // Nm, |jointTorque| sent in TORQUE mode; a larger torque is clamped and counted.
-  IiwaJointArray max_torque{};
+  JointArray max_torque{};
   // No monitoring message for this many send periods is a lost connection (the
   // controller's sendPeriod, 1 ms until the first message says otherwise).
   int lost_after_periods = 3;
@@ -55,7 +55,7 @@ struct IiwaSessionConfig {
   std::array<const char*, kMaxBooleanIos> boolean_inputs{};
 };
 
-enum class IiwaConfigStatus : std::uint8_t {
+enum class ConfigStatus : std::uint8_t {
   kOk,
   kBadLimits,  // a limit not finite, or lower_limit > upper_limit
   kBadStep,    // max_step not finite or not > 0
@@ -65,11 +65,11 @@ enum class IiwaConfigStatus : std::uint8_t {
 };
 
 // Checked once at configuration; the session assumes a valid configuration.
-[[nodiscard]] IiwaConfigStatus validate(const IiwaSessionConfig& config) noexcept;
-[[nodiscard]] const char* to_string(IiwaConfigStatus status) noexcept;
+[[nodiscard]] ConfigStatus validate(const SessionConfig& config) noexcept;
+[[nodiscard]] const char* to_string(ConfigStatus status) noexcept;
 
 // What a received monitoring message led to.
-enum class IiwaMessageNote : std::uint8_t {
+enum class MessageNote : std::uint8_t {
   kReplyDue,    // make_reply() now, and send what it writes
   kNoReplyDue,  // IDLE, or not the receiveMultiplier-th message since the last reply
   kStale,       // sequenceCounter not newer than the last accepted one (a duplicate or a
@@ -81,11 +81,11 @@ enum class IiwaMessageNote : std::uint8_t {
   kMalformed,   // on_datagram() only: the bytes did not decode (see last_decode_status())
 };
 
-[[nodiscard]] const char* to_string(IiwaMessageNote note) noexcept;
+[[nodiscard]] const char* to_string(MessageNote note) noexcept;
 
 // What the last reply had to do with the controller's command. The faults, from
 // kStepClamped on, are ordered by severity: a reply reports the worst it met.
-enum class IiwaReplyNote : std::uint8_t {
+enum class ReplyNote : std::uint8_t {
   kAsCommanded,   // COMMANDING_ACTIVE: the controller's command passed every guard unchanged
   kMirrored,      // monitoring: the controller's own commandedJointPosition sent back
   kIpoPosition,   // COMMANDING_WAIT: ipoData.jointPosition sent exactly
@@ -98,12 +98,12 @@ enum class IiwaReplyNote : std::uint8_t {
   kNotDue,        // no reply was due: nothing written, nothing to send, no counter moved
 };
 
-[[nodiscard]] const char* to_string(IiwaReplyNote note) noexcept;
+[[nodiscard]] const char* to_string(ReplyNote note) noexcept;
 
 // Whether a boolean output the caller sets reaches the controller: the controller's last
 // accepted monitoring message decides (its readIORequest lists the IOs of the FRI IO
 // configuration, each with its type and direction).
-enum class IiwaIoStatus : std::uint8_t {
+enum class IoStatus : std::uint8_t {
   kOk,             // listed as a boolean output: written in COMMANDING_ACTIVE replies
   kNotConfigured,  // no boolean_outputs name at this index: ignored
   kNotListed,      // the controller lists no IO of that name (or no message yet): refused
@@ -111,31 +111,31 @@ enum class IiwaIoStatus : std::uint8_t {
   kNotBoolean,     // listed with another type (digital, analog) or without a digital value: refused
 };
 
-[[nodiscard]] const char* to_string(IiwaIoStatus status) noexcept;
+[[nodiscard]] const char* to_string(IoStatus status) noexcept;
 
-class IiwaSession {
+class Session {
  public:
-  explicit IiwaSession(const IiwaSessionConfig& config) noexcept : config_(config) {
-    output_status_.fill(IiwaIoStatus::kNotListed);  // no message yet
+  explicit Session(const SessionConfig& config) noexcept : config_(config) {
+    output_status_.fill(IoStatus::kNotListed);  // no message yet
   }
 
   // A decoded monitoring message received at now_ns (monotonic clock, ns). One whose
   // sequenceCounter is not newer than the last accepted one, by at most kReorderWindow, is
   // stale (kStale); further behind, or behind at all after the connection-loss silence,
   // starts the count anew (a restarted controller).
-  [[nodiscard]] IiwaMessageNote on_monitoring(const MonitoringMessage& m, std::int64_t now_ns) noexcept;
+  [[nodiscard]] MessageNote on_monitoring(const MonitoringMessage& m, std::int64_t now_ns) noexcept;
 
   // The same from the datagram's bytes, decoded into the session's own message buffer.
-  [[nodiscard]] IiwaMessageNote on_datagram(const std::uint8_t* data, std::size_t size,
+  [[nodiscard]] MessageNote on_datagram(const std::uint8_t* data, std::size_t size,
                                             std::int64_t now_ns) noexcept;
 
   // The reply due to the last accepted monitoring message (see the contract above). When
   // no reply is due it returns kNotDue and leaves `out` as it was.
-  [[nodiscard]] IiwaReplyNote make_reply(const JointCommand<kIiwaJoints>& desired, CommandMessage& out) noexcept;
+  [[nodiscard]] ReplyNote make_reply(const JointCommand<kJoints>& desired, CommandMessage& out) noexcept;
 
   // Measured positions (rad), measured and external torques (Nm) of the last accepted
   // message, stamped with its arrival time; invalid until one carried measured positions.
-  [[nodiscard]] const JointState<kIiwaJoints>& joint_state() const noexcept { return joint_state_; }
+  [[nodiscard]] const JointState<kJoints>& joint_state() const noexcept { return joint_state_; }
   [[nodiscard]] SessionState session_state() const noexcept { return session_state_; }
   [[nodiscard]] ConnectionQuality quality() const noexcept { return quality_; }
   [[nodiscard]] ClientCommandMode client_command_mode() const noexcept { return client_command_mode_; }
@@ -147,18 +147,27 @@ class IiwaSession {
   // ipoData.jointPosition of the last accepted message (rad): where the controller's own
   // command starts when commanding begins (DESIGN.md section 4).
   [[nodiscard]] bool has_ipo_position() const noexcept { return has_ipo_position_; }
-  [[nodiscard]] const IiwaJointArray& ipo_position() const noexcept { return ipo_position_; }
+  [[nodiscard]] const JointArray& ipo_position() const noexcept { return ipo_position_; }
   // The joint position of the last reply (rad).
-  [[nodiscard]] const IiwaJointArray& last_sent_position() const noexcept { return sent_position_; }
+  [[nodiscard]] const JointArray& last_sent_position() const noexcept { return sent_position_; }
   // The value of boolean_outputs[index] from now on (false until set). Kept whatever the
   // status; written only while the message a reply answers lists the output (kOk now). A
   // refusal is counted (refused_io_writes()).
-  [[nodiscard]] IiwaIoStatus set_boolean_output(std::size_t index, bool value) noexcept;
+  [[nodiscard]] IoStatus set_boolean_output(std::size_t index, bool value) noexcept;
   // boolean_inputs[index] in the last accepted monitoring message: false when that message
   // did not carry it as a boolean or digital IO (value then unchanged).
   [[nodiscard]] bool boolean_input(std::size_t index, bool& value) const noexcept;
   // The last reply carried the controller's command (COMMANDING_ACTIVE).
   [[nodiscard]] bool commanding() const noexcept { return commanding_; }
+  // The robot executes position commands now: the last accepted message was in
+  // COMMANDING_ACTIVE and its RobotInfo says safety NORMAL and every one of the 7 drives
+  // ACTIVE (WIRE.md section 1). A message without RobotInfo, without a safety state or with
+  // fewer drive states cannot say so: false. The caller holds its robot while this is false
+  // (the board's RobotChannel::accepts_commands); the replies themselves follow the
+  // contract above whatever it says.
+  [[nodiscard]] bool accepts_commands() const noexcept {
+    return session_state_ == SessionState::kCommandingActive && robot_ready_;
+  }
 
   // No accepted monitoring message for lost_after_periods send periods (or none yet).
   [[nodiscard]] bool connection_lost(std::int64_t now_ns) const noexcept;
@@ -185,7 +194,7 @@ class IiwaSession {
 
  private:
   // COMMANDING_ACTIVE: the guarded command into sent_position_ and torque_.
-  IiwaReplyNote command_active(const JointCommand<kIiwaJoints>& desired) noexcept;
+  ReplyNote command_active(const JointCommand<kJoints>& desired) noexcept;
   void add_mode_fields(MessageCommandData& data) const noexcept;
   void add_outputs(MessageCommandData& data) const noexcept;
   void read_inputs(const MonitoringMessage& m) noexcept;
@@ -193,9 +202,9 @@ class IiwaSession {
   // Whether the accepted message at `sequence` is the receiveMultiplier-th of its window.
   [[nodiscard]] bool due_in_phase(std::uint32_t sequence) noexcept;
 
-  IiwaSessionConfig config_;
+  SessionConfig config_;
   MonitoringMessage message_;  // on_datagram()'s decode buffer (fixed size, a few kB)
-  JointState<kIiwaJoints> joint_state_;
+  JointState<kJoints> joint_state_;
   SessionState session_state_ = SessionState::kIdle;
   ConnectionQuality quality_ = ConnectionQuality::kPoor;
   ClientCommandMode client_command_mode_ = ClientCommandMode::kNone;
@@ -204,15 +213,16 @@ class IiwaSession {
   bool has_controller_time_ = false;
   TimeStamp controller_time_;
   bool has_ipo_position_ = false;
-  IiwaJointArray ipo_position_{};
-  IiwaJointArray mirror_position_{};  // commandedJointPosition of the last accepted message
-  IiwaJointArray sent_position_{};    // jointPosition of the last reply
-  IiwaJointArray torque_{};           // jointTorque of the reply being made (TORQUE mode)
+  JointArray ipo_position_{};
+  JointArray mirror_position_{};  // commandedJointPosition of the last accepted message
+  JointArray sent_position_{};    // jointPosition of the last reply
+  JointArray torque_{};           // jointTorque of the reply being made (TORQUE mode)
   std::array<bool, kMaxBooleanIos> outputs_{};
-  std::array<IiwaIoStatus, kMaxBooleanIos> output_status_{};  // per the last accepted message
+  std::array<IoStatus, kMaxBooleanIos> output_status_{};  // per the last accepted message
   std::array<bool, kMaxBooleanIos> inputs_{};
   std::array<bool, kMaxBooleanIos> input_seen_{};
   bool commanding_ = false;
+  bool robot_ready_ = false;  // the last accepted message's RobotInfo: safety NORMAL, all drives ACTIVE
   bool reply_due_ = false;
   bool received_ = false;
   std::int64_t last_receive_ns_ = 0;
@@ -232,4 +242,4 @@ class IiwaSession {
   std::uint32_t refused_io_ = 0;
 };
 
-}  // namespace concerto::fri
+}  // namespace concerto::fri::iiwa

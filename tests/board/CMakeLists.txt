@@ -14,6 +14,16 @@ target_link_libraries(concerto_board_fri_assembly_test PRIVATE concerto_board_fr
 gtest_discover_tests(concerto_board_fri_assembly_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES RUN_SERIAL TRUE LABELS realtime)
 
+# Whether a robot on FRI takes this cycle's command: its session's accepts_commands() (the
+# iiwa's RobotInfo: safety NORMAL, drives ACTIVE; the LWR4's power bits) and the cycle's timing.
+concerto_add_test(concerto_board_fri_robot_hold_test fri_robot_hold_test.cpp)
+target_link_libraries(concerto_board_fri_robot_hold_test PRIVATE concerto_board_fri_assembly)
+
+# The include arrows run one way, cell <- sim: no file of board/cell includes "sim/...".
+add_test(NAME board.cell_does_not_include_sim
+         COMMAND ${CMAKE_COMMAND} -DFOLDER=${PROJECT_SOURCE_DIR}/board/cell -DFORBIDDEN=sim/
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/include_direction.cmake)
+
 # The real-time set-up of a control thread: done, or refused with a warning.
 concerto_add_test(concerto_board_realtime_setup_test realtime_setup_test.cpp)
 target_link_libraries(concerto_board_realtime_setup_test PRIVATE concerto_board_rt)

@@ -1,4 +1,4 @@
-// libFuzzer target for the Sunrise FRI client session (IiwaSession): any run of datagrams
+// libFuzzer target for the Sunrise FRI client session (iiwa::Session): any run of datagrams
 // and controller commands (fri_session_fuzz_input.hpp) under ASan+UBSan. Whatever arrives,
 // every reply it makes is due, encodes, reflects the message it answers, counts on by one,
 // holds no NaN or infinity, sends exactly the IPO position in COMMANDING_WAIT and the mirror
@@ -23,8 +23,8 @@ using namespace concerto::fri;
 
 constexpr double kMaxStep = 0.01;  // rad per reply
 
-IiwaSessionConfig fuzz_config() {
-  IiwaSessionConfig c;
+iiwa::SessionConfig fuzz_config() {
+  iiwa::SessionConfig c;
   c.lower_limit.fill(-2.9);
   c.upper_limit.fill(2.9);
   c.max_step = kMaxStep;
@@ -47,8 +47,8 @@ bool named(const FriIOValue& io, const char* name) {
     }                                                                                \
   } while (false)
 
-JointCommand<kIiwaJoints> command_for(std::uint8_t command, std::uint8_t value, const IiwaJointArray& from) {
-  JointCommand<kIiwaJoints> c;
+JointCommand<iiwa::kJoints> command_for(std::uint8_t command, std::uint8_t value, const iiwa::JointArray& from) {
+  JointCommand<iiwa::kJoints> c;
   c.mode = static_cast<CommandMode>(command & 3u);
   for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
     c.position[k] = from[k] + (static_cast<double>(value) - 128.0) * 1e-3 * static_cast<double>(k + 1);
@@ -67,8 +67,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static CommandMessage reply;
   static CommandMessage wire;
   static std::array<std::uint8_t, kMaxDatagramSize> out;
-  static IiwaSession s(fuzz_config());
-  s = IiwaSession(fuzz_config());  // every input starts a new session
+  static iiwa::Session s(fuzz_config());
+  s = iiwa::Session(fuzz_config());  // every input starts a new session
 
   std::uint32_t replies = 0;
   std::size_t at = 0;
@@ -81,19 +81,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t* datagram = data + at;
     at += length;
 
-    const IiwaMessageNote note = s.on_datagram(datagram, length, static_cast<std::int64_t>(at));
+    const iiwa::MessageNote note = s.on_datagram(datagram, length, static_cast<std::int64_t>(at));
     const bool was_commanding = s.commanding();
-    const IiwaJointArray before = was_commanding ? s.last_sent_position() : s.ipo_position();
+    const iiwa::JointArray before = was_commanding ? s.last_sent_position() : s.ipo_position();
     const bool close = (value & 1u) != 0;
     const bool lamp = (value & 2u) != 0;
     // Each reaches the wire only while the message answered lists it (status kOk).
-    const bool close_listed = s.set_boolean_output(0, close) == IiwaIoStatus::kOk;
-    const bool lamp_listed = s.set_boolean_output(1, lamp) == IiwaIoStatus::kOk;
-    const IiwaReplyNote reply_note = s.make_reply(command_for(command, value, s.last_sent_position()), reply);
-    if (note != IiwaMessageNote::kReplyDue && note != IiwaMessageNote::kMalformed) {
-      CONCERTO_CHECK(reply_note == IiwaReplyNote::kNotDue);
+    const bool close_listed = s.set_boolean_output(0, close) == iiwa::IoStatus::kOk;
+    const bool lamp_listed = s.set_boolean_output(1, lamp) == iiwa::IoStatus::kOk;
+    const iiwa::ReplyNote reply_note = s.make_reply(command_for(command, value, s.last_sent_position()), reply);
+    if (note != iiwa::MessageNote::kReplyDue && note != iiwa::MessageNote::kMalformed) {
+      CONCERTO_CHECK(reply_note == iiwa::ReplyNote::kNotDue);
     }
-    if (reply_note == IiwaReplyNote::kNotDue) continue;
+    if (reply_note == iiwa::ReplyNote::kNotDue) continue;
 
     // The reply answers the last message that decoded (a malformed one leaves it due).
     const EncodeResult encoded = encode_command(reply, out.data(), out.size());
@@ -131,7 +131,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     }
     // The mirror and the reflected counter, from the message itself when it was this one.
-    if (note == IiwaMessageNote::kReplyDue &&
+    if (note == iiwa::MessageNote::kReplyDue &&
         decode_monitoring(datagram, length, monitoring) == DecodeStatus::kOk) {
       CONCERTO_CHECK(wire.header.reflected_sequence_counter == monitoring.header.sequence_counter);
       if (state == SessionState::kMonitoringWait || state == SessionState::kMonitoringReady) {

@@ -419,25 +419,25 @@ TEST(ConcertoFriTool, SimLwr4ChecksARemoteSide) {
   }
 }
 
-// sim iiwa against UdpEndpoint + IiwaSession: the whole walk with no violation.
+// sim iiwa against UdpEndpoint + iiwa::Session: the whole walk with no violation.
 TEST(ConcertoFriTool, SimIiwaChecksAClient) {
   UdpEndpoint endpoint;
   ASSERT_EQ(open_client(endpoint), UdpStatus::kOk);
   std::atomic<bool> stop{false};
   std::thread client([&] {
-    IiwaSessionConfig c;
+    iiwa::SessionConfig c;
     c.lower_limit.fill(-2.9);
     c.upper_limit.fill(2.9);
     c.max_torque.fill(10.0);
-    auto session = std::make_unique<IiwaSession>(c);
+    auto session = std::make_unique<iiwa::Session>(c);
     std::array<std::uint8_t, kMaxDatagramSize> in{};
     std::array<std::uint8_t, kMaxDatagramSize> out{};
     auto reply = std::make_unique<CommandMessage>();
     while (!stop.load()) {
       std::size_t size = 0;
       if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
-      if (session->on_datagram(in.data(), size, 0) != IiwaMessageNote::kReplyDue) continue;
-      JointCommand<kIiwaJoints> hold;
+      if (session->on_datagram(in.data(), size, 0) != iiwa::MessageNote::kReplyDue) continue;
+      JointCommand<iiwa::kJoints> hold;
       (void)session->make_reply(hold, *reply);
       const EncodeResult e = encode_command(*reply, out.data(), out.size());
       if (e.ok()) (void)endpoint.reply(out.data(), e.size);

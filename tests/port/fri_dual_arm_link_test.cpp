@@ -108,7 +108,7 @@ void cycles_for(DualArmLink& link, int ms);
 void cycle(DualArmLink& link, CycleTick* tick = nullptr) {
   CycleTick t;
   ASSERT_EQ(link.wait_cycle(t), DualArmLinkStatus::kOk);
-  link.send(JointCommand<kIiwaJoints>{}, JointCommand<lwr4::kJoints>{});
+  link.send(JointCommand<iiwa::kJoints>{}, JointCommand<lwr4::kJoints>{});
   if (tick != nullptr) *tick = t;
 }
 

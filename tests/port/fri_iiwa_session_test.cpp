@@ -1,4 +1,4 @@
-// The Sunrise FRI client contract (../shared/fri/WIRE.md section 1) of IiwaSession: the
+// The Sunrise FRI client contract (../shared/fri/WIRE.md section 1) of iiwa::Session: the
 // SDK's own replies to the golden monitoring messages reproduced byte for byte, counters,
 // receiveMultiplier, silence in IDLE, the mirror, the IPO position in COMMANDING_WAIT, the
 // start from it and the step and limit guards in COMMANDING_ACTIVE, the fields each client
@@ -32,8 +32,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::int64_t kMs = 1'000'000;  // ns
 
-IiwaSessionConfig config() {
-  IiwaSessionConfig c;
+iiwa::SessionConfig config() {
+  iiwa::SessionConfig c;
   c.lower_limit.fill(-2.0);
   c.upper_limit.fill(2.0);
   c.max_step = 0.01;
@@ -106,26 +106,26 @@ Bytes encoded(const CommandMessage& c) {
 }
 
 // Through the bytes, as the transport delivers them.
-IiwaMessageNote feed(IiwaSession& s, const MonitoringMessage& m, std::int64_t now_ns = 0) {
+iiwa::MessageNote feed(iiwa::Session& s, const MonitoringMessage& m, std::int64_t now_ns = 0) {
   const Bytes bytes = encoded(m);
   return s.on_datagram(bytes.data(), bytes.size(), now_ns);
 }
 
-IiwaJointArray ipo_array() {
-  IiwaJointArray q{};
+iiwa::JointArray ipo_array() {
+  iiwa::JointArray q{};
   for (std::size_t k = 0; k < kIiwaJointCount; ++k) q[k] = ipo_at(k);
   return q;
 }
 
-JointCommand<kIiwaJoints> position_command(double q) {
-  JointCommand<kIiwaJoints> c;
+JointCommand<iiwa::kJoints> position_command(double q) {
+  JointCommand<iiwa::kJoints> c;
   c.mode = CommandMode::kPosition;
   c.position.fill(q);
   return c;
 }
 
-JointCommand<kIiwaJoints> position_command(const IiwaJointArray& q) {
-  JointCommand<kIiwaJoints> c;
+JointCommand<iiwa::kJoints> position_command(const iiwa::JointArray& q) {
+  JointCommand<iiwa::kJoints> c;
   c.mode = CommandMode::kPosition;
   c.position = q;
   return c;
@@ -139,7 +139,7 @@ CommandMessage on_the_wire(const CommandMessage& reply) {
   return back;
 }
 
-void expect_positions(const IiwaJointArray& actual, double (*expected)(std::size_t), const std::string& what) {
+void expect_positions(const iiwa::JointArray& actual, double (*expected)(std::size_t), const std::string& what) {
   for (std::size_t k = 0; k < kIiwaJointCount; ++k) EXPECT_EQ(actual[k], expected(k)) << what << " joint " << k;
 }
 
@@ -167,14 +167,14 @@ TEST(IiwaSessionGolden, RepliesAsTheSdkReplied) {
   ASSERT_EQ(decode_command(replies[2].bytes.data(), replies[2].bytes.size(), golden_last), DecodeStatus::kOk);
   ASSERT_EQ(golden_last.header.reflected_sequence_counter, 1030u);
 
-  IiwaSessionConfig c = config();
+  iiwa::SessionConfig c = config();
   c.max_step = 1e-3;  // the overlay moves joint 2 by ~1e-8 rad: well inside
-  IiwaSession s(c);
+  iiwa::Session s(c);
   CommandMessage reply;
-  const JointCommand<kIiwaJoints> hold = position_command(active.ipo_data.joint_position);
+  const JointCommand<iiwa::kJoints> hold = position_command(active.ipo_data.joint_position);
   // The same bytes in, the first reply out.
-  ASSERT_EQ(s.on_datagram(monitors[0].bytes.data(), monitors[0].bytes.size(), 0), IiwaMessageNote::kReplyDue);
-  ASSERT_EQ(s.make_reply(hold, reply), IiwaReplyNote::kMirrored);
+  ASSERT_EQ(s.on_datagram(monitors[0].bytes.data(), monitors[0].bytes.size(), 0), iiwa::MessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(hold, reply), iiwa::ReplyNote::kMirrored);
   EXPECT_EQ(encoded(reply), replies[0].bytes);
 
   // 1001..1024: monitoring, then commanding wait; 1025 is the golden active message.
@@ -184,19 +184,19 @@ TEST(IiwaSessionGolden, RepliesAsTheSdkReplied) {
     if (sequence >= 1010 && sequence < 1020) m.connection_info.session_state = SessionState::kMonitoringReady;
     if (sequence >= 1020 && sequence < 1025) m.connection_info.session_state = SessionState::kCommandingWait;
     SCOPED_TRACE(sequence);
-    const IiwaMessageNote note =
+    const iiwa::MessageNote note =
         sequence == 1025 ? s.on_datagram(monitors[1].bytes.data(), monitors[1].bytes.size(), sequence)
                          : feed(s, m, sequence);
-    ASSERT_EQ(note, IiwaMessageNote::kReplyDue);
-    const JointCommand<kIiwaJoints> desired =
+    ASSERT_EQ(note, iiwa::MessageNote::kReplyDue);
+    const JointCommand<iiwa::kJoints> desired =
         sequence == 1030 ? position_command(golden_last.command_data.joint_position) : hold;
-    const IiwaReplyNote reply_note = s.make_reply(desired, reply);
+    const iiwa::ReplyNote reply_note = s.make_reply(desired, reply);
     if (sequence == 1025) {
-      EXPECT_EQ(reply_note, IiwaReplyNote::kAsCommanded);
+      EXPECT_EQ(reply_note, iiwa::ReplyNote::kAsCommanded);
       EXPECT_EQ(encoded(reply), replies[1].bytes);
     }
     if (sequence == 1030) {
-      EXPECT_EQ(reply_note, IiwaReplyNote::kAsCommanded);
+      EXPECT_EQ(reply_note, iiwa::ReplyNote::kAsCommanded);
       EXPECT_EQ(encoded(reply), replies[2].bytes);
     }
   }
@@ -207,14 +207,14 @@ TEST(IiwaSessionGolden, RepliesAsTheSdkReplied) {
 // ---- Counters and when to reply -------------------------------------------------------------
 
 TEST(IiwaSession, CountersStartAtZeroAdvanceByOneAndReflectTheController) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
   const std::uint32_t first = 0xFFFFFF00u;  // the controller's counter wraps on the way
   for (std::uint32_t i = 0; i < 600; ++i) {
     const std::uint32_t sequence = first + i;
-    ASSERT_EQ(feed(s, monitoring(sequence, SessionState::kMonitoringReady), i * kMs), IiwaMessageNote::kReplyDue)
+    ASSERT_EQ(feed(s, monitoring(sequence, SessionState::kMonitoringReady), i * kMs), iiwa::MessageNote::kReplyDue)
         << i;
-    ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+    ASSERT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kMirrored);
     const CommandMessage wire = on_the_wire(reply);
     ASSERT_EQ(wire.header.message_identifier, kCommandMessageId);
     ASSERT_EQ(wire.header.sequence_counter, i);
@@ -226,14 +226,14 @@ TEST(IiwaSession, CountersStartAtZeroAdvanceByOneAndReflectTheController) {
 }
 
 TEST(IiwaSession, AnswersEveryReceiveMultiplierthMessage) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
   std::vector<std::uint32_t> reflected;
   for (std::uint32_t sequence = 1; sequence <= 12; ++sequence) {
-    const IiwaMessageNote note = feed(s, monitoring(sequence, SessionState::kMonitoringWait,
+    const iiwa::MessageNote note = feed(s, monitoring(sequence, SessionState::kMonitoringWait,
                                                     ClientCommandMode::kPosition, 3));
-    EXPECT_EQ(note, sequence % 3 == 0 ? IiwaMessageNote::kReplyDue : IiwaMessageNote::kNoReplyDue) << sequence;
-    if (s.make_reply(JointCommand<kIiwaJoints>{}, reply) != IiwaReplyNote::kNotDue) {
+    EXPECT_EQ(note, sequence % 3 == 0 ? iiwa::MessageNote::kReplyDue : iiwa::MessageNote::kNoReplyDue) << sequence;
+    if (s.make_reply(JointCommand<iiwa::kJoints>{}, reply) != iiwa::ReplyNote::kNotDue) {
       reflected.push_back(reply.header.reflected_sequence_counter);
       EXPECT_EQ(reply.header.sequence_counter, reflected.size() - 1);
     }
@@ -242,43 +242,43 @@ TEST(IiwaSession, AnswersEveryReceiveMultiplierthMessage) {
   EXPECT_EQ(s.receive_multiplier(), 3u);
   // A multiplier of 0 (or none) would mean never replying: the last valid one is kept.
   MonitoringMessage zero = monitoring(13, SessionState::kMonitoringWait, ClientCommandMode::kPosition, 0);
-  EXPECT_EQ(feed(s, zero), IiwaMessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(s, zero), iiwa::MessageNote::kNoReplyDue);
   EXPECT_EQ(s.receive_multiplier(), 3u);
-  IiwaSession fresh(config());
+  iiwa::Session fresh(config());
   zero.connection_info.has_receive_multiplier = false;
-  EXPECT_EQ(feed(fresh, zero), IiwaMessageNote::kReplyDue);  // default 1
+  EXPECT_EQ(feed(fresh, zero), iiwa::MessageNote::kReplyDue);  // default 1
 }
 
 TEST(IiwaSession, SendsNothingInIdle) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
   reply.header.sequence_counter = 0xABCD;  // a canary: make_reply must not touch it
   for (std::uint32_t sequence = 1; sequence <= 5; ++sequence) {
-    EXPECT_EQ(feed(s, monitoring(sequence, SessionState::kIdle)), IiwaMessageNote::kNoReplyDue);
-    EXPECT_EQ(s.make_reply(position_command(0.0), reply), IiwaReplyNote::kNotDue);
+    EXPECT_EQ(feed(s, monitoring(sequence, SessionState::kIdle)), iiwa::MessageNote::kNoReplyDue);
+    EXPECT_EQ(s.make_reply(position_command(0.0), reply), iiwa::ReplyNote::kNotDue);
     EXPECT_EQ(reply.header.sequence_counter, 0xABCDu);
     EXPECT_EQ(s.session_state(), SessionState::kIdle);
   }
   EXPECT_EQ(s.replies(), 0u);
   EXPECT_TRUE(s.joint_state().valid);  // measured values still reach the controller
   // Out of IDLE the first reply carries sequence counter 0: IDLE used none.
-  EXPECT_EQ(feed(s, monitoring(6, SessionState::kMonitoringWait)), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(s.make_reply(position_command(0.0), reply), IiwaReplyNote::kMirrored);
+  EXPECT_EQ(feed(s, monitoring(6, SessionState::kMonitoringWait)), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(0.0), reply), iiwa::ReplyNote::kMirrored);
   EXPECT_EQ(reply.header.sequence_counter, 0u);
   EXPECT_EQ(reply.header.reflected_sequence_counter, 6u);
   // A second make_reply for the same message is refused: one reply per message.
-  EXPECT_EQ(s.make_reply(position_command(0.0), reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(s.make_reply(position_command(0.0), reply), iiwa::ReplyNote::kNotDue);
   EXPECT_EQ(s.replies(), 1u);
 }
 
 // ---- What each session state sends ----------------------------------------------------------
 
 TEST(IiwaSession, MonitoringMirrorsTheCommandedPositionNotTheMeasuredOne) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
   for (const SessionState state : {SessionState::kMonitoringWait, SessionState::kMonitoringReady}) {
-    ASSERT_EQ(feed(s, monitoring(static_cast<std::uint32_t>(state), state)), IiwaMessageNote::kReplyDue);
-    EXPECT_EQ(s.make_reply(position_command(1.5), reply), IiwaReplyNote::kMirrored);  // the command is ignored
+    ASSERT_EQ(feed(s, monitoring(static_cast<std::uint32_t>(state), state)), iiwa::MessageNote::kReplyDue);
+    EXPECT_EQ(s.make_reply(position_command(1.5), reply), iiwa::ReplyNote::kMirrored);  // the command is ignored
     const CommandMessage wire = on_the_wire(reply);
     ASSERT_TRUE(wire.has_command_data && wire.command_data.has_joint_position);
     expect_positions(wire.command_data.joint_position, commanded_at, "mirror");
@@ -289,11 +289,11 @@ TEST(IiwaSession, MonitoringMirrorsTheCommandedPositionNotTheMeasuredOne) {
 }
 
 TEST(IiwaSession, CommandingWaitSendsExactlyTheIpoPosition) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
   for (std::uint32_t sequence = 1000; sequence < 1020; ++sequence) {
-    ASSERT_EQ(feed(s, monitoring(sequence, SessionState::kCommandingWait)), IiwaMessageNote::kReplyDue);
-    EXPECT_EQ(s.make_reply(position_command(0.7), reply), IiwaReplyNote::kIpoPosition);
+    ASSERT_EQ(feed(s, monitoring(sequence, SessionState::kCommandingWait)), iiwa::MessageNote::kReplyDue);
+    EXPECT_EQ(s.make_reply(position_command(0.7), reply), iiwa::ReplyNote::kIpoPosition);
     const CommandMessage wire = on_the_wire(reply);
     expect_positions(wire.command_data.joint_position, ipo_at, "COMMANDING_WAIT");
     EXPECT_EQ(encoded(reply).size(), 78u) << "position only";  // WIRE.md: 78 bytes (2-byte varints below)
@@ -304,20 +304,20 @@ TEST(IiwaSession, CommandingWaitSendsExactlyTheIpoPosition) {
 }
 
 TEST(IiwaSession, CommandingActiveStartsFromTheIpoPositionAndNeverJumps) {
-  IiwaSession s(config());  // max_step 0.01 rad
+  iiwa::Session s(config());  // max_step 0.01 rad
   CommandMessage reply;
   std::uint32_t sequence = 200;
-  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingWait)), IiwaMessageNote::kReplyDue);
-  ASSERT_EQ(s.make_reply(position_command(0.5), reply), IiwaReplyNote::kIpoPosition);
+  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingWait)), iiwa::MessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(position_command(0.5), reply), iiwa::ReplyNote::kIpoPosition);
   // The controller asks for 0.5 rad on every joint at once; the first active reply starts
   // at the IPO position and each later one moves 0.01 rad until the target is reached.
-  IiwaJointArray previous = s.last_sent_position();
+  iiwa::JointArray previous = s.last_sent_position();
   expect_positions(previous, ipo_at, "last WAIT reply");
   int clamped = 0;
   int expected_clamped = 0;  // replies where some joint is still more than a step away
   for (int i = 0; i < 120; ++i) {
-    ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
-    const IiwaReplyNote note = s.make_reply(position_command(0.5), reply);
+    ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+    const iiwa::ReplyNote note = s.make_reply(position_command(0.5), reply);
     const CommandMessage wire = on_the_wire(reply);
     for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
       const double step = wire.command_data.joint_position[k] - previous[k];
@@ -326,7 +326,7 @@ TEST(IiwaSession, CommandingActiveStartsFromTheIpoPositionAndNeverJumps) {
                                                                   : 0.5;
       ASSERT_NEAR(wire.command_data.joint_position[k], expected, 1e-15) << "reply " << i << " joint " << k;
     }
-    if (note == IiwaReplyNote::kStepClamped) ++clamped;
+    if (note == iiwa::ReplyNote::kStepClamped) ++clamped;
     bool far = false;
     for (double q : previous) far = far || std::abs(0.5 - q) > 0.01;
     expected_clamped += far ? 1 : 0;
@@ -342,28 +342,28 @@ TEST(IiwaSession, CommandingActiveStartsFromTheIpoPositionAndNeverJumps) {
   EXPECT_EQ(s.faults(), faults);
   for (double q : previous) EXPECT_EQ(q, 0.5);  // the last step lands on the target exactly
   // Within the step, the command passes unchanged.
-  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(s.make_reply(position_command(0.505), reply), IiwaReplyNote::kAsCommanded);
+  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(0.505), reply), iiwa::ReplyNote::kAsCommanded);
   EXPECT_EQ(reply.command_data.joint_position[6], 0.505);
   // No position command (the controller in kNone): the last position is held, no fault.
-  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kHeld);
+  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kHeld);
   EXPECT_EQ(reply.command_data.joint_position[3], 0.505);
   EXPECT_EQ(s.faults(), faults);
 }
 
 TEST(IiwaSession, LeavingCommandingRestartsFromTheNewIpoPosition) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
-  ASSERT_EQ(feed(s, monitoring(1, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
-  ASSERT_EQ(s.make_reply(position_command(0.3), reply), IiwaReplyNote::kStepClamped);
-  ASSERT_EQ(feed(s, monitoring(2, SessionState::kMonitoringReady)), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(s.make_reply(position_command(0.3), reply), IiwaReplyNote::kMirrored);
+  ASSERT_EQ(feed(s, monitoring(1, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(position_command(0.3), reply), iiwa::ReplyNote::kStepClamped);
+  ASSERT_EQ(feed(s, monitoring(2, SessionState::kMonitoringReady)), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(0.3), reply), iiwa::ReplyNote::kMirrored);
   EXPECT_FALSE(s.commanding());
   MonitoringMessage moved = monitoring(3, SessionState::kCommandingActive);
   moved.ipo_data.joint_position.fill(1.0);
-  ASSERT_EQ(feed(s, moved), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(s.make_reply(position_command(0.3), reply), IiwaReplyNote::kStepClamped);
+  ASSERT_EQ(feed(s, moved), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(0.3), reply), iiwa::ReplyNote::kStepClamped);
   for (double q : reply.command_data.joint_position) {
     EXPECT_NEAR(q, 0.99, 1e-15);  // from 1.0, not from 0.3
     EXPECT_LE(1.0 - q, 0.01);     // the step as the robot computes it, rounding included
@@ -371,53 +371,53 @@ TEST(IiwaSession, LeavingCommandingRestartsFromTheNewIpoPosition) {
 }
 
 TEST(IiwaSession, JointLimitGuardClampsAndNeverPushesFurtherOut) {
-  IiwaSessionConfig c = config();
+  iiwa::SessionConfig c = config();
   c.max_step = 10.0;  // only the limit guard here
-  IiwaSession s(c);
+  iiwa::Session s(c);
   CommandMessage reply;
-  ASSERT_EQ(feed(s, monitoring(1, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(s.make_reply(position_command(3.0), reply), IiwaReplyNote::kLimitClamped);
+  ASSERT_EQ(feed(s, monitoring(1, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(3.0), reply), iiwa::ReplyNote::kLimitClamped);
   for (double q : reply.command_data.joint_position) EXPECT_EQ(q, 2.0);
-  ASSERT_EQ(feed(s, monitoring(2, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(s.make_reply(position_command(-7.0), reply), IiwaReplyNote::kLimitClamped);
+  ASSERT_EQ(feed(s, monitoring(2, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(s.make_reply(position_command(-7.0), reply), iiwa::ReplyNote::kLimitClamped);
   for (double q : reply.command_data.joint_position) EXPECT_EQ(q, -2.0);
   EXPECT_EQ(s.faults(), 2u);
 
   // The robot's own IPO position beyond the upper limit: commanding starts there (no jump
   // onto the limit), may not go further out, may come back.
-  IiwaSessionConfig tight = config();  // max_step 0.01
+  iiwa::SessionConfig tight = config();  // max_step 0.01
   tight.upper_limit.fill(0.25);
-  IiwaSession t(tight);
+  iiwa::Session t(tight);
   MonitoringMessage beyond = monitoring(1, SessionState::kCommandingActive);
   beyond.ipo_data.joint_position.fill(0.3);
-  ASSERT_EQ(feed(t, beyond), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(t.make_reply(position_command(0.4), reply), IiwaReplyNote::kLimitClamped);
+  ASSERT_EQ(feed(t, beyond), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(t.make_reply(position_command(0.4), reply), iiwa::ReplyNote::kLimitClamped);
   for (double q : reply.command_data.joint_position) EXPECT_EQ(q, 0.3);
   beyond.header.sequence_counter = 2;
-  ASSERT_EQ(feed(t, beyond), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(t.make_reply(position_command(0.295), reply), IiwaReplyNote::kAsCommanded);
+  ASSERT_EQ(feed(t, beyond), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(t.make_reply(position_command(0.295), reply), iiwa::ReplyNote::kAsCommanded);
   for (double q : reply.command_data.joint_position) EXPECT_EQ(q, 0.295);
   // The same below the lower limit.
-  IiwaSessionConfig low = config();
+  iiwa::SessionConfig low = config();
   low.lower_limit.fill(-0.25);
-  IiwaSession u(low);
+  iiwa::Session u(low);
   beyond.ipo_data.joint_position.fill(-0.3);
-  ASSERT_EQ(feed(u, beyond), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(u.make_reply(position_command(-0.4), reply), IiwaReplyNote::kLimitClamped);
+  ASSERT_EQ(feed(u, beyond), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(u.make_reply(position_command(-0.4), reply), iiwa::ReplyNote::kLimitClamped);
   for (double q : reply.command_data.joint_position) EXPECT_EQ(q, -0.3);
 }
 
 TEST(IiwaSession, NoNanOrInfinityEverReachesTheWire) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
-  ASSERT_EQ(feed(s, monitoring(1, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
-  ASSERT_EQ(s.make_reply(position_command(ipo_array()), reply), IiwaReplyNote::kAsCommanded);
-  const IiwaJointArray held = s.last_sent_position();
+  ASSERT_EQ(feed(s, monitoring(1, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(position_command(ipo_array()), reply), iiwa::ReplyNote::kAsCommanded);
+  const iiwa::JointArray held = s.last_sent_position();
   for (const double bad : {kNaN, kInf, -kInf}) {
-    JointCommand<kIiwaJoints> c = position_command(held);
+    JointCommand<iiwa::kJoints> c = position_command(held);
     c.position[4] = bad;
-    ASSERT_EQ(feed(s, monitoring(s.replies() + 1, SessionState::kCommandingActive)), IiwaMessageNote::kReplyDue);
-    EXPECT_EQ(s.make_reply(c, reply), IiwaReplyNote::kNotFinite);
+    ASSERT_EQ(feed(s, monitoring(s.replies() + 1, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+    EXPECT_EQ(s.make_reply(c, reply), iiwa::ReplyNote::kNotFinite);
     const CommandMessage wire = on_the_wire(reply);
     EXPECT_EQ(wire.command_data.joint_position, held);  // every joint held, not only joint 4
   }
@@ -426,31 +426,31 @@ TEST(IiwaSession, NoNanOrInfinityEverReachesTheWire) {
   const std::uint32_t replies = s.replies();
   MonitoringMessage nan_ipo = monitoring(100, SessionState::kCommandingActive);
   nan_ipo.ipo_data.joint_position[2] = kNaN;
-  EXPECT_EQ(feed(s, nan_ipo), IiwaMessageNote::kIncomplete);
-  EXPECT_EQ(s.make_reply(position_command(held), reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(feed(s, nan_ipo), iiwa::MessageNote::kIncomplete);
+  EXPECT_EQ(s.make_reply(position_command(held), reply), iiwa::ReplyNote::kNotDue);
   MonitoringMessage inf_mirror = monitoring(101, SessionState::kMonitoringReady);
   inf_mirror.monitor_data.commanded_joint_position[0] = kInf;
-  EXPECT_EQ(feed(s, inf_mirror), IiwaMessageNote::kIncomplete);
-  EXPECT_EQ(s.make_reply(position_command(held), reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(feed(s, inf_mirror), iiwa::MessageNote::kIncomplete);
+  EXPECT_EQ(s.make_reply(position_command(held), reply), iiwa::ReplyNote::kNotDue);
   EXPECT_EQ(s.replies(), replies);
   EXPECT_EQ(s.incomplete_messages(), 2u);
 }
 
 TEST(IiwaSession, MessagesLackingWhatTheStateNeedsGetNoReply) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
   MonitoringMessage no_ipo = monitoring(1, SessionState::kCommandingWait);
   no_ipo.has_ipo_data = false;
-  EXPECT_EQ(feed(s, no_ipo), IiwaMessageNote::kIncomplete);
+  EXPECT_EQ(feed(s, no_ipo), iiwa::MessageNote::kIncomplete);
   MonitoringMessage no_mirror = monitoring(2, SessionState::kMonitoringWait);
   no_mirror.monitor_data.has_commanded_joint_position = false;
-  EXPECT_EQ(feed(s, no_mirror), IiwaMessageNote::kIncomplete);
+  EXPECT_EQ(feed(s, no_mirror), iiwa::MessageNote::kIncomplete);
   MonitoringMessage no_connection = monitoring(3, SessionState::kMonitoringWait);
   no_connection.has_connection_info = false;
-  EXPECT_EQ(feed(s, no_connection), IiwaMessageNote::kIncomplete);
+  EXPECT_EQ(feed(s, no_connection), iiwa::MessageNote::kIncomplete);
   MonitoringMessage unknown_state = monitoring(4, static_cast<SessionState>(9));
-  EXPECT_EQ(feed(s, unknown_state), IiwaMessageNote::kIncomplete);
-  EXPECT_EQ(s.make_reply(position_command(0.0), reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(feed(s, unknown_state), iiwa::MessageNote::kIncomplete);
+  EXPECT_EQ(s.make_reply(position_command(0.0), reply), iiwa::ReplyNote::kNotDue);
   EXPECT_EQ(s.incomplete_messages(), 4u);
   EXPECT_EQ(s.replies(), 0u);
 }
@@ -460,50 +460,50 @@ TEST(IiwaSession, MessagesLackingWhatTheStateNeedsGetNoReply) {
 TEST(IiwaSession, TorqueAndWrenchModesCarryTheirFields) {
   CommandMessage reply;
   {  // TORQUE: zero torque while waiting, the controller's (clamped) torque when active.
-    IiwaSession s(config());  // max_torque 50 Nm
+    iiwa::Session s(config());  // max_torque 50 Nm
     ASSERT_EQ(feed(s, monitoring(1000, SessionState::kCommandingWait, ClientCommandMode::kTorque)),
-              IiwaMessageNote::kReplyDue);
-    JointCommand<kIiwaJoints> c = position_command(s.ipo_position());
+              iiwa::MessageNote::kReplyDue);
+    JointCommand<iiwa::kJoints> c = position_command(s.ipo_position());
     c.torque = {1.0, -2.0, 3.0, -4.0, 5.0, -6.0, 7.0};
-    ASSERT_EQ(s.make_reply(c, reply), IiwaReplyNote::kIpoPosition);
+    ASSERT_EQ(s.make_reply(c, reply), iiwa::ReplyNote::kIpoPosition);
     CommandMessage wire = on_the_wire(reply);
     ASSERT_TRUE(wire.command_data.has_joint_position && wire.command_data.has_joint_torque);
     for (double t : wire.command_data.joint_torque) EXPECT_EQ(t, 0.0);
     EXPECT_EQ(encoded(reply).size(), 144u);  // WIRE.md: position + torque
     ASSERT_EQ(feed(s, monitoring(1001, SessionState::kCommandingActive, ClientCommandMode::kTorque)),
-              IiwaMessageNote::kReplyDue);
-    ASSERT_EQ(s.make_reply(c, reply), IiwaReplyNote::kAsCommanded);
+              iiwa::MessageNote::kReplyDue);
+    ASSERT_EQ(s.make_reply(c, reply), iiwa::ReplyNote::kAsCommanded);
     wire = on_the_wire(reply);
     EXPECT_EQ(wire.command_data.joint_torque, c.torque);
     expect_positions(wire.command_data.joint_position, ipo_at, "TORQUE position");
     c.torque[5] = 80.0;
     ASSERT_EQ(feed(s, monitoring(1002, SessionState::kCommandingActive, ClientCommandMode::kTorque)),
-              IiwaMessageNote::kReplyDue);
-    ASSERT_EQ(s.make_reply(c, reply), IiwaReplyNote::kTorqueClamped);
+              iiwa::MessageNote::kReplyDue);
+    ASSERT_EQ(s.make_reply(c, reply), iiwa::ReplyNote::kTorqueClamped);
     EXPECT_EQ(reply.command_data.joint_torque[5], 50.0);
     EXPECT_EQ(reply.command_data.joint_torque[6], 7.0);
     // A torque set point (CommandMode kTorque): the position is held, the torque sent.
-    JointCommand<kIiwaJoints> torque_only;
+    JointCommand<iiwa::kJoints> torque_only;
     torque_only.mode = CommandMode::kTorque;
     torque_only.torque.fill(-3.0);
     ASSERT_EQ(feed(s, monitoring(1003, SessionState::kCommandingActive, ClientCommandMode::kTorque)),
-              IiwaMessageNote::kReplyDue);
-    ASSERT_EQ(s.make_reply(torque_only, reply), IiwaReplyNote::kHeld);
+              iiwa::MessageNote::kReplyDue);
+    ASSERT_EQ(s.make_reply(torque_only, reply), iiwa::ReplyNote::kHeld);
     for (double t : reply.command_data.joint_torque) EXPECT_EQ(t, -3.0);
     expect_positions(reply.command_data.joint_position, ipo_at, "held under a torque set point");
     // A NaN torque: zero torque, position held.
     torque_only.torque[1] = kNaN;
     ASSERT_EQ(feed(s, monitoring(1004, SessionState::kCommandingActive, ClientCommandMode::kTorque)),
-              IiwaMessageNote::kReplyDue);
-    ASSERT_EQ(s.make_reply(torque_only, reply), IiwaReplyNote::kNotFinite);
+              iiwa::MessageNote::kReplyDue);
+    ASSERT_EQ(s.make_reply(torque_only, reply), iiwa::ReplyNote::kNotFinite);
     ASSERT_TRUE(reply.command_data.has_joint_torque);
     for (double t : reply.command_data.joint_torque) EXPECT_EQ(t, 0.0);
   }
   {  // WRENCH: a six-element wrench in every commanding reply.
-    IiwaSession s(config());
+    iiwa::Session s(config());
     for (const SessionState state : {SessionState::kCommandingWait, SessionState::kCommandingActive}) {
       ASSERT_EQ(feed(s, monitoring(1000 + static_cast<std::uint32_t>(state), state, ClientCommandMode::kWrench)),
-                IiwaMessageNote::kReplyDue);
+                iiwa::MessageNote::kReplyDue);
       (void)s.make_reply(position_command(s.ipo_position()), reply);
       const CommandMessage wire = on_the_wire(reply);
       ASSERT_TRUE(wire.command_data.has_joint_position);
@@ -514,10 +514,10 @@ TEST(IiwaSession, TorqueAndWrenchModesCarryTheirFields) {
     }
   }
   {  // POSITION: the joint position alone.
-    IiwaSession s(config());
+    iiwa::Session s(config());
     ASSERT_EQ(feed(s, monitoring(1000, SessionState::kCommandingActive, ClientCommandMode::kPosition)),
-              IiwaMessageNote::kReplyDue);
-    JointCommand<kIiwaJoints> c = position_command(s.ipo_position());
+              iiwa::MessageNote::kReplyDue);
+    JointCommand<iiwa::kJoints> c = position_command(s.ipo_position());
     c.torque.fill(5.0);  // feed-forward the POSITION mode has no field for
     (void)s.make_reply(c, reply);
     EXPECT_FALSE(reply.command_data.has_joint_torque);
@@ -529,12 +529,12 @@ TEST(IiwaSession, TorqueAndWrenchModesCarryTheirFields) {
 // ---- What reaches the controller ----------------------------------------------------------
 
 TEST(IiwaSession, ExposesTheMeasuredStateToTheController) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   EXPECT_FALSE(s.joint_state().valid);
   EXPECT_EQ(s.joint_state().check(0, kMs), SampleStatus::kInvalid);
   ASSERT_EQ(feed(s, monitoring(4321, SessionState::kCommandingActive, ClientCommandMode::kTorque, 2, 5), 77 * kMs),
-            IiwaMessageNote::kNoReplyDue);  // the first of two
-  const JointState<kIiwaJoints>& q = s.joint_state();
+            iiwa::MessageNote::kNoReplyDue);  // the first of two
+  const JointState<iiwa::kJoints>& q = s.joint_state();
   EXPECT_TRUE(q.valid);
   EXPECT_EQ(q.stamp_ns, 77 * kMs);
   EXPECT_TRUE(q.has(kJointPosition) && q.has(kJointTorque) && q.has(kJointExternalTorque));
@@ -590,91 +590,91 @@ TEST(IiwaSession, ExposesTheMeasuredStateToTheController) {
 // ---- The network's faults ------------------------------------------------------------------
 
 TEST(IiwaSession, DuplicatesAndReorderedMessagesAreIgnored) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
-  ASSERT_EQ(feed(s, monitoring(500, SessionState::kMonitoringReady), 1), IiwaMessageNote::kReplyDue);
-  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  ASSERT_EQ(feed(s, monitoring(500, SessionState::kMonitoringReady), 1), iiwa::MessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kMirrored);
   MonitoringMessage old = monitoring(500, SessionState::kMonitoringReady);
   old.monitor_data.measured_joint_position.fill(9.0);
-  EXPECT_EQ(feed(s, old, 2), IiwaMessageNote::kStale);  // a duplicate
+  EXPECT_EQ(feed(s, old, 2), iiwa::MessageNote::kStale);  // a duplicate
   old.header.sequence_counter = 499;
-  EXPECT_EQ(feed(s, old, 3), IiwaMessageNote::kStale);  // arrived after its successor
-  old.header.sequence_counter = 500 - IiwaSession::kReorderWindow;
-  EXPECT_EQ(feed(s, old, 4), IiwaMessageNote::kStale);
-  EXPECT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(feed(s, old, 3), iiwa::MessageNote::kStale);  // arrived after its successor
+  old.header.sequence_counter = 500 - iiwa::Session::kReorderWindow;
+  EXPECT_EQ(feed(s, old, 4), iiwa::MessageNote::kStale);
+  EXPECT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kNotDue);
   EXPECT_EQ(s.stale_messages(), 3u);
   EXPECT_EQ(s.joint_state().position[0], measured_at(0));  // nothing of them used
   EXPECT_EQ(s.joint_state().stamp_ns, 1);
   // A gap (lost messages) is normal; far behind is a controller that restarted its count.
-  EXPECT_EQ(feed(s, monitoring(510, SessionState::kMonitoringReady), 5), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(feed(s, monitoring(3, SessionState::kMonitoringReady), 6), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(feed(s, monitoring(510, SessionState::kMonitoringReady), 5), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(feed(s, monitoring(3, SessionState::kMonitoringReady), 6), iiwa::MessageNote::kReplyDue);
   EXPECT_EQ(s.resynchronizations(), 1u);
-  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  ASSERT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kMirrored);
   EXPECT_EQ(reply.header.reflected_sequence_counter, 3u);
   EXPECT_EQ(reply.header.sequence_counter, 1u);  // the own counter goes on
 }
 
 TEST(IiwaSession, MalformedDatagramsAreCountedAndChangeNothing) {
-  IiwaSession s(config());
-  ASSERT_EQ(feed(s, monitoring(7, SessionState::kMonitoringReady), 1), IiwaMessageNote::kReplyDue);
+  iiwa::Session s(config());
+  ASSERT_EQ(feed(s, monitoring(7, SessionState::kMonitoringReady), 1), iiwa::MessageNote::kReplyDue);
   Bytes bytes = encoded(monitoring(8, SessionState::kCommandingActive));
   bytes.resize(bytes.size() - 3);  // truncated
-  EXPECT_EQ(s.on_datagram(bytes.data(), bytes.size(), 2), IiwaMessageNote::kMalformed);
+  EXPECT_EQ(s.on_datagram(bytes.data(), bytes.size(), 2), iiwa::MessageNote::kMalformed);
   EXPECT_EQ(s.last_decode_status(), DecodeStatus::kOverlongLength);  // ipoData's length runs past the end
   CommandMessage command;
   command.header = {kCommandMessageId, 1, 2};
   const Bytes wrong_kind = encoded(command);
-  EXPECT_EQ(s.on_datagram(wrong_kind.data(), wrong_kind.size(), 3), IiwaMessageNote::kMalformed);
+  EXPECT_EQ(s.on_datagram(wrong_kind.data(), wrong_kind.size(), 3), iiwa::MessageNote::kMalformed);
   EXPECT_EQ(s.last_decode_status(), DecodeStatus::kWrongMessageId);
   EXPECT_EQ(s.malformed_datagrams(), 2u);
   EXPECT_EQ(s.session_state(), SessionState::kMonitoringReady);
   EXPECT_EQ(s.joint_state().stamp_ns, 1);
   // The reply due to message 7 is still due, and still answers 7.
   CommandMessage reply;
-  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  ASSERT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kMirrored);
   EXPECT_EQ(reply.header.reflected_sequence_counter, 7u);
 }
 
 // After the connection-loss silence the controller may have restarted, counting anew: a
 // counter a few behind the last one is a new session, not a reordered datagram.
 TEST(IiwaSession, AfterTheLossSilenceACounterBehindStartsANewSession) {
-  IiwaSession s(config());  // lost after 3 periods of 1 ms
+  iiwa::Session s(config());  // lost after 3 periods of 1 ms
   CommandMessage reply;
-  ASSERT_EQ(feed(s, monitoring(40, SessionState::kMonitoringReady), 10 * kMs), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(feed(s, monitoring(38, SessionState::kMonitoringReady), 12 * kMs), IiwaMessageNote::kStale);
-  ASSERT_EQ(feed(s, monitoring(5, SessionState::kMonitoringReady), 14 * kMs), IiwaMessageNote::kReplyDue);
-  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  ASSERT_EQ(feed(s, monitoring(40, SessionState::kMonitoringReady), 10 * kMs), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(feed(s, monitoring(38, SessionState::kMonitoringReady), 12 * kMs), iiwa::MessageNote::kStale);
+  ASSERT_EQ(feed(s, monitoring(5, SessionState::kMonitoringReady), 14 * kMs), iiwa::MessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kMirrored);
   EXPECT_EQ(reply.header.reflected_sequence_counter, 5u);
   EXPECT_EQ(s.stale_messages(), 1u);
-  EXPECT_EQ(feed(s, monitoring(4, SessionState::kMonitoringReady), 15 * kMs), IiwaMessageNote::kStale);  // and then counts on
+  EXPECT_EQ(feed(s, monitoring(4, SessionState::kMonitoringReady), 15 * kMs), iiwa::MessageNote::kStale);  // and then counts on
   EXPECT_EQ(s.resynchronizations(), 1u);
   // A counter ahead after the silence (the loop stalled, the controller went on) keeps the
   // multiplier's phase: 2 due messages apart whatever the gap.
-  IiwaSession p(config());
+  iiwa::Session p(config());
   const auto message = [](std::uint32_t sequence) {
     return monitoring(sequence, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 2);
   };
-  EXPECT_EQ(feed(p, message(1), 0), IiwaMessageNote::kNoReplyDue);
-  EXPECT_EQ(feed(p, message(2), 1 * kMs), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(feed(p, message(3), 40 * kMs), IiwaMessageNote::kNoReplyDue);
-  EXPECT_EQ(feed(p, message(4), 40 * kMs), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(feed(p, message(1), 0), iiwa::MessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(p, message(2), 1 * kMs), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(feed(p, message(3), 40 * kMs), iiwa::MessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(p, message(4), 40 * kMs), iiwa::MessageNote::kReplyDue);
   EXPECT_EQ(p.resynchronizations(), 0u);
 }
 
 TEST(IiwaSession, ConnectionLossAfterTheConfiguredSendPeriods) {
-  IiwaSession s(config());  // lost after 3 periods
+  iiwa::Session s(config());  // lost after 3 periods
   EXPECT_TRUE(s.connection_lost(0));  // nothing received yet
   ASSERT_EQ(feed(s, monitoring(1, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 1, 5), 100 * kMs),
-            IiwaMessageNote::kReplyDue);
+            iiwa::MessageNote::kReplyDue);
   EXPECT_FALSE(s.connection_lost(100 * kMs));
   EXPECT_FALSE(s.connection_lost(115 * kMs));  // 3 periods of 5 ms: not yet
   EXPECT_TRUE(s.connection_lost(115 * kMs + 1));
   // Stale or malformed datagrams do not count as the controller being there.
-  EXPECT_EQ(feed(s, monitoring(1, SessionState::kMonitoringReady), 114 * kMs), IiwaMessageNote::kStale);
+  EXPECT_EQ(feed(s, monitoring(1, SessionState::kMonitoringReady), 114 * kMs), iiwa::MessageNote::kStale);
   EXPECT_TRUE(s.connection_lost(116 * kMs));
   // A fresh message restores it.
   ASSERT_EQ(feed(s, monitoring(2, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 1, 5), 130 * kMs),
-            IiwaMessageNote::kReplyDue);
+            iiwa::MessageNote::kReplyDue);
   EXPECT_FALSE(s.connection_lost(131 * kMs));
 }
 
@@ -684,16 +684,16 @@ TEST(IiwaSession, RandomSessionsKeepEveryInvariant) {
   std::mt19937_64 rng(20240606);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::uniform_int_distribution<int> pick(0, 99);
-  const IiwaSessionConfig c = config();
+  const iiwa::SessionConfig c = config();
   int active_replies = 0;
   for (int run = 0; run < 20; ++run) {
-    IiwaSession s(c);
+    iiwa::Session s(c);
     CommandMessage reply;
     std::uint32_t sequence = static_cast<std::uint32_t>(rng());
     SessionState state = SessionState::kMonitoringWait;
-    IiwaJointArray ipo{};
+    iiwa::JointArray ipo{};
     for (auto& q : ipo) q = 2.5 * unit(rng);  // sometimes beyond the +-2 rad limits
-    IiwaJointArray previous{};
+    iiwa::JointArray previous{};
     bool was_active = false;
     std::uint32_t own = 0;
     for (int i = 0; i < 500; ++i) {
@@ -705,22 +705,22 @@ TEST(IiwaSession, RandomSessionsKeepEveryInvariant) {
       m.ipo_data.joint_position = ipo;
       m.monitor_data.commanded_joint_position = ipo;
       sequence += pick(rng) < 10 ? 3u : 1u;  // some lost
-      const IiwaMessageNote note = feed(s, m, i * kMs);
-      ASSERT_EQ(note, state == SessionState::kIdle ? IiwaMessageNote::kNoReplyDue : IiwaMessageNote::kReplyDue);
-      JointCommand<kIiwaJoints> desired = position_command(0.0);
+      const iiwa::MessageNote note = feed(s, m, i * kMs);
+      ASSERT_EQ(note, state == SessionState::kIdle ? iiwa::MessageNote::kNoReplyDue : iiwa::MessageNote::kReplyDue);
+      JointCommand<iiwa::kJoints> desired = position_command(0.0);
       for (auto& q : desired.position) q = pick(rng) < 50 ? 3.0 * unit(rng) : s.last_sent_position()[0];
       if (pick(rng) < 3) desired.position[static_cast<std::size_t>(pick(rng) % 7)] = kNaN;
       if (pick(rng) < 3) desired.mode = CommandMode::kNone;
-      const IiwaReplyNote reply_note = s.make_reply(desired, reply);
+      const iiwa::ReplyNote reply_note = s.make_reply(desired, reply);
       if (state == SessionState::kIdle) {
-        ASSERT_EQ(reply_note, IiwaReplyNote::kNotDue);
+        ASSERT_EQ(reply_note, iiwa::ReplyNote::kNotDue);
         was_active = false;
         continue;
       }
       const CommandMessage wire = on_the_wire(reply);
       ASSERT_EQ(wire.header.sequence_counter, own++);
       ASSERT_EQ(wire.header.reflected_sequence_counter, m.header.sequence_counter);
-      const IiwaJointArray& sent = wire.command_data.joint_position;
+      const iiwa::JointArray& sent = wire.command_data.joint_position;
       for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
         ASSERT_TRUE(std::isfinite(sent[k]));
         if (state != SessionState::kCommandingActive) {
@@ -742,38 +742,38 @@ TEST(IiwaSession, RandomSessionsKeepEveryInvariant) {
 }
 
 TEST(IiwaSessionConfig, ValidatesEveryField) {
-  EXPECT_EQ(validate(config()), IiwaConfigStatus::kOk);
-  IiwaSessionConfig c = config();
+  EXPECT_EQ(validate(config()), iiwa::ConfigStatus::kOk);
+  iiwa::SessionConfig c = config();
   c.lower_limit[3] = 2.5;
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadLimits);
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadLimits);
   c = config();
   c.upper_limit[0] = kNaN;
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadLimits);
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadLimits);
   c = config();
   c.max_step = 0.0;
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadStep);
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadStep);
   c.max_step = kInf;
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadStep);
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadStep);
   c = config();
   c.max_torque[6] = -1.0;
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadTorque);
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadTorque);
   c = config();
   c.lost_after_periods = 0;
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadLossPeriods);
-  EXPECT_STREQ(to_string(IiwaConfigStatus::kBadStep), "max_step not finite or not positive");
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadLossPeriods);
+  EXPECT_STREQ(to_string(iiwa::ConfigStatus::kBadStep), "max_step not finite or not positive");
   c = config();
   c.boolean_outputs[0] = "";
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadIoName);
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadIoName);
   c.boolean_outputs[0] = "Gripper_Close";
   c.boolean_outputs[2] = "Gripper_Close";  // twice
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadIoName);
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadIoName);
   c = config();
   const std::string long_name(kMaxNameLength + 1, 'x');
   c.boolean_inputs[1] = long_name.c_str();
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kBadIoName);
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadIoName);
   const std::string longest(kMaxNameLength, 'x');
   c.boolean_inputs[1] = longest.c_str();
-  EXPECT_EQ(validate(c), IiwaConfigStatus::kOk);
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kOk);
 }
 
 // ---- Digital I/O ----------------------------------------------------------------------------
@@ -793,14 +793,14 @@ FriIOValue boolean_io(const char* name, IODirection direction, std::uint64_t val
 // at its present value, in the configuration's order; inputs are read by name from each
 // accepted message and are absent when it lacks them.
 TEST(IiwaSession, BooleanIoByNameOutputsOnlyWhileCommanding) {
-  IiwaSessionConfig c = config();
+  iiwa::SessionConfig c = config();
   c.boolean_outputs = {"Gripper_Close", nullptr, "Lamp", nullptr};
   c.boolean_inputs = {"Gripper_Closed", "Gripper_Opened", nullptr, nullptr};
-  ASSERT_EQ(validate(c), IiwaConfigStatus::kOk);
-  IiwaSession s(c);
-  EXPECT_EQ(s.set_boolean_output(0, true), IiwaIoStatus::kNotListed);  // no message yet: kept, refused for now
-  EXPECT_EQ(s.set_boolean_output(7, true), IiwaIoStatus::kNotConfigured);  // no such index: ignored
-  EXPECT_EQ(s.set_boolean_output(1, true), IiwaIoStatus::kNotConfigured);  // no name there
+  ASSERT_EQ(validate(c), iiwa::ConfigStatus::kOk);
+  iiwa::Session s(c);
+  EXPECT_EQ(s.set_boolean_output(0, true), iiwa::IoStatus::kNotListed);  // no message yet: kept, refused for now
+  EXPECT_EQ(s.set_boolean_output(7, true), iiwa::IoStatus::kNotConfigured);  // no such index: ignored
+  EXPECT_EQ(s.set_boolean_output(1, true), iiwa::IoStatus::kNotConfigured);  // no name there
   EXPECT_EQ(s.refused_io_writes(), 1u);
   CommandMessage reply;
   std::uint32_t sequence = 1;
@@ -810,7 +810,7 @@ TEST(IiwaSession, BooleanIoByNameOutputsOnlyWhileCommanding) {
     m.monitor_data.read_io_request[1] = boolean_io("Gripper_Closed", IODirection::kInput, 0);
     m.monitor_data.read_io_request[2] = boolean_io("Gripper_Close", IODirection::kOutput, 0);
     m.monitor_data.read_io_request_count = 3;
-    ASSERT_EQ(feed(s, m), IiwaMessageNote::kReplyDue);
+    ASSERT_EQ(feed(s, m), iiwa::MessageNote::kReplyDue);
     (void)s.make_reply(position_command(0.0), reply);
     EXPECT_EQ(on_the_wire(reply).command_data.write_io_request_count, 0u) << "no IO write outside COMMANDING_ACTIVE";
     bool closed = true, opened = false;
@@ -824,7 +824,7 @@ TEST(IiwaSession, BooleanIoByNameOutputsOnlyWhileCommanding) {
   m.monitor_data.read_io_request[1] = boolean_io("Lamp", IODirection::kOutput, 1);
   m.monitor_data.read_io_request[2] = boolean_io("Gripper_Close", IODirection::kOutput, 0);
   m.monitor_data.read_io_request_count = 3;  // Gripper_Opened absent
-  ASSERT_EQ(feed(s, m), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(feed(s, m), iiwa::MessageNote::kReplyDue);
   (void)s.make_reply(position_command(ipo_array()), reply);
   const CommandMessage wire = on_the_wire(reply);
   ASSERT_EQ(wire.command_data.write_io_request_count, 2u);
@@ -850,24 +850,24 @@ TEST(IiwaSession, BooleanIoByNameOutputsOnlyWhileCommanding) {
 // configured output the controller does not list, lists as an input or with another
 // type, never reaches the wire.
 TEST(IiwaSession, WritesOnlyOutputsTheControllersMessageLists) {
-  IiwaSessionConfig c = config();
+  iiwa::SessionConfig c = config();
   c.boolean_outputs = {"Gripper_Close", "Lamp", "Valve", "Horn"};
-  ASSERT_EQ(validate(c), IiwaConfigStatus::kOk);
-  IiwaSession s(c);
+  ASSERT_EQ(validate(c), iiwa::ConfigStatus::kOk);
+  iiwa::Session s(c);
   CommandMessage reply;
   MonitoringMessage m = monitoring(1, SessionState::kCommandingActive);
   m.monitor_data.read_io_request[0] = boolean_io("Lamp", IODirection::kOutput, 0);
   m.monitor_data.read_io_request[1] = boolean_io("Valve", IODirection::kInput, 0);          // an input
   m.monitor_data.read_io_request[2] = boolean_io("Horn", IODirection::kOutput, 0, IOType::kDigital);  // not boolean
   m.monitor_data.read_io_request_count = 3;  // Gripper_Close not listed at all
-  ASSERT_EQ(feed(s, m), IiwaMessageNote::kReplyDue);
-  EXPECT_EQ(s.set_boolean_output(0, true), IiwaIoStatus::kNotListed);
-  EXPECT_EQ(s.set_boolean_output(1, true), IiwaIoStatus::kOk);
-  EXPECT_EQ(s.set_boolean_output(2, true), IiwaIoStatus::kNotAnOutput);
-  EXPECT_EQ(s.set_boolean_output(3, true), IiwaIoStatus::kNotBoolean);
+  ASSERT_EQ(feed(s, m), iiwa::MessageNote::kReplyDue);
+  EXPECT_EQ(s.set_boolean_output(0, true), iiwa::IoStatus::kNotListed);
+  EXPECT_EQ(s.set_boolean_output(1, true), iiwa::IoStatus::kOk);
+  EXPECT_EQ(s.set_boolean_output(2, true), iiwa::IoStatus::kNotAnOutput);
+  EXPECT_EQ(s.set_boolean_output(3, true), iiwa::IoStatus::kNotBoolean);
   EXPECT_EQ(s.refused_io_writes(), 3u);
-  for (const IiwaIoStatus status : {IiwaIoStatus::kOk, IiwaIoStatus::kNotConfigured, IiwaIoStatus::kNotListed,
-                                    IiwaIoStatus::kNotAnOutput, IiwaIoStatus::kNotBoolean})
+  for (const iiwa::IoStatus status : {iiwa::IoStatus::kOk, iiwa::IoStatus::kNotConfigured, iiwa::IoStatus::kNotListed,
+                                    iiwa::IoStatus::kNotAnOutput, iiwa::IoStatus::kNotBoolean})
     EXPECT_STRNE(to_string(status), "unknown");
   (void)s.make_reply(position_command(ipo_array()), reply);
   const CommandMessage wire = on_the_wire(reply);
@@ -877,10 +877,10 @@ TEST(IiwaSession, WritesOnlyOutputsTheControllersMessageLists) {
   EXPECT_EQ(lamp.digital_value, 1u);
   // The next message lists none: nothing written, though Lamp was accepted before.
   MonitoringMessage bare = monitoring(2, SessionState::kCommandingActive);
-  ASSERT_EQ(feed(s, bare), IiwaMessageNote::kReplyDue);
+  ASSERT_EQ(feed(s, bare), iiwa::MessageNote::kReplyDue);
   (void)s.make_reply(position_command(ipo_array()), reply);
   EXPECT_EQ(on_the_wire(reply).command_data.write_io_request_count, 0u);
-  EXPECT_EQ(s.set_boolean_output(1, false), IiwaIoStatus::kNotListed);
+  EXPECT_EQ(s.set_boolean_output(1, false), iiwa::IoStatus::kNotListed);
   EXPECT_EQ(s.refused_io_writes(), 4u);
 }
 
@@ -888,34 +888,34 @@ TEST(IiwaSession, WritesOnlyOutputsTheControllersMessageLists) {
 // session accepted, whatever else happens: a backlog (the next message decoded before the
 // due one was answered), a lost message (the phase stays the controller's), a duplicate.
 TEST(IiwaSession, TheMultiplierPhaseFollowsTheControllersMessages) {
-  IiwaSession s(config());
+  iiwa::Session s(config());
   CommandMessage reply;
   const auto message = [](std::uint32_t sequence) {
     return monitoring(sequence, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 2);
   };
-  EXPECT_EQ(feed(s, message(11)), IiwaMessageNote::kNoReplyDue);
-  EXPECT_EQ(feed(s, message(12)), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(feed(s, message(11)), iiwa::MessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(s, message(12)), iiwa::MessageNote::kReplyDue);
   // A backlog: 13 arrives before 12 was answered. 13 is not due, and 12's reply is gone.
-  EXPECT_EQ(feed(s, message(13)), IiwaMessageNote::kNoReplyDue);
-  EXPECT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kNotDue);
+  EXPECT_EQ(feed(s, message(13)), iiwa::MessageNote::kNoReplyDue);
+  EXPECT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kNotDue);
   EXPECT_EQ(s.skipped_replies(), 1u);
-  ASSERT_EQ(feed(s, message(14)), IiwaMessageNote::kReplyDue);
-  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  ASSERT_EQ(feed(s, message(14)), iiwa::MessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kMirrored);
   EXPECT_EQ(reply.header.reflected_sequence_counter, 14u);
   // 15 and 16 lost: 17 is not due (it opens the window after 16's), 18 is.
-  EXPECT_EQ(feed(s, message(17)), IiwaMessageNote::kNoReplyDue);
-  EXPECT_EQ(feed(s, message(17)), IiwaMessageNote::kStale);  // a duplicate changes nothing
-  ASSERT_EQ(feed(s, message(18)), IiwaMessageNote::kReplyDue);
-  ASSERT_EQ(s.make_reply(JointCommand<kIiwaJoints>{}, reply), IiwaReplyNote::kMirrored);
+  EXPECT_EQ(feed(s, message(17)), iiwa::MessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(s, message(17)), iiwa::MessageNote::kStale);  // a duplicate changes nothing
+  ASSERT_EQ(feed(s, message(18)), iiwa::MessageNote::kReplyDue);
+  ASSERT_EQ(s.make_reply(JointCommand<iiwa::kJoints>{}, reply), iiwa::ReplyNote::kMirrored);
   EXPECT_EQ(reply.header.reflected_sequence_counter, 18u);
-  EXPECT_EQ(feed(s, message(19)), IiwaMessageNote::kNoReplyDue);
-  EXPECT_EQ(feed(s, message(20)), IiwaMessageNote::kReplyDue);
+  EXPECT_EQ(feed(s, message(19)), iiwa::MessageNote::kNoReplyDue);
+  EXPECT_EQ(feed(s, message(20)), iiwa::MessageNote::kReplyDue);
   EXPECT_EQ(s.skipped_replies(), 1u);
   // Across the 32-bit wrap the phase goes on.
-  IiwaSession w(config());
+  iiwa::Session w(config());
   for (std::uint32_t k = 0; k < 8; ++k) {
     const std::uint32_t sequence = 0xFFFFFFFCu + k;
-    EXPECT_EQ(feed(w, message(sequence)), k % 2 == 1 ? IiwaMessageNote::kReplyDue : IiwaMessageNote::kNoReplyDue)
+    EXPECT_EQ(feed(w, message(sequence)), k % 2 == 1 ? iiwa::MessageNote::kReplyDue : iiwa::MessageNote::kNoReplyDue)
         << sequence;
   }
 }
@@ -936,16 +936,16 @@ TEST(IiwaSession, FullCyclesNeverAllocate) {
   for (std::uint32_t i = 0; i < 1000; ++i) {
     datagrams.push_back(encoded(monitoring(i, states[(i / 200) % 5], ClientCommandMode::kTorque)));
   }
-  static IiwaSession s(config());  // static: a few kB, kept off the test's stack
+  static iiwa::Session s(config());  // static: a few kB, kept off the test's stack
   static CommandMessage reply;
   std::array<std::uint8_t, kMaxDatagramSize> out{};
-  JointCommand<kIiwaJoints> desired = position_command(0.2);
+  JointCommand<iiwa::kJoints> desired = position_command(0.2);
   std::size_t sent = 0;
   test::CountingScope scope;
   for (int round = 0; round < 10; ++round) {
     for (std::size_t i = 0; i < datagrams.size(); ++i) {
       (void)s.on_datagram(datagrams[i].data(), datagrams[i].size(), static_cast<std::int64_t>(i) * kMs);
-      if (s.make_reply(desired, reply) == IiwaReplyNote::kNotDue) continue;
+      if (s.make_reply(desired, reply) == iiwa::ReplyNote::kNotDue) continue;
       const EncodeResult r = encode_command(reply, out.data(), out.size());
       sent += r.ok() ? 1 : 0;
     }
@@ -953,6 +953,92 @@ TEST(IiwaSession, FullCyclesNeverAllocate) {
   EXPECT_EQ(scope.allocations(), 0u);
   EXPECT_EQ(sent, 8000u);  // 4 of the 5 states reply
   EXPECT_EQ(s.resynchronizations(), 9u);  // each round starts the controller's counter again
+}
+
+// ---- accepts_commands(): COMMANDING_ACTIVE, safety NORMAL, every drive ACTIVE --------------
+
+// The message of `state` with the RobotInfo a controller sends: 7 joints, the given safety
+// state and every drive in `drives`.
+MonitoringMessage with_robot_info(std::uint32_t sequence, SessionState state, SafetyState safety = SafetyState::kNormal,
+                                  DriveState drives = DriveState::kActive) {
+  MonitoringMessage m = monitoring(sequence, state);
+  m.has_robot_info = true;
+  m.robot_info.has_number_of_joints = true;
+  m.robot_info.number_of_joints = static_cast<std::int32_t>(kIiwaJointCount);
+  m.robot_info.has_safety_state = true;
+  m.robot_info.safety_state = safety;
+  m.robot_info.drive_state.fill(drives);
+  m.robot_info.drive_state_count = kIiwaJointCount;
+  return m;
+}
+
+TEST(IiwaSession, AcceptsCommandsOnlyInCommandingActiveWithSafetyNormalAndEveryDriveActive) {
+  iiwa::Session s(config());
+  std::uint32_t sequence = 1;
+  EXPECT_FALSE(s.accepts_commands());  // nothing received
+  for (SessionState state : {SessionState::kIdle, SessionState::kMonitoringWait, SessionState::kMonitoringReady,
+                             SessionState::kCommandingWait}) {
+    (void)feed(s, with_robot_info(sequence++, state));
+    EXPECT_FALSE(s.accepts_commands()) << "session state " << static_cast<int>(state);
+  }
+  ASSERT_EQ(feed(s, with_robot_info(sequence++, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+  EXPECT_TRUE(s.accepts_commands());
+  // Each safety stop, then NORMAL again.
+  for (SafetyState stop : {SafetyState::kStop0, SafetyState::kStop1, SafetyState::kStop2}) {
+    ASSERT_EQ(feed(s, with_robot_info(sequence++, SessionState::kCommandingActive, stop)), iiwa::MessageNote::kReplyDue);
+    EXPECT_FALSE(s.accepts_commands()) << "safety state " << static_cast<int>(stop);
+    ASSERT_EQ(feed(s, with_robot_info(sequence++, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+    EXPECT_TRUE(s.accepts_commands());
+  }
+  // Every drive OFF or TRANSITIONING, and a single drive of the seven not ACTIVE.
+  for (DriveState drives : {DriveState::kOff, DriveState::kTransitioning}) {
+    ASSERT_EQ(feed(s, with_robot_info(sequence++, SessionState::kCommandingActive, SafetyState::kNormal, drives)),
+              iiwa::MessageNote::kReplyDue);
+    EXPECT_FALSE(s.accepts_commands()) << "drives " << static_cast<int>(drives);
+    for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
+      MonitoringMessage m = with_robot_info(sequence++, SessionState::kCommandingActive);
+      m.robot_info.drive_state[k] = drives;
+      ASSERT_EQ(feed(s, m), iiwa::MessageNote::kReplyDue);
+      EXPECT_FALSE(s.accepts_commands()) << "drive " << k << " in " << static_cast<int>(drives);
+    }
+  }
+  // A message that cannot say: no RobotInfo, no safety state, six drive states.
+  ASSERT_EQ(feed(s, monitoring(sequence++, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+  EXPECT_FALSE(s.accepts_commands()) << "no RobotInfo";
+  MonitoringMessage no_safety = with_robot_info(sequence++, SessionState::kCommandingActive);
+  no_safety.robot_info.has_safety_state = false;
+  ASSERT_EQ(feed(s, no_safety), iiwa::MessageNote::kReplyDue);
+  EXPECT_FALSE(s.accepts_commands()) << "no safety state";
+  MonitoringMessage six_drives = with_robot_info(sequence++, SessionState::kCommandingActive);
+  six_drives.robot_info.drive_state_count = kIiwaJointCount - 1;
+  ASSERT_EQ(feed(s, six_drives), iiwa::MessageNote::kReplyDue);
+  EXPECT_FALSE(s.accepts_commands()) << "six drive states";
+  // A stale message does not count: the newest accepted one decides.
+  ASSERT_EQ(feed(s, with_robot_info(sequence++, SessionState::kCommandingActive)), iiwa::MessageNote::kReplyDue);
+  ASSERT_TRUE(s.accepts_commands());
+  ASSERT_EQ(feed(s, with_robot_info(sequence - 2, SessionState::kCommandingActive, SafetyState::kStop1)),
+            iiwa::MessageNote::kStale);
+  EXPECT_TRUE(s.accepts_commands());
+  // Leaving COMMANDING_ACTIVE ends it, whatever RobotInfo says.
+  (void)feed(s, with_robot_info(sequence++, SessionState::kMonitoringReady));
+  EXPECT_FALSE(s.accepts_commands());
+}
+
+// The controller's own messages (the golden file, as KUKA's controller sent them): its
+// COMMANDING_ACTIVE message accepts commands, its MONITORING_WAIT one does not.
+TEST(IiwaSessionGolden, TheControllersCommandingActiveMessageAcceptsCommands) {
+  CONCERTO_REQUIRE_SHARED_FILE(path, test::kFriGoldenFile);
+  const std::vector<test::GoldenDatagram> monitors = test::golden_of_kind(test::read_golden(path), true);
+  ASSERT_EQ(monitors.size(), 2u);
+  int active = 0;
+  for (const test::GoldenDatagram& d : monitors) {
+    iiwa::Session s(config());
+    (void)s.on_datagram(d.bytes.data(), d.bytes.size(), 0);
+    const bool is_active = d.session_state_name() == "COMMANDING_ACTIVE";
+    EXPECT_EQ(s.accepts_commands(), is_active) << d.label;
+    active += is_active ? 1 : 0;
+  }
+  EXPECT_EQ(active, 1);
 }
 
 }  // namespace

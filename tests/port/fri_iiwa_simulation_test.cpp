@@ -1,6 +1,6 @@
 // Full Sunrise FRI sessions over loopback UDP: the simulated controller (SimulatedSunrise)
 // walks MONITORING_WAIT, MONITORING_READY, COMMANDING_WAIT, COMMANDING_ACTIVE and IDLE and
-// checks every reply; the client is UdpEndpoint + IiwaSession in its own thread, clocked by
+// checks every reply; the client is UdpEndpoint + iiwa::Session in its own thread, clocked by
 // the controller's packets, commanding a 0.3 rad step the session must turn into steps of
 // at most 2 mrad. With loss, bursts of 5 lost, duplicates, reordering, garbled datagrams
 // and a stranger: no contract violation, no jump, every burst detected as a lost
@@ -40,7 +40,7 @@ std::int64_t monotonic_ns() {
   return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
-IiwaJointArray start_position() { return {0.1, -0.4, 0.2, 1.2, -0.3, 0.5, 0.0}; }
+iiwa::JointArray start_position() { return {0.1, -0.4, 0.2, 1.2, -0.3, 0.5, 0.0}; }
 
 // A client's endpoint on an ephemeral port of 127.0.0.1, hearing 127.0.0.1 (the simulator's
 // port is set once it has one).
@@ -71,31 +71,31 @@ struct ClientLog {
 class Client {
  public:
   explicit Client(const ClientOptions& options) : options_(options) {
-    IiwaSessionConfig c;
+    iiwa::SessionConfig c;
     c.lower_limit.fill(-2.9);
     c.upper_limit.fill(2.9);
     c.max_step = kMaxStep;
     c.max_torque.fill(20.0);
     c.lost_after_periods = 3;
-    session_ = std::make_unique<IiwaSession>(c);
+    session_ = std::make_unique<iiwa::Session>(c);
   }
 
   // On an ephemeral port; the controller's port follows once the simulator has one.
   UdpStatus open() { return open_loopback(endpoint_); }
   void accept_controller_port(std::uint16_t port) { endpoint_.set_controller_port(port); }
   [[nodiscard]] std::uint16_t port() const { return endpoint_.bound_port(); }
-  [[nodiscard]] const IiwaSession& session() const { return *session_; }
+  [[nodiscard]] const iiwa::Session& session() const { return *session_; }
   [[nodiscard]] const UdpEndpoint& endpoint() const { return endpoint_; }
   [[nodiscard]] const ClientLog& log() const { return log_; }
 
   void run(const std::atomic<bool>& stop) {
-    IiwaSession& s = *session_;
+    iiwa::Session& s = *session_;
     std::array<std::uint8_t, kMaxDatagramSize> in{};
     std::array<std::uint8_t, kMaxDatagramSize> out{};
     CommandMessage reply;
     bool lost = false;
     bool started = false;
-    IiwaJointArray start{};
+    iiwa::JointArray start{};
     int commanding_replies = 0;
     while (!stop.load()) {
       const std::int64_t period_ns = static_cast<std::int64_t>(s.send_period_ms()) * 1'000'000;
@@ -109,18 +109,18 @@ class Client {
       const UdpStatus status = endpoint_.receive(in.data(), in.size(), size, timeout_ms);
       const std::int64_t now = monotonic_ns();
       if (status == UdpStatus::kOk) {
-        const IiwaMessageNote note = s.on_datagram(in.data(), size, now);
+        const iiwa::MessageNote note = s.on_datagram(in.data(), size, now);
         if (lost && !s.connection_lost(now)) {
           lost = false;
           ++log_.recoveries;
         }
-        if (note == IiwaMessageNote::kReplyDue) {
+        if (note == iiwa::MessageNote::kReplyDue) {
           if (s.session_state() != SessionState::kCommandingActive) started = false;
           if (s.session_state() == SessionState::kCommandingActive && !started) {
             start = s.ipo_position();  // the controller's command starts where the robot is
             started = true;
           }
-          JointCommand<kIiwaJoints> desired;
+          JointCommand<iiwa::kJoints> desired;
           desired.mode = CommandMode::kPosition;
           desired.position = start;
           const bool back = options_.reverse_after > 0 && commanding_replies >= options_.reverse_after;
@@ -149,7 +149,7 @@ class Client {
 
  private:
   ClientOptions options_;
-  std::unique_ptr<IiwaSession> session_;  // a few kB: off the stack
+  std::unique_ptr<iiwa::Session> session_;  // a few kB: off the stack
   UdpEndpoint endpoint_;
   ClientLog log_;
 };
@@ -184,16 +184,16 @@ void connect_endpoint(UdpEndpoint& endpoint, SimulatedSunrise& sim, SimulatedSun
 // A client loop around the session until `stop`: each message due a reply gets one that
 // holds the arm where it is; before(session) runs first, edit(reply) before it is encoded.
 template <class Before, class Edit>
-void serve(UdpEndpoint& endpoint, IiwaSession& session, const std::atomic<bool>& stop, Before&& before, Edit&& edit) {
+void serve(UdpEndpoint& endpoint, iiwa::Session& session, const std::atomic<bool>& stop, Before&& before, Edit&& edit) {
   std::array<std::uint8_t, kMaxDatagramSize> in{};
   std::array<std::uint8_t, kMaxDatagramSize> out{};
   auto reply = std::make_unique<CommandMessage>();
   while (!stop.load()) {
     std::size_t size = 0;
     if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
-    if (session.on_datagram(in.data(), size, monotonic_ns()) != IiwaMessageNote::kReplyDue) continue;
+    if (session.on_datagram(in.data(), size, monotonic_ns()) != iiwa::MessageNote::kReplyDue) continue;
     before(session);
-    JointCommand<kIiwaJoints> hold;
+    JointCommand<iiwa::kJoints> hold;
     hold.mode = CommandMode::kPosition;
     hold.position = session.commanding() ? session.last_sent_position() : session.ipo_position();
     (void)session.make_reply(hold, *reply);
@@ -203,8 +203,8 @@ void serve(UdpEndpoint& endpoint, IiwaSession& session, const std::atomic<bool>&
   }
 }
 
-IiwaSessionConfig loop_session_config() {
-  IiwaSessionConfig sc;
+iiwa::SessionConfig loop_session_config() {
+  iiwa::SessionConfig sc;
   sc.lower_limit.fill(-2.9);
   sc.upper_limit.fill(2.9);
   sc.max_torque.fill(20.0);
@@ -256,7 +256,7 @@ TEST(IiwaSimulation, ACleanSessionWalksEveryStateAndReachesTheTarget) {
   EXPECT_EQ(client.log().reply_failures, 0);
   // 0.3 rad at 2 mrad per reply: 150 replies; the robot ends at the target, the other
   // joints where they started.
-  const IiwaJointArray start = start_position();
+  const iiwa::JointArray start = start_position();
   EXPECT_NEAR(r.final_position[0], start[0] + kTargetStep, 1e-12);
   for (std::size_t k = 1; k < kIiwaJointCount; ++k) EXPECT_EQ(r.final_position[k], start[k]) << k;
   EXPECT_GT(r.max_active_delta, 0.999 * kMaxStep);  // it did move at the limit
@@ -428,18 +428,18 @@ TEST(IiwaSimulation, BooleanIoTravelsBothWaysAndIsCheckedAgainstTheConfiguration
     c.boolean_outputs[0] = "Gripper_Close";
     c.boolean_inputs[0] = "Gripper_Closed";
     connect_endpoint(endpoint, sim, c);
-    IiwaSessionConfig sc = loop_session_config();
+    iiwa::SessionConfig sc = loop_session_config();
     sc.boolean_outputs[0] = output_name;
     sc.boolean_inputs[0] = "Gripper_Closed";
-    ASSERT_EQ(validate(sc), IiwaConfigStatus::kOk);
-    auto session = std::make_unique<IiwaSession>(sc);
+    ASSERT_EQ(validate(sc), iiwa::ConfigStatus::kOk);
+    auto session = std::make_unique<iiwa::Session>(sc);
     std::atomic<bool> stop{false};
     int input_seen_high = 0;
-    IiwaIoStatus last_status = IiwaIoStatus::kOk;
+    iiwa::IoStatus last_status = iiwa::IoStatus::kOk;
     std::thread client([&] {
       serve(
           endpoint, *session, stop,
-          [&](IiwaSession& s) {
+          [&](iiwa::Session& s) {
             bool closed = false;
             if (s.boolean_input(0, closed) && closed) ++input_seen_high;
             // From the start: the session holds it back until commanding, and refuses it
@@ -456,7 +456,7 @@ TEST(IiwaSimulation, BooleanIoTravelsBothWaysAndIsCheckedAgainstTheConfiguration
       EXPECT_EQ(r.observations(), 0u) << r.first_observation.data();
       EXPECT_EQ(arm.max_outputs, 1u);
       EXPECT_GT(input_seen_high, 50) << "the input follows the output through the monitoring messages";
-      EXPECT_EQ(last_status, IiwaIoStatus::kOk);
+      EXPECT_EQ(last_status, iiwa::IoStatus::kOk);
       EXPECT_EQ(session->refused_io_writes(), 0u);
     } else {
       // The controller lists no such output: the session refuses the write, nothing of it
@@ -464,7 +464,7 @@ TEST(IiwaSimulation, BooleanIoTravelsBothWaysAndIsCheckedAgainstTheConfiguration
       EXPECT_EQ(r.violations(), 0u) << r.first_violation.data();
       EXPECT_EQ(r.observations(), 0u) << r.first_observation.data();
       EXPECT_EQ(arm.max_outputs, 0u) << "a refused write changes no output";
-      EXPECT_EQ(last_status, IiwaIoStatus::kNotListed);
+      EXPECT_EQ(last_status, iiwa::IoStatus::kNotListed);
       EXPECT_EQ(session->refused_io_writes(), r.replies);  // one refused write per reply made
       EXPECT_EQ(r.replies, 75u);
     }
@@ -483,11 +483,11 @@ TEST(IiwaSimulation, TheSimulatorRefusesIoWritesItCannotApply) {
   c.arm = &arm;
   c.boolean_outputs[0] = "Gripper_Close";
   connect_endpoint(endpoint, sim, c);
-  auto session = std::make_unique<IiwaSession>(loop_session_config());
+  auto session = std::make_unique<iiwa::Session>(loop_session_config());
   std::atomic<bool> stop{false};
   std::thread client([&] {
     serve(
-        endpoint, *session, stop, [](IiwaSession&) {},
+        endpoint, *session, stop, [](iiwa::Session&) {},
         [&](CommandMessage& reply) {
           const SessionState state = session->session_state();
           if (state == SessionState::kCommandingWait) return;

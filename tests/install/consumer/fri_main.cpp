@@ -1,5 +1,5 @@
 // Uses the installed FRI port and its simulation: a Sunrise FRI client (UdpEndpoint +
-// IiwaSession) on its own thread against the simulated Sunrise on loopback, commanding
+// iiwa::Session) on its own thread against the simulated Sunrise on loopback, commanding
 // joint 0 a 0.05 rad step that the session turns into steps of at most 2 mrad. The walk
 // (5 messages per state, 60 in COMMANDING_ACTIVE, 5 ms apart: 0.4 s) must see no contract
 // violation and end with joint 0 at the target, the others where they started.
@@ -34,20 +34,20 @@ std::int64_t monotonic_ns() {
 
 // The client loop: each message due a reply gets one; while commanding, the target is the
 // position commanding started from with joint 0 moved by kStep.
-void serve(UdpEndpoint& endpoint, IiwaSession& session, const std::atomic<bool>& stop) {
+void serve(UdpEndpoint& endpoint, iiwa::Session& session, const std::atomic<bool>& stop) {
   std::array<std::uint8_t, kMaxDatagramSize> in{};
   std::array<std::uint8_t, kMaxDatagramSize> out{};
   auto reply = std::make_unique<CommandMessage>();
-  IiwaJointArray start{};
+  iiwa::JointArray start{};
   bool started = false;
   while (!stop.load()) {
     std::size_t size = 0;
     if (endpoint.receive(in.data(), in.size(), size, 5) != UdpStatus::kOk) continue;
-    if (session.on_datagram(in.data(), size, monotonic_ns()) != IiwaMessageNote::kReplyDue) continue;
+    if (session.on_datagram(in.data(), size, monotonic_ns()) != iiwa::MessageNote::kReplyDue) continue;
     const bool active = session.session_state() == SessionState::kCommandingActive;
     if (active && !started) start = session.ipo_position();
     started = active;
-    JointCommand<kIiwaJoints> target;
+    JointCommand<iiwa::kJoints> target;
     target.mode = CommandMode::kPosition;
     target.position = start;
     target.position[0] += kStep;
@@ -60,7 +60,7 @@ void serve(UdpEndpoint& endpoint, IiwaSession& session, const std::atomic<bool>&
 }  // namespace
 
 int main() {
-  const IiwaJointArray start = {0.1, -0.4, 0.2, 1.2, -0.3, 0.5, 0.0};
+  const iiwa::JointArray start = {0.1, -0.4, 0.2, 1.2, -0.3, 0.5, 0.0};
   UdpEndpoint endpoint;
   UdpConfig u;
   u.bind_address = "127.0.0.1";
@@ -77,13 +77,13 @@ int main() {
   if (sim->open(c) != UdpStatus::kOk) return 1;
   endpoint.set_controller_port(sim->port());
 
-  IiwaSessionConfig sc;
+  iiwa::SessionConfig sc;
   sc.lower_limit.fill(-2.9);
   sc.upper_limit.fill(2.9);
   sc.max_step = kMaxStep;
   sc.max_torque.fill(20.0);
-  auto session = std::make_unique<IiwaSession>(sc);
-  if (validate(sc) != IiwaConfigStatus::kOk) return 1;
+  auto session = std::make_unique<iiwa::Session>(sc);
+  if (validate(sc) != iiwa::ConfigStatus::kOk) return 1;
 
   std::atomic<bool> stop{false};
   std::thread client([&] { serve(endpoint, *session, stop); });

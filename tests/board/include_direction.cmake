@@ -1,0 +1,20 @@
+# The include arrows of the board run one way: no file under FOLDER includes a header
+# spelled FORBIDDEN... (the cell never includes the simulation; the simulation includes the
+# cell). Lists every offending line.
+file(GLOB_RECURSE sources ${FOLDER}/*.hpp ${FOLDER}/*.cpp)
+set(offending "")
+foreach(source IN LISTS sources)
+  file(STRINGS ${source} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]${FORBIDDEN}")
+  foreach(line IN LISTS lines)
+    list(APPEND offending "${source}: ${line}")
+  endforeach()
+endforeach()
+list(LENGTH sources count)
+if(count EQUAL 0)
+  message(FATAL_ERROR "no source under ${FOLDER}: the check would look at nothing")
+endif()
+if(offending)
+  list(JOIN offending "\n  " shown)
+  message(FATAL_ERROR "${FOLDER} includes ${FORBIDDEN}...:\n  ${shown}")
+endif()
+message(STATUS "${count} files under ${FOLDER}, none includes ${FORBIDDEN}...")
