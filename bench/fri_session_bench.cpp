@@ -180,7 +180,7 @@ fri::iiwa::SessionConfig iiwa_config() {
 void BM_IiwaSessionCycle(benchmark::State& state) {
   const fri::iiwa::SessionConfig config = iiwa_config();
   IiwaMonitoringStream stream;
-  if (fri::validate(config) != fri::iiwa::ConfigStatus::kOk) {
+  if (fri::iiwa::validate(config) != fri::iiwa::ConfigStatus::kOk) {
     state.SkipWithError("invalid session configuration");
     return;
   }
@@ -208,8 +208,8 @@ void BM_IiwaSessionCycle(benchmark::State& state) {
     const fri::iiwa::ReplyNote note = session.make_reply(desired, reply);
     const fri::EncodeResult encoded = fri::encode_command(reply, reply_bytes.data(), reply_bytes.size());
     if (message != fri::iiwa::MessageNote::kReplyDue || note != fri::iiwa::ReplyNote::kAsCommanded || !encoded.ok()) {
-      state.SkipWithError(message != fri::iiwa::MessageNote::kReplyDue ? fri::to_string(message)
-                          : note != fri::iiwa::ReplyNote::kAsCommanded  ? fri::to_string(note)
+      state.SkipWithError(message != fri::iiwa::MessageNote::kReplyDue ? fri::iiwa::to_string(message)
+                          : note != fri::iiwa::ReplyNote::kAsCommanded  ? fri::iiwa::to_string(note)
                                                                       : fri::to_string(encoded.status));
       break;
     }
