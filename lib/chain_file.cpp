@@ -62,13 +62,6 @@ std::optional<JointType> parse_type(std::string_view field, bool& continuous) {
   return std::nullopt;
 }
 
-// The shortest text that reads back as `v` (1e-12, not 9.9999999999999998e-13).
-std::string shortest_text(double v) {
-  char buffer[32];
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return ec == std::errc{} ? std::string(buffer, ptr) : std::string("?");
-}
-
 ChainFileResult failure(ChainFileStatus status, const std::string& source, int line, const std::string& reason) {
   ChainFileResult r;
   r.status = status;

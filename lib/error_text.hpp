@@ -2,8 +2,10 @@
 // printable excerpt (no 50 MB field, no terminal control byte reaches a message). Not RT.
 #pragma once
 
+#include <charconv>
 #include <cstddef>
 #include <string>
+#include <system_error>
 #include <string_view>
 
 namespace concerto::io {
@@ -47,6 +49,13 @@ inline std::string quoted_excerpt(std::string_view text) {
     out += '\'';
   }
   return out;
+}
+
+// The shortest text that reads back as `v` (1e-12, not 9.9999999999999998e-13; inf, -inf, nan).
+inline std::string shortest_text(double v) {
+  char buffer[32];
+  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return ec == std::errc{} ? std::string(buffer, ptr) : std::string("?");
 }
 
 }  // namespace concerto::io
