@@ -6,10 +6,12 @@
 #include "error_text.hpp"
 #include "text_file.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <ostream>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -103,6 +105,7 @@ const char* to_string(ChainFileStatus status) noexcept {
     case ChainFileStatus::kDuplicateName: return "duplicate segment name";
     case ChainFileStatus::kTooManySegments: return "too many segments";
     case ChainFileStatus::kNoMovingJoint: return "no moving joint";
+    case ChainFileStatus::kUnwritableName: return "a segment name a row cannot hold";
   }
   return "unknown";
 }
@@ -213,6 +216,50 @@ ChainFileResult parse_chain(std::istream& in, const std::string& source) {
 ChainFileResult parse_chain_text(const std::string& text, const std::string& source) {
   std::istringstream in(text);
   return parse_chain(in, source);
+}
+
+ChainFileStatus write_chain(std::ostream& out, const SerialChain<kChainFileMaxSegments>& chain,
+                            const std::vector<std::string>& names, std::string& error) {
+  const auto count = static_cast<std::size_t>(chain.segment_count);
+  if (names.size() != count) {
+    error = concat("the chain has ", std::to_string(count), " segments but ", std::to_string(names.size()), " names");
+    return ChainFileStatus::kUnwritableName;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string& name = names[i];
+    const bool printable = std::all_of(name.begin(), name.end(), [](char c) { return c > ' ' && c <= '~'; });
+    if (name.empty() || !printable || name.front() == '#') {
+      error = concat("segment ", std::to_string(i + 1), " is named ", quoted_excerpt(name),
+                     ", which a row cannot hold (printable ASCII without blanks, not starting with '#')");
+      return ChainFileStatus::kUnwritableName;
+    }
+    for (std::size_t k = 0; k < i; ++k) {
+      if (names[k] == name) {
+        error = concat("segments ", std::to_string(k + 1), " and ", std::to_string(i + 1), " are both named ",
+                       quoted_excerpt(name));
+        return ChainFileStatus::kDuplicateName;
+      }
+    }
+  }
+  out << "# columns: name type x y z roll pitch yaw axis_x axis_y axis_z lower upper velocity\n"
+         "# URDF convention: T_parent_child(q) = Trans(xyz) * Rz(yaw) Ry(pitch) Rx(roll) * Motion(axis, q)\n";
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < count; ++i) {
+    const ChainSegment& s = chain.segments[i];
+    const bool continuous = s.type == JointType::kRevolute && s.lower == -kInf && s.upper == kInf;
+    const char* type = continuous ? "continuous"
+                       : s.type == JointType::kRevolute ? "revolute"
+                       : s.type == JointType::kPrismatic ? "prismatic"
+                                                          : "fixed";
+    out << names[i] << ' ' << type;
+    for (const double v : {s.xyz[0], s.xyz[1], s.xyz[2], s.rpy[0], s.rpy[1], s.rpy[2], s.axis[0], s.axis[1], s.axis[2]}) {
+      out << ' ' << shortest_text(v);
+    }
+    const bool fixed = s.type == JointType::kFixed;
+    for (const double v : {s.lower, s.upper, s.velocity}) out << ' ' << shortest_text(fixed ? 0.0 : v);
+    out << '\n';
+  }
+  return ChainFileStatus::kOk;
 }
 
 ChainFileResult read_chain_file(const std::filesystem::path& path) {

@@ -135,7 +135,8 @@ SegmentOutcome to_segment(const urdf::Joint& joint, LimitsWanted limits) {
   out.segment.xyz = {origin.position.x, origin.position.y, origin.position.z};
   double roll = 0.0, pitch = 0.0, yaw = 0.0;
   origin.rotation.getRPY(roll, pitch, yaw);
-  out.segment.rpy = {roll, pitch, yaw};
+  // + 0.0 turns a -0 of getRPY into 0 (the same rotation), so tables and headers read plainly.
+  out.segment.rpy = {roll + 0.0, pitch + 0.0, yaw + 0.0};
   for (const double v : {origin.position.x, origin.position.y, origin.position.z, roll, pitch, yaw}) {
     if (!std::isfinite(v)) return refuse(UrdfStatus::kBadJoint, concat("the origin of joint ", name, " is not finite"));
   }
@@ -212,15 +213,18 @@ YamlLimits yaml_failure(UrdfStatus status, const std::string& source, int line, 
   return r;
 }
 
-// The `joint_limits` map at the root, or under <node>: ros__parameters: (one level down).
+// The `joint_limits` map at the root, or under <node>: ros__parameters: (one level down);
+// an undefined node when there is none (YAML::Node() would be a defined null).
 YAML::Node find_joint_limits(const YAML::Node& root) {
-  if (!root.IsMap()) return {};
+  const YAML::Node none(YAML::NodeType::Undefined);
+  if (!root.IsMap()) return none;
   if (root["joint_limits"]) return root["joint_limits"];
   for (const auto& entry : root) {
-    const YAML::Node params = entry.second.IsMap() ? entry.second["ros__parameters"] : YAML::Node();
+    if (!entry.second.IsMap()) continue;
+    const YAML::Node params = entry.second["ros__parameters"];
     if (params && params.IsMap() && params["joint_limits"]) return params["joint_limits"];
   }
-  return {};
+  return none;
 }
 
 YamlLimits read_joint_limits(const std::filesystem::path& path) {
@@ -232,7 +236,7 @@ YamlLimits read_joint_limits(const std::filesystem::path& path) {
     const YAML::Node root = YAML::Load(file.text);
     const YAML::Node limits = find_joint_limits(root);
     if (!limits) {
-      std::string found = "nothing";
+      std::string found = root.IsMap() ? "an empty map" : root.IsScalar() ? "a scalar" : root.IsSequence() ? "a list" : "nothing";
       if (root.IsMap() && root.begin() != root.end()) {
         found = concat("top-level key ", quoted_excerpt(root.begin()->first.Scalar()));
       }

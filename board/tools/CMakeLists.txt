@@ -20,3 +20,12 @@ install(TARGETS concerto-qp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(concerto-fri concerto_fri.cpp)
 target_link_libraries(concerto-fri PRIVATE concerto_fri concerto_warnings)
 install(TARGETS concerto-fri RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# concerto-urdf FILE --base LINK --tip LINK --chain | --header NAME [--limits FILE.yaml]:
+# the serial chain of a URDF as a chain table or a constexpr robot header (where concerto::urdf
+# is built, i.e. urdfdom and yaml-cpp are found).
+if(TARGET concerto_urdf)
+  add_executable(concerto-urdf concerto_urdf.cpp)
+  target_link_libraries(concerto-urdf PRIVATE concerto::urdf concerto_warnings)
+  install(TARGETS concerto-urdf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

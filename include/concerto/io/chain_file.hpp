@@ -72,6 +72,7 @@ enum class ChainFileStatus : std::uint8_t {
   kDuplicateName,     // two segments share a name
   kTooManySegments,   // more than kChainFileMaxSegments rows
   kNoMovingJoint,     // no revolute, prismatic or continuous row
+  kUnwritableName,    // write_chain only: a name a row cannot hold (empty, a blank, '#' first, not printable)
 };
 
 [[nodiscard]] const char* to_string(ChainFileStatus status) noexcept;
@@ -94,5 +95,14 @@ struct ChainFileResult {
 // Parses chain text from a stream or a string; `source` names it in error messages.
 [[nodiscard]] ChainFileResult parse_chain(std::istream& in, const std::string& source = "<input>");  // not RT
 [[nodiscard]] ChainFileResult parse_chain_text(const std::string& text, const std::string& source = "<input>");  // not RT
+
+// Writes `chain` as chain-table text (a header comment, then one row per segment, every
+// number in its shortest form that reads back exactly) that parse_chain reads back to the
+// same segments and names: a revolute segment with lower -inf and upper +inf is written
+// `continuous`, a fixed one with lower, upper and velocity 0. `names[i]` names segments[i]
+// (printable ASCII, no blank, not starting with '#', unique). On a name it cannot write it
+// writes nothing and returns kUnwritableName or kDuplicateName, `error` naming the segment.
+[[nodiscard]] ChainFileStatus write_chain(std::ostream& out, const SerialChain<kChainFileMaxSegments>& chain,
+                                          const std::vector<std::string>& names, std::string& error);  // not RT
 
 }  // namespace concerto::io
