@@ -70,6 +70,12 @@ install(DIRECTORY include/concerto DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS concerto_core concerto EXPORT concertoTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# concerto::urdf (URDF import) where it was built; concertoConfig.cmake then finds its parsers.
+set(CONCERTO_WITH_URDF OFF)
+if(TARGET concerto_urdf)
+  set(CONCERTO_WITH_URDF ON)
+  install(TARGETS concerto_urdf EXPORT concertoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 install(EXPORT concertoTargets NAMESPACE concerto:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concerto)
 configure_package_config_file(cmake/concertoConfig.cmake.in ${PROJECT_BINARY_DIR}/concertoConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concerto)
