@@ -417,5 +417,74 @@ TEST(ChainFile, StatusStrings) {
   EXPECT_THAT(to_string(ChainFileStatus::kTooManySegments), HasSubstr("too many"));
 }
 
+// write_chain: what it writes reads back to the same segments and names, bit for bit, for
+// the refdata chains and a chain with every row type, awkward numbers and a continuous joint.
+TEST(ChainFileWriter, WrittenTableReadsBackExactly) {
+  std::vector<ChainFileResult> chains;
+  for (const char* f : {"refdata/kinematics/iiwa14.chain", "refdata/kinematics/lwr4.chain"}) {
+    const std::filesystem::path file = test::shared_file(f);
+    if (!file.empty()) chains.push_back(read_chain_file(file));
+  }
+  ChainFileResult mixed;
+  mixed.chain.emplace();
+  const std::vector<ChainSegment> rows{
+      {JointType::kPrismatic, {0.1, -0.0, 1e-300}, {0.1, 0.2, 0.30000000000000004}, {1, 2, 0.5}, -0.4, 2.5, 1.0},
+      {JointType::kRevolute, {0, 0, 0.333}, {-1.5707963267948966, 0, 0}, {0, 0, 1}, -kInf, kInf, 3.2},
+      {JointType::kRevolute, {1e154, 0, 0}, {0, 0, 0}, {0, -1, 0}, -2.0943951023931953, kInf, kInf},
+      {JointType::kFixed, {0, 0, 0.126}, {0, 1.2, 0}, {1, 0, 0}, 0, 0, 0},
+  };
+  for (const ChainSegment& r : rows) mixed.chain->segments[static_cast<std::size_t>(mixed.chain->segment_count++)] = r;
+  mixed.names = {"rail", "spin", "half_open", "tool"};
+  chains.push_back(mixed);
+  for (const ChainFileResult& c : chains) {
+    ASSERT_TRUE(c.ok()) << c.error;
+    std::ostringstream text;
+    std::string error;
+    ASSERT_EQ(write_chain(text, *c.chain, c.names, error), ChainFileStatus::kOk) << error;
+    const ChainFileResult back = parse_chain_text(text.str(), "written");
+    ASSERT_TRUE(back.ok()) << back.error << "\n" << text.str();
+    EXPECT_EQ(back.names, c.names);
+    ASSERT_EQ(back.chain->segment_count, c.chain->segment_count);
+    for (int i = 0; i < c.chain->segment_count; ++i) {
+      const ChainSegment& a = c.chain->segments[static_cast<std::size_t>(i)];
+      const ChainSegment& b = back.chain->segments[static_cast<std::size_t>(i)];
+      SCOPED_TRACE(c.names[static_cast<std::size_t>(i)]);
+      EXPECT_EQ(a.type, b.type);
+      EXPECT_EQ(a.xyz, b.xyz);
+      EXPECT_EQ(std::signbit(a.xyz[1]), std::signbit(b.xyz[1]));
+      EXPECT_EQ(a.rpy, b.rpy);
+      EXPECT_EQ(a.axis, b.axis);
+      EXPECT_EQ(a.lower, b.lower);
+      EXPECT_EQ(a.upper, b.upper);
+      EXPECT_EQ(a.velocity, b.velocity);
+    }
+  }
+  std::ostringstream text;
+  std::string error;
+  ASSERT_EQ(write_chain(text, *mixed.chain, mixed.names, error), ChainFileStatus::kOk);
+  EXPECT_THAT(text.str(), HasSubstr("\nspin continuous 0 0 0.333 -1.5707963267948966 0 0 0 0 1 -inf inf 3.2\n"));
+  EXPECT_THAT(text.str(), HasSubstr("\nhalf_open revolute 1e+154 0 0 0 0 0 0 -1 0 -2.0943951023931953 inf inf\n"));
+}
+
+TEST(ChainFileWriter, RefusesNamesARowCannotHold) {
+  SerialChain<kChainFileMaxSegments> chain;
+  chain.segments[0] = {JointType::kRevolute, {0, 0, 0.1}, {0, 0, 0}, {0, 0, 1}, -1, 1, 1};
+  chain.segments[1] = chain.segments[0];
+  chain.segment_count = 2;
+  std::string error;
+  std::ostringstream out;
+  EXPECT_EQ(write_chain(out, chain, {"a", "b c"}, error), ChainFileStatus::kUnwritableName);
+  EXPECT_THAT(error, HasSubstr("segment 2 is named 'b c'"));
+  EXPECT_EQ(write_chain(out, chain, {"#a", "b"}, error), ChainFileStatus::kUnwritableName);
+  EXPECT_EQ(write_chain(out, chain, {"a", std::string("b\x01")}, error), ChainFileStatus::kUnwritableName);
+  EXPECT_THAT(error, HasSubstr("'b\\x01'"));
+  EXPECT_EQ(write_chain(out, chain, {"a"}, error), ChainFileStatus::kUnwritableName);
+  EXPECT_THAT(error, HasSubstr("2 segments but 1 names"));
+  EXPECT_EQ(write_chain(out, chain, {"a", "a"}, error), ChainFileStatus::kDuplicateName);
+  EXPECT_THAT(error, HasSubstr("segments 1 and 2 are both named 'a'"));
+  EXPECT_TRUE(out.str().empty());
+  EXPECT_STREQ(to_string(ChainFileStatus::kUnwritableName), "a segment name a row cannot hold");
+}
+
 }  // namespace
 }  // namespace concerto::io
