@@ -100,6 +100,10 @@ struct UrdfChainResult {
   [[nodiscard]] bool ok() const noexcept { return status == UrdfStatus::kOk; }
 };
 
+// urdfdom reports its parse errors through console_bridge's process-wide output handler; the
+// import installs its own for the duration of the parse to carry them into `error`, so do not
+// import on two threads at once (nor while another thread swaps that handler).
+//
 // Imports from the URDF file at `path` (`source` in messages is the path as given).
 [[nodiscard]] UrdfChainResult read_urdf_chain(const std::filesystem::path& path, const UrdfChainRequest& request);
 // Imports from URDF text; `source` names it in messages.
