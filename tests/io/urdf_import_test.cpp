@@ -23,6 +23,7 @@
 
 #include "concerto/io/chain_file.hpp"
 #include "concerto/kinematics/chain_kinematics.hpp"
+#include "concerto/task/joint_limits.hpp"
 #include "support/hostile_input.hpp"
 #include "support/kdl_compare.hpp"
 #include "support/run_tool.hpp"
@@ -305,6 +306,16 @@ TEST(UrdfImportLimits, PositionAndVelocityFromTheUrdfContinuousUnbounded) {
   EXPECT_EQ(r.continuous, (std::vector<bool>{false, false, false, true, false, false}));
   EXPECT_EQ(r.acceleration_max, std::vector<double>(6, 7.5));
   EXPECT_EQ(r.chain->segments[6].type, JointType::kFixed);
+  // What task::JointLimits needs, in the shape of board/robots (board/cell/dual_arm_cell.cpp),
+  // the continuous joint included.
+  task::JointLimits<6> limits;
+  for (int j = 0; j < 6; ++j) {
+    limits.position_min[j] = r.chain->joint(j)->lower;
+    limits.position_max[j] = r.chain->joint(j)->upper;
+    limits.velocity_max[j] = r.chain->joint(j)->velocity;
+    limits.acceleration_max[j] = r.acceleration_max[static_cast<std::size_t>(j)];
+  }
+  EXPECT_EQ(limits.check(), task::JointLimitsCheck::kOk);
 }
 
 struct TempFile {

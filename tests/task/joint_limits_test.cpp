@@ -98,6 +98,39 @@ TEST(JointLimits, HardThresholdAndInvalidInput) {
   EXPECT_EQ(bad.check(), task::JointLimitsCheck::kInvalid);
 }
 
+// A continuous joint (a chain table's or a URDF's: lower -inf, upper +inf) has no position
+// window: its bounds are the velocity and acceleration windows wherever it is, never a NaN,
+// and it is never outside. An infinity on the wrong side, or NaN, is still invalid.
+TEST(JointLimits, ContinuousJointHasNoPositionWindow) {
+  Limits l = one_joint();
+  l.position_min << -INFINITY;
+  l.position_max << INFINITY;
+  ASSERT_EQ(l.check(), task::JointLimitsCheck::kOk);
+  for (const double q : {0.0, 1e3, -1e6}) {
+    Bounds b;
+    ASSERT_EQ(task::joint_velocity_bounds(l, V1(q), V1(1.5), 0.1, b), task::JointLimitStatus::kOk) << q;
+    EXPECT_DOUBLE_EQ(b.lower[0], 0.5);  // acceleration: 1.5 - 10 * 0.1
+    EXPECT_DOUBLE_EQ(b.upper[0], 2.0);  // velocity
+    EXPECT_EQ(b.outside_count, 0);
+    EXPECT_EQ(b.recovery_velocity[0], 0.0);
+  }
+  Limits one_sided = one_joint();
+  one_sided.position_max << INFINITY;
+  EXPECT_EQ(one_sided.check(), task::JointLimitsCheck::kOk);
+  Limits bad = l;
+  bad.position_min << INFINITY;
+  EXPECT_EQ(bad.check(), task::JointLimitsCheck::kInvalid);
+  bad = l;
+  bad.position_max << -INFINITY;
+  EXPECT_EQ(bad.check(), task::JointLimitsCheck::kInvalid);
+  bad = l;
+  bad.position_min << std::nan("");
+  EXPECT_EQ(bad.check(), task::JointLimitsCheck::kInvalid);
+  bad = l;
+  bad.velocity_max << INFINITY;  // velocity and acceleration limits stay finite
+  EXPECT_EQ(bad.check(), task::JointLimitsCheck::kInvalid);
+}
+
 // Driven at full speed toward the limit and integrated with the commanded velocity at the
 // upper bound every cycle, a joint stops inside its range, never beyond it, and never
 // changes velocity by more than a dt in one cycle.

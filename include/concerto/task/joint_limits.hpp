@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -22,7 +23,10 @@ enum class JointLimitsCheck : std::uint8_t { kOk, kInvalid };
 template <int kDof>
 struct JointLimits {
   using Vector = Eigen::Matrix<double, kDof, 1>;
-  Vector position_min = Vector::Constant(-1.0);  // rad (m for a prismatic joint)
+  // rad (m for a prismatic joint); -inf / +inf for a side without a limit (a continuous
+  // joint, as a chain table and the URDF import give it): then only velocity and acceleration
+  // bound the joint there.
+  Vector position_min = Vector::Constant(-1.0);
   Vector position_max = Vector::Constant(1.0);
   Vector velocity_max = Vector::Constant(1.0);      // rad/s, > 0
   Vector acceleration_max = Vector::Constant(5.0);  // rad/s^2, > 0
@@ -32,8 +36,10 @@ struct JointLimits {
 
   [[nodiscard]] JointLimitsCheck check() const noexcept {
     const bool ordered = (position_min.array() < position_max.array()).all();
-    const bool finite = position_min.allFinite() && position_max.allFinite() && velocity_max.allFinite() &&
-                        acceleration_max.allFinite();
+    // A position limit may be infinite only on its own side (NaN fails both comparisons).
+    const bool positions = (position_min.array() < std::numeric_limits<double>::infinity()).all() &&
+                           (position_max.array() > -std::numeric_limits<double>::infinity()).all();
+    const bool finite = positions && velocity_max.allFinite() && acceleration_max.allFinite();
     const bool positive = (velocity_max.array() > 0.0).all() && (acceleration_max.array() > 0.0).all() &&
                           position_gain > 0.0 && recovery_gain > 0.0 && hard_margin >= 0.0 &&
                           std::isfinite(position_gain) && std::isfinite(recovery_gain) && std::isfinite(hard_margin);
