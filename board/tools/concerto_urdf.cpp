@@ -79,10 +79,11 @@ std::string triple(const std::array<double, 3>& v) {
   return "{" + literal(v[0]) + ", " + literal(v[1]) + ", " + literal(v[2]) + "}";
 }
 
-// Printable ASCII only (a URDF name or path may hold anything; a comment must stay one line).
+// Printable ASCII only, without '\\' (a URDF name or path may hold anything; a // comment must
+// stay one line, and a backslash at its end would splice the next line of code into it).
 std::string printable(std::string_view text) {
   std::string out;
-  for (const char c : text) out += c >= ' ' && c <= '~' ? c : '?';
+  for (const char c : text) out += c >= ' ' && c <= '~' && c != '\\' ? c : '?';
   return out;
 }
 

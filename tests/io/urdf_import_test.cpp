@@ -713,5 +713,19 @@ TEST(ConcertoUrdfTool, HeaderNamesTheConstantsAndCarriesTheAccelerations) {
       << run.out;
 }
 
+// A joint name is only ever a comment in the header: one ending in a backslash (which would
+// splice the next row into the comment) or holding control bytes is written harmless.
+TEST(ConcertoUrdfTool, HeaderCommentsCannotSwallowCode) {
+  std::string b = link("a") + link("b");
+  b += joint("evil\\", "revolute", "a", "b", "0 0 0.1", "0 0 0", "0 0 1",
+             "lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"");
+  const TempFile urdf(".urdf", robot("r", b));
+  const test::ToolRun run =
+      test::run_tool(kTool, {urdf.path.path().string(), "--base", "a", "--tip", "b", "--header", "kEvil", "--no-limits"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.out.find('\\'), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("},  // evil?\n"), std::string::npos) << run.out;
+}
+
 }  // namespace
 }  // namespace concerto::io
