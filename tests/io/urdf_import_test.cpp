@@ -3,6 +3,7 @@
 // limits, the yaml accelerations, every error by status and name, and the chain-table round trip.
 #include "concerto/io/urdf_import.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -489,6 +490,26 @@ TEST(UrdfImportErrors, FileNotFoundOrNotAFile) {
   expect_error(read_urdf_chain(none, kinematics_only("a", "b")), UrdfStatus::kFileNotFound, none.string());
   expect_error(read_urdf_chain(::testing::TempDir(), kinematics_only("a", "b")), UrdfStatus::kFileUnreadable,
                "directory");
+}
+
+// Both files are opened as the other readers open theirs: a FIFO, /dev/zero or a file above
+// the cap is refused without blocking or reading it.
+TEST(UrdfImportErrors, HostileFilesAreRefusedWithoutReading) {
+  const test::TemporaryFifo fifo;
+  ASSERT_TRUE(fifo.created());
+  const auto [in_time, r] =
+      fifo.run_with_deadline([&] { return read_urdf_chain(fifo.path(), kinematics_only("a", "b")); }, std::chrono::seconds(5));
+  EXPECT_TRUE(in_time) << "read_urdf_chain blocked on a FIFO";
+  EXPECT_EQ(r.status, UrdfStatus::kFileUnreadable);
+  EXPECT_EQ(r.error, fifo.path().string() + ": is not a regular file (a FIFO)");
+  expect_error(read_urdf_chain("/dev/zero", kinematics_only("a", "b")), UrdfStatus::kFileUnreadable,
+               "/dev/zero: is not a regular file");
+  const test::SparseFile huge(static_cast<std::uintmax_t>(kUrdfMaxBytes) + 1);
+  ASSERT_TRUE(huge.created());
+  expect_error(read_urdf_chain(huge.path(), kinematics_only("a", "b")), UrdfStatus::kFileUnreadable, "above the reader's cap");
+  const TempFile urdf(".urdf", arm6_urdf());
+  UrdfChainRequest req = arm6_with_yaml("/dev/zero");
+  expect_error(read_urdf_chain(urdf.path.path(), req), UrdfStatus::kFileUnreadable, "/dev/zero: is not a regular file");
 }
 
 TEST(UrdfImportErrors, MissingLink) {
