@@ -62,6 +62,7 @@ target_compile_features(concerto_core INTERFACE cxx_std_20)
 #   concerto::fri, concerto::fri_sim                       port/fri/, port/fri/sim/
 #   concerto::socketcan, concerto::socketcan_sim           port/socketcan/, port/socketcan/sim/
 #   concerto::robots                                       board/robots/
+#   concerto::urdf (where urdfdom and yaml-cpp are found)   lib/ (installed below)
 add_subdirectory(lib)          # concerto::concerto: core + file formats and diagnostics (not RT)
 add_subdirectory(port)         # hardware I/O backends and, apart, their simulations
 add_subdirectory(board/robots) # concerto::robots: the shipped robots (data), with or without the board
@@ -82,6 +83,12 @@ install(TARGETS concerto_core concerto EXPORT concertoTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # Port, sim and robot targets are installed into concertoTargets by their own folders.
+# concerto::urdf (URDF import) where it was built; concertoConfig.cmake then finds its parsers.
+set(CONCERTO_WITH_URDF OFF)
+if(TARGET concerto_urdf)
+  set(CONCERTO_WITH_URDF ON)
+  install(TARGETS concerto_urdf EXPORT concertoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 install(EXPORT concertoTargets NAMESPACE concerto:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concerto)
 configure_package_config_file(cmake/concertoConfig.cmake.in ${PROJECT_BINARY_DIR}/concertoConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concerto)

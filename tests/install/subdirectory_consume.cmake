@@ -6,7 +6,9 @@ file(REMOVE_RECURSE ${CONSUMER_BUILD})
 run_step(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${CONSUMER_BUILD} -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX}
          -DCONCERTO_SOURCE_DIR=${SOURCE_DIR} -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON
          -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON -DCMAKE_DISABLE_FIND_PACKAGE_orocos_kdl=ON)
-run_step(${CMAKE_COMMAND} --build ${CONSUMER_BUILD})
+# Only the programs and what they link: the whole tree of a parent project that brings
+# concerto in is not the check (and concerto::urdf, where its parsers are found, is not used).
+run_step(${CMAKE_COMMAND} --build ${CONSUMER_BUILD} --target ${PROGRAMS})
 foreach(program IN LISTS PROGRAMS)
   run_step(${CONSUMER_BUILD}/${program})
 endforeach()
