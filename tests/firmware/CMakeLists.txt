@@ -45,5 +45,6 @@ add_executable(concerto_firmware_scenario_host ${PROJECT_SOURCE_DIR}/board/firmw
                                                ${PROJECT_SOURCE_DIR}/board/firmware/host/host_main.cpp)
 target_compile_options(concerto_firmware_scenario_host PRIVATE ${concerto_firmware_flags} -ffp-contract=off)
 target_link_libraries(concerto_firmware_scenario_host PRIVATE concerto_core concerto_robots concerto_warnings)
+target_include_directories(concerto_firmware_scenario_host PRIVATE ${PROJECT_SOURCE_DIR}/board)  # "firmware/..."
 add_test(NAME firmware.scenario_host COMMAND concerto_firmware_scenario_host)
 set_tests_properties(firmware.scenario_host PROPERTIES PASS_REGULAR_EXPRESSION "scenario PASSED")
