@@ -1,6 +1,6 @@
 // The dual-arm compressor assembly in simulation: the cell's controller against simulated
-// servos, grippers, wrench sensors, a person pushing the iiwa and the housings' bores, at
-// 1 kHz simulated time. Shared by the demo, its integration test and the latency tool.
+// servos, grippers, wrench sensors, a person pushing the iiwa and the housings' bores, in
+// simulated time (1 kHz unless told). Shared by the demo, its integration test and the latency tool.
 #pragma once
 
 #include <array>
@@ -25,12 +25,13 @@ struct AssemblyOptions {
   bool disturbance = true;     // the two 25 N pushes on the iiwa during its pre-pick
   std::uint64_t seed = 1;      // of the sensors' noise
   double compute_budget_ns = 1e6;  // the controller's overrun budget: the 1 ms period
+  // ns, the simulation's step: the clock that drives the cycle, so the controller's dt
+  // (the servos, sensors and the tare step with it too).
+  std::int64_t period_ns = 1'000'000;
 };
 
 class AssemblySimulation {
  public:
-  static constexpr double kDt = 0.001;  // s
-
   explicit AssemblySimulation(const AssemblyOptions& options);  // not RT: allocates the controller
 
   // One cycle: sensors, the controller, servos, grippers, contacts. False once the run is
@@ -41,6 +42,7 @@ class AssemblySimulation {
   [[nodiscard]] const cell::Controller& controller() const noexcept { return *controller_; }
   [[nodiscard]] cell::Controller& controller() noexcept { return *controller_; }
   [[nodiscard]] double time() const noexcept { return t_; }
+  [[nodiscard]] double dt() const noexcept { return dt_; }  // s, the simulation's step
   [[nodiscard]] std::uint64_t cycle() const noexcept { return cycle_; }
   // Each region's transitions of the last cycle (bit per arm).
   [[nodiscard]] std::uint64_t transitions() const noexcept { return controller_->report().transitions; }
@@ -51,7 +53,7 @@ class AssemblySimulation {
   struct Arm {
     AssemblyArm world;
     WrenchSensor sensor;
-    WrenchTare tare{100};  // 100 ms of resting readings
+    WrenchTare tare{100};  // 100 ms of resting readings (the count set for the period)
   };
 
   template <int kArm>
@@ -60,6 +62,7 @@ class AssemblySimulation {
   void actuate(Arm& arm) noexcept;
 
   AssemblyOptions options_;
+  double dt_;  // s, options_.period_ns
   std::unique_ptr<cell::Controller> controller_;
   cell::CellIo io_;
   std::array<Arm, 2> arms_;

@@ -21,7 +21,7 @@ template <std::size_t kDrives>
 socketcan::MasterConfig<kDrives> bus_config(int first_joint) {
   socketcan::MasterConfig<kDrives> c;
   c.bus.bitrate_bps = 1'000'000;
-  c.bus.cycle_us = 1000;
+  c.bus.cycle_us = static_cast<std::uint32_t>(CanArmSimulation::kPeriodNs / 1000);  // the SYNC period
   for (std::size_t i = 0; i < kDrives; ++i) {
     socketcan::DriveConfig& d = c.drives[i];
     d.node_id = static_cast<std::uint8_t>(1 + first_joint + static_cast<int>(i));
@@ -71,7 +71,8 @@ CanArmSimulation::CanArmSimulation() {
     drives_[static_cast<std::size_t>(j)] = std::make_unique<socketcan::SimulatedDrive>(t, d);
   }
   control::ControllerParameters parameters;
-  parameters.cycle_time = 1e-3;
+  // dt: the SYNC period, the clock of the drives' cyclic position mode (bus_config).
+  parameters.cycle_time = static_cast<double>(kPeriodNs) / 1e9;
   // The drives report positions sampled at the previous SYNC: up to two periods old.
   parameters.max_sample_age_ns = 3 * kPeriodNs;
   controller_ = std::make_unique<Controller>(parameters);

@@ -71,7 +71,8 @@ constexpr const char* kUsage =
     "                    Sunrise controller, the LWR4 behind a simulated KRC, both on loopback UDP;\n"
     "                    the cycle clocked by the iiwa's packets, the LWR4's latest sample age-checked\n"
     "    --clock iiwa|timer   what clocks the cycle (default iiwa: its packets; timer: a local 1 kHz timer)\n"
-    "    --period-ms N        both controllers' send period (default 1)\n"
+    "    --period-ms N        the cell's period, the controller's dt and both simulated controllers' send period\n"
+    "                         (default 1); robot controllers that tell another period are refused (exit 1)\n"
     "    --max-sample-age-ms N  a sample older than this at a cycle is a fault (default: 3 periods with\n"
     "                         real controllers; 100 with the simulated ones, which share this host's CPUs:\n"
     "                         a shared host stalls threads for tens of ms)\n"
@@ -270,6 +271,7 @@ enum class RunEnd : std::uint8_t {
   kDurationReached,  // the duration passed first
   kSafeStop,         // a latched fault held the arms in a safe stop (for 1 s)
   kLinkFailed,       // FRI: the link failed
+  kPeriodRefused,    // FRI: a robot controller runs at another period than --period-ms: nothing commanded
   kInterrupted,      // Ctrl-C
 };
 
@@ -279,6 +281,7 @@ const char* to_string(RunEnd end) {
     case RunEnd::kDurationReached: return "the duration passed before both arms finished";
     case RunEnd::kSafeStop: return "a fault stopped the arms (safe stop)";
     case RunEnd::kLinkFailed: return "the FRI link failed";
+    case RunEnd::kPeriodRefused: return "refused to command: a robot controller's period is not --period-ms";
     case RunEnd::kInterrupted: return "interrupted (Ctrl-C)";
   }
   return "unknown";
@@ -823,7 +826,11 @@ int run_cell(const Arguments& args) {
     run.finish();
     if (run.link_status() != concerto::fri::DualArmLinkStatus::kOk)
       std::printf("FRI link: %s\n", concerto::fri::to_string(run.link_status()));
-    end = run_end(run, s, run.link_status() == concerto::fri::DualArmLinkStatus::kOk);
+    const std::string period_refusal = run.period_refusal();
+    if (!period_refusal.empty())
+      std::fprintf(stderr, "concerto-demo: refused to command: --period-ms %u: %s\n", args.period_ms, period_refusal.c_str());
+    end = !period_refusal.empty() ? RunEnd::kPeriodRefused
+                                  : run_end(run, s, run.link_status() == concerto::fri::DualArmLinkStatus::kOk);
     end_time = run.record().t;
     cycles_run = run.cycle();
     trace_drops = run.trace_drops();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace concerto::board {
@@ -102,13 +103,16 @@ void FriArmWorld::step(const fri::SimulatedJointArray& commanded, std::uint16_t 
 
 FriAssembly::FriAssembly(const FriAssemblyOptions& options)
     : options_(options),
-      recorder_(pre_pick_pushes(), 1e-3 * options.period_ms) {
-  const double dt = 1e-3 * options.period_ms;
+      period_ns_(static_cast<std::int64_t>(options.period_ms) * 1'000'000),
+      recorder_(pre_pick_pushes(), static_cast<double>(options.period_ms) / 1e3) {
+  // dt: the period of the clock that drives the cycle, the robot controllers' (step()
+  // commands nothing until their messages told a period equal to this one).
+  const double dt = static_cast<double>(period_ns_) / 1e9;
   control::ControllerParameters parameters;
   parameters.cycle_time = dt;
   parameters.compute_budget_ns = 1e9 * dt;
-  parameters.max_sample_age_ns = options.max_sample_age_ns;
-  parameters.max_overruns_in_row = options.max_overruns_in_row;
+  parameters.max_sample_age_ns = options.max_sample_age_ns > 0 ? options.max_sample_age_ns : 3 * period_ns_;
+  parameters.max_overrun_time_ns = options.max_overrun_time_ns;
   controller_ = std::make_unique<cell::Controller>(parameters, cell::make_machine());
   cell::configure(*controller_);
   // The sessions' step guard is a velocity limit: the controller plans within it (with 5 %
@@ -155,8 +159,8 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   // The cell waits for the iiwa's packets, its clock, through a silence shorter than the
   // age limit (the arms pause with it); the fallback timer starts when the silence becomes
   // the fault that stops both arms.
-  link.fallback_after_ns = options.max_sample_age_ns;
-  link.timer_period_ns = static_cast<std::int64_t>(options.period_ms) * 1'000'000;
+  link.fallback_after_ns = parameters.max_sample_age_ns;
+  link.timer_period_ns = period_ns_;
   link_ = std::make_unique<fri::DualArmLink>(link);
 
   (void)iiwa_model_.configure(robots::kKukaIiwa14);
@@ -180,7 +184,8 @@ bool FriAssembly::start(const char*& reason) {
   if (options_.real_controllers()) return true;
   fri::SimulatedSunriseConfig sunrise;
   sunrise.client_port = link_->iiwa_endpoint().bound_port();
-  sunrise.send_period_ms = options_.period_ms;
+  sunrise.send_period_ms = options_.sunrise_send_period_ms > 0 ? options_.sunrise_send_period_ms : options_.period_ms;
+  sunrise.receive_multiplier = options_.sunrise_receive_multiplier;
   sunrise.messages_per_state = {20, 20, 20, std::numeric_limits<int>::max(), 20};
   sunrise.start_position = to_array<7>(cell::iiwa_home());
   sunrise.faults = options_.iiwa_faults;
@@ -194,7 +199,7 @@ bool FriAssembly::start(const char*& reason) {
   }
   fri::lwr4::SimulatedKrcConfig krc;
   krc.client_port = link_->lwr_endpoint().bound_port();
-  krc.send_period_ms = options_.period_ms;
+  krc.send_period_ms = options_.krc_period_ms > 0 ? options_.krc_period_ms : options_.period_ms;
   krc.command_messages = std::numeric_limits<int>::max();
   krc.max_messages = std::numeric_limits<int>::max();
   krc.start_position = to_array<7>(cell::lwr_home());
@@ -268,6 +273,15 @@ bool FriAssembly::step() noexcept {
   link_status_ = link_->wait_cycle(tick);
   if (link_status_ != fri::DualArmLinkStatus::kOk) return false;
   last_cycle_ns_ = tick.now_ns;
+  // A cell planned at another period than its robots interpolate at: refused before the
+  // first command (the controller starts only once both robots spoke, so it never ran).
+  period_check_ = link_->check_period(period_ns_);
+  if (period_check_ == fri::PeriodCheck::kIiwaDisagrees || period_check_ == fri::PeriodCheck::kLwrDisagrees) return false;
+  if (period_check_ == fri::PeriodCheck::kNotYetKnown) {
+    link_->send(controller_->robot<kIiwaArm>().command, controller_->robot<kLwrArm>().command);  // nothing commanded yet
+    ++cycle_;
+    return true;
+  }
   sense(tick);
   exchange_grippers_in();
   controller_->update(tick.now_ns, io_);
@@ -314,6 +328,27 @@ bool FriAssembly::step() noexcept {
   }
   const bool stuck = fault_since_ >= 0.0 && t_ - fault_since_ >= 1.0;
   return !recorder_.both_finished() && !stuck && t_ < options_.duration;
+}
+
+std::string FriAssembly::period_refusal() const {
+  const auto ms = [](std::int64_t ns) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g ms", static_cast<double>(ns) / 1e6);
+    return std::string(text);
+  };
+  const std::string configured = "the cell is configured for a period of " + ms(period_ns_);
+  if (period_check_ == fri::PeriodCheck::kIiwaDisagrees) {
+    const fri::IiwaSession& s = link_->iiwa();
+    return configured + " but the iiwa's controller runs at " + ms(s.reply_period_ns()) + " (sendPeriod " +
+           std::to_string(s.send_period_ms()) + " ms x receiveMultiplier " + std::to_string(s.receive_multiplier()) +
+           "): nothing commanded";
+  }
+  if (period_check_ == fri::PeriodCheck::kLwrDisagrees) {
+    const fri::lwr4::Session& s = link_->lwr();
+    return configured + " but the LWR4's controller runs at " + ms(s.measurement_period_ns()) +
+           " (desiredMsrSampleTime; desiredCmdSampleTime " + ms(s.command_period_ns()) + "): nothing commanded";
+  }
+  return {};
 }
 
 void FriAssembly::finish() {

@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <thread>
 
 #include "apps/assembly_recorder.hpp"
@@ -32,10 +33,21 @@ struct FriAssemblyOptions {
   double duration = 120.0;         // s of cycles at most (the run ends earlier when both arms finished)
   bool disturbance = true;         // the person's two pushes on the iiwa during its pre-pick
   std::uint64_t seed = 1;          // of the simulated torque and wrench noise
-  std::uint32_t period_ms = 1;     // both controllers' send period; the cycle's under kIiwaPackets
+  // The cell's period (the controller's dt, the local timer's), and the simulated
+  // controllers' send period. The robot controllers must run at it (checked against what
+  // their messages tell before anything is commanded: period_check()).
+  std::uint32_t period_ms = 1;
   fri::CycleClock clock = fri::CycleClock::kIiwaPackets;
-  std::int64_t max_sample_age_ns = 3'000'000;  // the controller's age check (the LWR4's latest sample)
-  int max_overruns_in_row = 3;                 // cycles over the period's compute budget that latch a fault
+  // ns, the controller's age check (the LWR4's latest sample); 0: three periods.
+  std::int64_t max_sample_age_ns = 0;
+  // ns of cycles over the period's compute budget in a row that latch a fault (3 periods at 1 kHz).
+  std::int64_t max_overrun_time_ns = 3'000'000;
+  // The simulated controllers' periods where they are to differ from period_ms (0: period_ms),
+  // as a misconfigured robot controller would: the Sunrise's sendPeriod (ms) and
+  // receiveMultiplier, the KRC's desiredMsrSampleTime = desiredCmdSampleTime (ms).
+  std::uint32_t sunrise_send_period_ms = 0;
+  std::uint32_t sunrise_receive_multiplier = 1;
+  std::uint32_t krc_period_ms = 0;
   fri::NetworkFaults iiwa_faults;              // on the Sunrise -> client path
   fri::lwr4::SimulatedKrcFaults lwr_faults;    // on the KRC -> client path
   // Real robot controllers instead of the simulated ones: both addresses set (dotted IPv4;
@@ -133,6 +145,11 @@ class FriAssembly {
     return finished_ ? run_counters_ : link_->counters();
   }
   [[nodiscard]] fri::DualArmLinkStatus link_status() const noexcept { return link_status_; }
+  // The robot controllers' periods against options.period_ms at the last cycle: the run
+  // ends, nothing commanded, at the first cycle they disagree (kNotYetKnown: not commanded yet).
+  [[nodiscard]] fri::PeriodCheck period_check() const noexcept { return period_check_; }
+  // Both periods named when period_check() disagrees, else empty (not RT).
+  [[nodiscard]] std::string period_refusal() const;
   // Valid after finish().
   [[nodiscard]] const fri::SimulatedSunriseReport& sunrise_report() const noexcept { return sunrise_report_; }
   [[nodiscard]] const fri::lwr4::SimulatedKrcReport& krc_report() const noexcept { return krc_report_; }
@@ -170,6 +187,8 @@ class FriAssembly {
   fri::SimulatedSunriseReport sunrise_report_;
   fri::lwr4::SimulatedKrcReport krc_report_;
   fri::DualArmLinkStatus link_status_ = fri::DualArmLinkStatus::kOk;
+  std::int64_t period_ns_;  // options_.period_ms: the controller's dt, which the robots' periods must equal
+  fri::PeriodCheck period_check_ = fri::PeriodCheck::kNotYetKnown;
   ChainKinematics<7> iiwa_model_;  // the client's model of the iiwa, for the wrench estimate
   FlangeWrenchEstimator<7> iiwa_estimator_;
   Wrench iiwa_wrench_;

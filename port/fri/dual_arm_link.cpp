@@ -55,6 +55,26 @@ std::int64_t DualArmLink::fallback_after_ns() const noexcept {
   return config_.iiwa.lost_after_periods * cycle_period_ns();
 }
 
+const char* to_string(PeriodCheck check) noexcept {
+  switch (check) {
+    case PeriodCheck::kAgrees: return "both robot controllers run at the configured period";
+    case PeriodCheck::kNotYetKnown: return "a robot controller has not told its period yet";
+    case PeriodCheck::kIiwaDisagrees: return "the iiwa's sendPeriod x receiveMultiplier is not the configured period";
+    case PeriodCheck::kLwrDisagrees: return "the LWR4's desiredMsrSampleTime or desiredCmdSampleTime is not the configured period";
+  }
+  return "?";
+}
+
+PeriodCheck DualArmLink::check_period(std::int64_t configured_ns) const noexcept {
+  if (iiwa_.has_send_period() && iiwa_.reply_period_ns() != configured_ns) return PeriodCheck::kIiwaDisagrees;
+  const std::int64_t lwr_measurement = lwr_.measurement_period_ns();
+  const std::int64_t lwr_command = lwr_.command_period_ns();
+  if ((lwr_measurement != 0 && lwr_measurement != configured_ns) || (lwr_command != 0 && lwr_command != configured_ns))
+    return PeriodCheck::kLwrDisagrees;
+  if (!iiwa_.has_send_period() || lwr_measurement == 0 || lwr_command == 0) return PeriodCheck::kNotYetKnown;
+  return PeriodCheck::kAgrees;
+}
+
 std::int64_t DualArmLink::cycle_period_ns() const noexcept {
   if (config_.clock == CycleClock::kIiwaPackets && iiwa_.received()) {
     return static_cast<std::int64_t>(iiwa_.send_period_ms()) * iiwa_.receive_multiplier() * 1'000'000;

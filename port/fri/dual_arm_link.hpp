@@ -101,6 +101,20 @@ enum class DualArmLinkStatus : std::uint8_t {
 
 [[nodiscard]] const char* to_string(DualArmLinkStatus status) noexcept;
 
+// Whether both robot controllers run at the period the cell was configured for (the
+// controller's dt): the iiwa's sendPeriod x receiveMultiplier (its ConnectionInfo), the
+// LWR4's desiredMsrSampleTime and desiredCmdSampleTime (its measurement). A cell planned at
+// another period than its robots interpolate at moves at the wrong speed and steps past the
+// sessions' guards: nothing may be commanded unless this is kAgrees.
+enum class PeriodCheck : std::uint8_t {
+  kAgrees,
+  kNotYetKnown,    // a robot controller has not told its period yet (no message, or none with it)
+  kIiwaDisagrees,  // iiwa().reply_period_ns() is not the configured period
+  kLwrDisagrees,   // the LWR4's measurement or command period is not the configured period
+};
+
+[[nodiscard]] const char* to_string(PeriodCheck check) noexcept;
+
 // What wait_cycle() found.
 struct CycleTick {
   std::int64_t now_ns = 0;     // CLOCK_MONOTONIC of the cycle: the driving message's arrival, or the deadline's wake-up
@@ -157,6 +171,10 @@ class DualArmLink {
   // The cycle's period (ns): the iiwa's sendPeriod x receiveMultiplier once known under
   // kIiwaPackets, else timer_period_ns. The controller's dt.
   [[nodiscard]] std::int64_t cycle_period_ns() const noexcept;
+
+  // Both robot controllers' periods against the configured one (ns; the iiwa's first, both
+  // judged from their sessions' last accepted messages). Real-time.
+  [[nodiscard]] PeriodCheck check_period(std::int64_t configured_ns) const noexcept;
 
   [[nodiscard]] const IiwaSession& iiwa() const noexcept { return iiwa_; }
   [[nodiscard]] const lwr4::Session& lwr() const noexcept { return lwr_; }

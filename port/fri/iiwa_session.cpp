@@ -167,7 +167,10 @@ IiwaMessageNote IiwaSession::on_monitoring(const MonitoringMessage& m, std::int6
   session_state_ = info.session_state;
   quality_ = info.quality;
   // Absent or 0 keeps the last known value: 0 would mean "never reply" and a zero period.
-  if (info.has_send_period && info.send_period > 0) send_period_ms_ = info.send_period;
+  if (info.has_send_period && info.send_period > 0) {
+    send_period_ms_ = info.send_period;
+    has_send_period_ = true;
+  }
   if (info.has_receive_multiplier && info.receive_multiplier > 0) receive_multiplier_ = info.receive_multiplier;
 
   // Leaving COMMANDING_ACTIVE ends the controller's command: the next time it starts from

@@ -141,6 +141,13 @@ class IiwaSession {
   [[nodiscard]] ClientCommandMode client_command_mode() const noexcept { return client_command_mode_; }
   [[nodiscard]] std::uint32_t send_period_ms() const noexcept { return send_period_ms_; }
   [[nodiscard]] std::uint32_t receive_multiplier() const noexcept { return receive_multiplier_; }
+  // A message told the controller's sendPeriod: until then send_period_ms() is the 1 ms guess.
+  [[nodiscard]] bool has_send_period() const noexcept { return has_send_period_; }
+  // ns between the replies the controller expects (sendPeriod x receiveMultiplier): the
+  // period of its interpolation, the clock of a cycle its packets drive.
+  [[nodiscard]] std::int64_t reply_period_ns() const noexcept {
+    return static_cast<std::int64_t>(send_period_ms_) * receive_multiplier_ * 1'000'000;
+  }
   // The controller's clock of the last accepted message (monitorData.timestamp), if any.
   [[nodiscard]] bool has_controller_time() const noexcept { return has_controller_time_; }
   [[nodiscard]] TimeStamp controller_time() const noexcept { return controller_time_; }
@@ -201,6 +208,7 @@ class IiwaSession {
   ClientCommandMode client_command_mode_ = ClientCommandMode::kNone;
   std::uint32_t send_period_ms_ = 1;
   std::uint32_t receive_multiplier_ = 1;
+  bool has_send_period_ = false;
   bool has_controller_time_ = false;
   TimeStamp controller_time_;
   bool has_ipo_position_ = false;

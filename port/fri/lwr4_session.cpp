@@ -36,7 +36,9 @@ void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept
   received_ = true;
   // A period the KRC could send at (1 ms .. 1 s); anything else keeps the last one.
   const double period_s = m.desired_measurement_period;
-  if (period_s >= 1e-3 && period_s <= 1.0) period_ns_ = std::llround(period_s * 1e9);
+  if (period_s >= 1e-3 && period_s <= 1.0) period_ns_ = told_measurement_period_ns_ = std::llround(period_s * 1e9);
+  const double command_period_s = m.desired_command_period;
+  if (command_period_s >= 1e-3 && command_period_s <= 1.0) told_command_period_ns_ = std::llround(command_period_s * 1e9);
 }
 
 bool Session::connection_lost(std::int64_t now_ns) const noexcept {

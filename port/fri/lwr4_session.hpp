@@ -70,6 +70,11 @@ class Session {
   [[nodiscard]] bool received() const noexcept { return received_; }
   // No accepted measurement for lost_after_periods of the KRC's periods (or none yet).
   [[nodiscard]] bool connection_lost(std::int64_t now_ns) const noexcept;
+  // The KRC's periods as its last measurement told them (ns; desiredMsrSampleTime, at which
+  // it sends and is answered, and desiredCmdSampleTime, at which it takes commands), 0
+  // until a measurement carried one within 1 ms .. 1 s.
+  [[nodiscard]] std::int64_t measurement_period_ns() const noexcept { return told_measurement_period_ns_; }
+  [[nodiscard]] std::int64_t command_period_ns() const noexcept { return told_command_period_ns_; }
   // Replies that clamped or held the controller's command (ReplyNote kStepClamped and up).
   [[nodiscard]] std::uint32_t faults() const noexcept { return faults_; }
 
@@ -93,6 +98,8 @@ class Session {
   std::uint16_t krl_in_ = 0;
   std::uint16_t krl_out_ = 0;
   std::int64_t period_ns_ = 1'000'000;  // desiredMsrSampleTime of the last measurement (1 ms until one says)
+  std::int64_t told_measurement_period_ns_ = 0;
+  std::int64_t told_command_period_ns_ = 0;
 };
 
 }  // namespace concerto::fri::lwr4

@@ -144,7 +144,7 @@ TEST(AssemblyRecorder, RecordsAnyNumberOfCyclesInFixedMemory) {
   for (int k = 0; k < 200; ++k) ASSERT_TRUE(sim.step());  // the controller runs from cycle 100
   const auto& report = sim.controller().report();
   ASSERT_EQ(report.status, control::CycleStatus::kOk);
-  board::AssemblyRecorder recorder(board::pre_pick_pushes(), board::AssemblySimulation::kDt);
+  board::AssemblyRecorder recorder(board::pre_pick_pushes(), sim.dt());
   const std::array<double, 14> q{};
   constexpr std::uint64_t kCycles = 500'000;
   {

@@ -27,9 +27,9 @@ namespace cell = board::cell;
 // fault is well above that. The test of the age check itself silences the KRC for longer.
 constexpr std::int64_t kTolerantAgeNs = 100'000'000;
 // Likewise the compute budget (the 1 ms period): a cycle preempted by the simulated
-// controllers' threads, or slowed tenfold under ASan, overruns it now and then, and three
-// in a row would latch a fault that says nothing about FRI. Overruns are still counted.
-constexpr int kTolerantOverruns = 1'000'000;
+// controllers' threads, or slowed tenfold under ASan, overruns it now and then, and 3 ms of
+// them in a row would latch a fault that says nothing about FRI. Overruns are still counted.
+constexpr std::int64_t kTolerantOverrunTimeNs = 1'000'000'000'000;  // 1000 s
 
 const board::PhaseRecord* phase(const AssemblySummary& s, int arm, int state) {
   for (int k = 0; k < s.phase_count[static_cast<std::size_t>(arm)]; ++k)
@@ -65,7 +65,7 @@ TEST(FriAssembly, PrePickUnderAPushOverFri) {
   FriAssemblyOptions options;
   options.duration = 20.0;  // at most; the loop ends 1.5 s after the first push (pre-pick 3.4-6.2 s)
   options.max_sample_age_ns = kTolerantAgeNs;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   FriAssembly run(options);
   const char* reason = "";
   ASSERT_TRUE(run.start(reason)) << reason;
@@ -173,7 +173,7 @@ TEST(FriAssembly, ASilentLwr4IsAFaultAtTheAgeLimit) {
   FriAssemblyOptions options;
   options.duration = 6.0;
   options.max_sample_age_ns = 50'000'000;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   options.lwr_faults.network.burst_every = 2'500;  // from the KRC's 2,500th message (2.5 s) on
   options.lwr_faults.network.burst_length = 400;
   FriAssembly run(options);
@@ -226,7 +226,7 @@ TEST(FriAssembly, ALateLwr4IsHeldNotClamped) {
   FriAssemblyOptions options;
   options.duration = 4.0;
   options.max_sample_age_ns = kTolerantAgeNs;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   options.lwr_faults.delay = 0.0015;  // about one measurement in 700
   options.lwr_faults.delay_ms = 30;
   FriAssembly run(options);
@@ -266,7 +266,7 @@ TEST(FriAssembly, ASilentIiwaStopsBothArmsOnTheFallbackTimer) {
   FriAssemblyOptions options;
   options.duration = 6.0;
   options.max_sample_age_ns = 50'000'000;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   options.iiwa_faults.burst_every = 2'500;  // from the Sunrise's 2,500th message (2.5 s) on
   options.iiwa_faults.burst_length = 400;
   FriAssembly run(options);
@@ -316,7 +316,7 @@ TEST(FriAssembly, ALocalTimerClocksBothArms) {
   options.iiwa_faults.foreign = 1.0;
   options.lwr_faults.network.foreign = 1.0;
   options.max_sample_age_ns = kTolerantAgeNs;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   FriAssembly run(options);
   const char* reason = "";
   ASSERT_TRUE(run.start(reason)) << reason;
@@ -356,7 +356,7 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   FriAssemblyOptions options;
   options.duration = 2.5;
   options.max_sample_age_ns = kTolerantAgeNs;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   options.iiwa_controller = "127.0.0.1";
   options.lwr_controller = "127.0.0.1";
   options.bind_address = "127.0.0.1";

@@ -2,3 +2,5 @@
 # the latched fault and its reset, the flange speed limit, the tracking bound, allocation.
 concerto_add_test(concerto_control_controller_test controller_test.cpp)
 target_link_libraries(concerto_control_controller_test PRIVATE concerto_allocation_counter)
+# One cycle time: the profiles' timing at 1, 2 and 4 ms, the fault limits as times.
+concerto_add_test(concerto_control_cycle_time_test cycle_time_test.cpp)

@@ -234,7 +234,7 @@ TEST(Controller, IterationCapGivesTheCountedFallback) {
   for (int j = 0; j < 7; ++j) EXPECT_LE(std::abs(cell.qdot()[j] - before[j]), 10.0 * 1e-3 + 1e-12);
   EXPECT_LE(cell.qdot().cwiseAbs().maxCoeff(), before.cwiseAbs().maxCoeff());
   EXPECT_STREQ(r.state_name[0], "safe") << "a failed solve is a fault event for the machine";
-  // Failures in a row latch after max_fallbacks_in_row (20).
+  // Failures in a row latch after max_fallback_time_ns (20 ms: 20 cycles at 1 kHz).
   for (int k = 1; k < 19; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kFallback) << k;
   EXPECT_EQ(cell.step().status, control::CycleStatus::kSafeStop);
   EXPECT_NE(cell.controller->latched_faults() & control::kFallbackLimit, 0u);
@@ -357,7 +357,7 @@ TEST(Controller, OverrunsInARowLatchAFault) {
   Cell cell;
   control::ControllerParameters p = cell.controller->parameters();
   p.compute_budget_ns = 1.0;  // every cycle takes longer than 1 ns
-  p.max_overruns_in_row = 3;
+  p.max_overrun_time_ns = 3'000'000;  // 3 cycles at 1 kHz
   cell.controller->parameter_handoff().publish(p);
   EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);  // overrun 1 (counted at the end of the cycle)
   EXPECT_TRUE(cell.controller->report().overrun);
@@ -506,6 +506,9 @@ TEST(ControllerParameters, EveryParameterIsCheckedAndNamed) {
       {[](auto& p) { p.max_tracking_error = 2.0; }, ParametersCheck::kMaxTrackingError},
       {[](auto& p) { p.max_sample_age_ns = 0; }, ParametersCheck::kMaxSampleAge},
       {[](auto& p) { p.max_sample_age_ns = 20'000'000'000; }, ParametersCheck::kMaxSampleAge},
+      // Below one period: the latest sample may be that old at every cycle.
+      {[](auto& p) { p.cycle_time = 0.004; }, ParametersCheck::kMaxSampleAge},
+      {[](auto& p) { p.max_sample_age_ns = 999'999; }, ParametersCheck::kMaxSampleAge},
       {[](auto& p) { p.max_sample_delay_ns = -1; }, ParametersCheck::kMaxSampleDelay},
       {[](auto& p) { p.max_sample_delay_ns = 20'000'000'000; }, ParametersCheck::kMaxSampleDelay},
       {[](auto& p) { p.reading_margin = -1e-3; }, ParametersCheck::kReadingMargin},
@@ -516,8 +519,8 @@ TEST(ControllerParameters, EveryParameterIsCheckedAndNamed) {
       {[&](auto& p) { p.max_torque = nan; }, ParametersCheck::kMaxTorque},
       {[&](auto& p) { p.compute_budget_ns = inf; }, ParametersCheck::kComputeBudget},
       {[](auto& p) { p.compute_budget_ns = 0.0; }, ParametersCheck::kComputeBudget},
-      {[](auto& p) { p.max_overruns_in_row = 0; }, ParametersCheck::kMaxOverrunsInRow},
-      {[](auto& p) { p.max_fallbacks_in_row = -3; }, ParametersCheck::kMaxFallbacksInRow},
+      {[](auto& p) { p.max_overrun_time_ns = 0; }, ParametersCheck::kMaxOverrunTime},
+      {[](auto& p) { p.max_fallback_time_ns = -3; }, ParametersCheck::kMaxFallbackTime},
       {[&](auto& p) { p.feature_rate_limit = inf; }, ParametersCheck::kFeatureRateLimit},
       {[](auto& p) { p.feature_rate_limit = 0.0; }, ParametersCheck::kFeatureRateLimit},
   };

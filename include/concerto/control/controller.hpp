@@ -51,7 +51,7 @@ namespace concerto::control {
 //     |J_v| a_max dt per cycle, so |v| <= sqrt(v_max^2 + (|J_v| a_max dt)^2) always).
 //  4. soft rows: recovery rows of joints outside their range (level 1), the machine's rows.
 //  5. the solve; a failure is a fallback (the previous qdot decelerated within the hard
-//     bounds), counted, and a fault event; max_fallbacks_in_row in a row latch.
+//     bounds), counted, and a fault event; fallbacks in a row for max_fallback_time_ns latch.
 //  6. integration: feature variables chi += chidot dt; q_cmd += qdot dt kept within
 //     max_tracking_error of the measured position, and no command step beyond the joint's
 //     velocity limit times dt (the tracking clamp is rate-limited too: a port's step guard
@@ -148,7 +148,10 @@ class Controller {
     report_.solve_ns = 0.0;
     ++report_.cycles;
     std::uint32_t cycle_faults = validate_inputs(now_ns);
+    // dt is the driving clock's period: the context carries it to the skills, profiles and
+    // compositions, so that everything planned one cycle ahead plans with this cycle's dt.
     const double dt = parameters_.cycle_time;
+    ctx_.set_cycle_time(dt);
 
     if (!started_) {
       if (!configuration_valid()) cycle_faults |= kConfigurationInvalid;
@@ -182,13 +185,14 @@ class Controller {
       report_.solve_ns = std::chrono::duration<double, std::nano>(Clock::now() - solve_started).count();
       report_.qp_iterations = solver_.iterations();
       if (report_.qp_status == qp::QpStatus::kOptimal && solver_.x().allFinite()) {
-        fallbacks_in_row_ = 0;
+        fallback_time_ns_ = 0;
         apply_solution(dt);
         report_.status = CycleStatus::kOk;
       } else {
         cycle_faults |= kSolveFailed;
         ++report_.fallbacks;
-        if (++fallbacks_in_row_ >= parameters_.max_fallbacks_in_row) latched_ |= kFallbackLimit;
+        fallback_time_ns_ = add_period(fallback_time_ns_);
+        if (fallback_time_ns_ >= parameters_.max_fallback_time_ns) latched_ |= kFallbackLimit;
         fallback(dt);
         report_.status = CycleStatus::kFallback;
       }
@@ -236,8 +240,8 @@ class Controller {
     if (p.fault_reset != parameters_.fault_reset) {
       restart_pending_ = restart_pending_ || latched_ != 0;
       latched_ = 0;
-      fallbacks_in_row_ = 0;
-      overruns_in_row_ = 0;
+      fallback_time_ns_ = 0;
+      overrun_time_ns_ = 0;
     }
     parameters_ = p;
     parameters_valid_ = true;
@@ -504,11 +508,19 @@ class Controller {
     report_.overrun = report_.compute_ns > parameters_.compute_budget_ns;
     if (report_.overrun) {
       ++report_.overruns;
-      if (++overruns_in_row_ >= parameters_.max_overruns_in_row) latched_ |= kOverrunLimit;
+      overrun_time_ns_ = add_period(overrun_time_ns_);
+      if (overrun_time_ns_ >= parameters_.max_overrun_time_ns) latched_ |= kOverrunLimit;
     } else {
-      overruns_in_row_ = 0;
+      overrun_time_ns_ = 0;
     }
     return report_;
+  }
+
+  // A run of cycles (overruns, fallbacks in a row) one period longer, in ns, saturating.
+  [[nodiscard]] std::int64_t add_period(std::int64_t run_ns) const noexcept {
+    const std::int64_t period = parameters_.cycle_period_ns();
+    return run_ns > std::numeric_limits<std::int64_t>::max() - period ? std::numeric_limits<std::int64_t>::max()
+                                                                       : run_ns + period;
   }
 
   static constexpr double kDirectionFloor = 1e-9;  // m/s: below it the flange is at rest, no speed row
@@ -525,8 +537,8 @@ class Controller {
   Report report_;
   std::array<int, kBlocks> first_row_{};
   std::uint32_t latched_ = 0;
-  int fallbacks_in_row_ = 0;
-  int overruns_in_row_ = 0;
+  std::int64_t fallback_time_ns_ = 0;  // the periods of the failed solves in a row
+  std::int64_t overrun_time_ns_ = 0;   // the periods of the overrun cycles in a row
   bool parameters_valid_ = true;  // the parameters in use passed their check (false: constructed with invalid ones)
   bool restart_pending_ = false;  // a reset cleared a latched fault: restart the commands from the robots
   bool started_ = false;

@@ -72,6 +72,11 @@ class EvalContext {
 
   void set_time(double t) noexcept { time_ = t; }
   [[nodiscard]] double time() const noexcept { return time_; }
+  // s, the period of the clock that drives the cycle (the controller's dt, set by it every
+  // cycle before any skill reads it): what skills, profiles and compositions plan one cycle
+  // ahead with, so that no skill parameter carries a period. 1 ms until a controller sets it.
+  void set_cycle_time(double dt) noexcept { cycle_time_ = dt; }
+  [[nodiscard]] double cycle_time() const noexcept { return cycle_time_; }
 
   [[nodiscard]] double* inputs() noexcept { return inputs_.data(); }
   [[nodiscard]] const double* inputs() const noexcept { return inputs_.data(); }
@@ -99,6 +104,7 @@ class EvalContext {
 
   typename States<Space>::type groups_{};
   double time_ = 0.0;
+  double cycle_time_ = 0.001;
   std::array<double, static_cast<std::size_t>(kInputCapacity)> inputs_{};
   std::array<double, static_cast<std::size_t>(kParameterCapacity)> parameters_{};
 };

@@ -16,7 +16,6 @@ struct CartesianMotionParameters {
   Frame target;  // the flange's goal pose, base coordinates (m)
   CartesianLimits limits{0.1, 0.5, 0.5, 1.0};  // m/s, m/s^2, rad/s, rad/s^2 along the path
   double task_gain = 4.0;    // K of the task rows, 1/s
-  double cycle_time = 0.001;  // dt of the controller, s
   int level = 1;              // of the task and the progress rows
 };
 
@@ -62,7 +61,7 @@ class CartesianMotion : public ProfiledMotion<CartesianMotion<G, F>, F> {
   template <class Context, class Writer>
   [[nodiscard]] bool write_task_rows(const Context& ctx, Writer& writer, SkillWeights factors) noexcept {
     task_.level = parameters.level;
-    this->progress_.bound_rate(writer, parameters.cycle_time);
+    this->progress_.bound_rate(writer, ctx.cycle_time());
     return task_.write(ctx, writer, factors.task * this->weights.task);
   }
   [[nodiscard]] const TrapezoidalProfile& profile() const noexcept { return this->progress_.profile(); }

@@ -18,7 +18,6 @@ struct JointMotionParameters {
   Vector velocity_max = Vector::Constant(0.5);      // rad/s, each joint's own
   Vector acceleration_max = Vector::Constant(1.0);  // rad/s^2
   double task_gain = 4.0;                           // K, 1/s
-  double cycle_time = 0.001;                        // s
   int level = 1;
 };
 
@@ -51,7 +50,7 @@ class JointMotion : public ProfiledMotion<JointMotion<G, F>, F> {
   }
   template <class Context, class Writer>
   [[nodiscard]] bool write_task_rows(const Context& ctx, Writer& writer, SkillWeights factors) noexcept {
-    this->progress_.bound_rate(writer, parameters.cycle_time);
+    this->progress_.bound_rate(writer, ctx.cycle_time());
     const int first = writer.template claim<kDof>(parameters.level, factors.task * this->weights.task);
     if (first < 0) return false;
     const Vector on_path = profile_.position_at(ctx.template values<F>()[0]);

@@ -7,8 +7,8 @@
 
 namespace concerto::skill {
 
-// Derived has `parameters.level` (of its rows) and `parameters.cycle_time` (s), calls
-// progress_.start() on activation and progress_.bound_rate() with its task rows.
+// Derived has `parameters.level` (of its rows), calls progress_.start() on activation and
+// progress_.bound_rate() with its task rows, with the cycle's dt (EvalContext::cycle_time()).
 template <class Derived, class F>
 class ProfiledMotion {
  public:
