@@ -3,6 +3,9 @@
 // was stated in the issue before the run (board/README.md gives the cell's choices).
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <string>
+
 #include "apps/assembly_simulation.hpp"
 #include "support/allocation_counter.hpp"
 
@@ -100,6 +103,50 @@ TEST(AssemblyWithoutDisturbance, TheIiwaKeepsToItsNominalTime) {
   EXPECT_GE(s.min_distance, 0.05 - 0.002);
   EXPECT_EQ(r.allocations, 0u);
 }
+
+// The cell at another period (the simulation's step, the controller's dt): both rotors go
+// in under the pushes, nothing fails, the Cartesian motions nobody holds back (the iiwa's
+// approach, post-pick and retreat; not the pushed pre-pick, nor the pre-insert paced by its
+// master) take their planned duration within 1 %, and each arm finishes within 1 % of when
+// it does at 1 kHz.
+class AssemblyAtPeriod : public ::testing::TestWithParam<std::int64_t> {};
+
+TEST_P(AssemblyAtPeriod, BothRotorsGoInAndTheMotionsKeepTheirPlannedTime) {
+  AssemblyOptions options;
+  options.period_ns = GetParam();
+  const RunResult r = run_assembly(options);
+  const AssemblySummary& s = r.summary;
+  for (int a = 0; a < 2; ++a) {
+    EXPECT_TRUE(s.finished[static_cast<std::size_t>(a)]) << "arm " << a;
+    EXPECT_TRUE(s.inserted[static_cast<std::size_t>(a)]) << "arm " << a;
+    EXPECT_GE(s.insertion_depth[static_cast<std::size_t>(a)], 0.03 - 1e-3) << "arm " << a;
+    EXPECT_LE(s.peak_insertion_force[static_cast<std::size_t>(a)], 30.0) << "arm " << a;
+  }
+  EXPECT_EQ(s.phase_count[cell::kIiwaArm], 10);  // no safe stop
+  EXPECT_EQ(s.phase_count[cell::kLwrArm], 11);
+  EXPECT_GE(s.min_distance, 0.05 - 0.002);
+  EXPECT_EQ(s.fallbacks, 0u);
+  EXPECT_EQ(s.safe_stop_cycles, 0u);
+  EXPECT_EQ(r.allocations, 0u);
+  int timed = 0;
+  for (int k = 0; k < s.phase_count[cell::kIiwaArm]; ++k) {
+    const board::PhaseRecord& p = s.phases[cell::kIiwaArm][static_cast<std::size_t>(k)];
+    if (p.nominal <= 0.0 || p.state == cell::IiwaRegion::index_of<cell::PrePick> ||
+        p.state == cell::IiwaRegion::index_of<cell::PreInsert>)
+      continue;
+    EXPECT_NEAR(p.end - p.start, p.nominal, 0.01 * p.nominal) << "iiwa state " << p.state;
+    ++timed;
+  }
+  EXPECT_GE(timed, 3);
+  static const AssemblySummary at_1khz = run_assembly(AssemblyOptions{}).summary;
+  for (std::size_t a = 0; a < 2; ++a)
+    EXPECT_NEAR(s.finish_time[a], at_1khz.finish_time[a], 0.01 * at_1khz.finish_time[a]) << "arm " << a;
+}
+
+INSTANTIATE_TEST_SUITE_P(Periods, AssemblyAtPeriod, ::testing::Values(2'000'000, 4'000'000),
+                         [](const ::testing::TestParamInfo<std::int64_t>& period) {
+                           return std::to_string(period.param / 1'000'000) + "ms";
+                         });
 
 }  // namespace
 }  // namespace concerto::test

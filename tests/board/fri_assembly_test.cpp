@@ -7,7 +7,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <string>
 #include <thread>
 
 #include "apps/fri_assembly.hpp"
@@ -431,6 +433,113 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   }
   EXPECT_GT(iiwa_moved, 0.05);
   EXPECT_GT(lwr_moved, 0.05);
+}
+
+// --port fri --period-ms 2: the cell's dt is the robot controllers' period, told by their
+// messages (the Sunrise's sendPeriod x receiveMultiplier, here 2 x 1 and 1 x 2 ms, the KRC's
+// sample times 2 ms), and the assembly runs at it: through the approach into the pre-pick,
+// the approach on its planned time within 1 % (plus what holds cost), every reply within
+// both controllers' contracts, no command clamped, no fault.
+struct SunrisePeriod {
+  std::uint32_t send_period_ms;
+  std::uint32_t receive_multiplier;
+};
+class FriAssemblyAtTwoMilliseconds : public ::testing::TestWithParam<SunrisePeriod> {};
+
+TEST_P(FriAssemblyAtTwoMilliseconds, RunsTheAssemblyWithTheControllersPeriod) {
+  FriAssemblyOptions options;
+  options.period_ms = 2;
+  options.sunrise_send_period_ms = GetParam().send_period_ms;
+  options.sunrise_receive_multiplier = GetParam().receive_multiplier;
+  options.duration = 12.0;  // at most; the loop ends 1 s into the pre-pick (about 4.5 s)
+  options.max_sample_age_ns = kTolerantAgeNs;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
+  FriAssembly run(options);
+  const char* reason = "";
+  ASSERT_TRUE(run.start(reason)) << reason;
+  std::array<double, 512> holds{};
+  std::size_t hold_count = 0;
+  bool held = false;
+  while (run.step()) {
+    const double pre_pick_entered = run.recorder().pre_pick_entered();
+    if (pre_pick_entered >= 0.0 && run.time() > pre_pick_entered + 1.0) break;
+    const bool iiwa_held = (run.controller().report().held & (1u << cell::kIiwaArm)) != 0;
+    if (iiwa_held && !held && hold_count < holds.size()) holds[hold_count++] = run.time();
+    held = iiwa_held;
+  }
+  run.finish();
+  const AssemblySummary s = run.summary();
+  EXPECT_EQ(run.link_status(), fri::DualArmLinkStatus::kOk);
+  EXPECT_EQ(run.period_check(), fri::PeriodCheck::kAgrees) << run.period_refusal();
+  EXPECT_EQ(run.link().iiwa().reply_period_ns(), 2'000'000);
+  EXPECT_EQ(run.link().lwr().command_period_ns(), 2'000'000);
+  EXPECT_EQ(run.controller().parameters().cycle_time, 0.002);
+  EXPECT_EQ(run.controller().context().cycle_time(), 0.002);
+  EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
+  EXPECT_EQ(run.link().iiwa().faults(), 0u);
+  EXPECT_EQ(run.link().lwr().faults(), 0u);
+  EXPECT_GT(run.sunrise_report().active_replies, 1'000u);
+  EXPECT_EQ(s.safe_stop_cycles, 0u);
+  EXPECT_EQ(s.fallbacks, 0u);
+  EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
+
+  const board::PhaseRecord* approach = phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::Approach>);
+  ASSERT_NE(approach, nullptr);
+  ASSERT_NE(phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::PrePick>), nullptr);
+  int approach_holds = 0;
+  for (std::size_t k = 0; k < hold_count; ++k) approach_holds += holds[k] >= approach->start && holds[k] < approach->end;
+  const auto& limits = run.controller().machine().region<cell::kIiwaArm>().skill<cell::Approach>().parameters.limits;
+  const double loss_per_hold = limits.v_max / (2.0 * limits.a_max);  // a hold re-accelerates from rest
+  const double took = approach->end - approach->start;
+  std::printf("approach at 2 ms (Sunrise %u ms x %u): %.3f s, profile %.3f s, %d holds in it\n", GetParam().send_period_ms,
+              GetParam().receive_multiplier, took, approach->nominal, approach_holds);
+  EXPECT_GE(took, 0.99 * approach->nominal);
+  EXPECT_LE(took, 1.01 * approach->nominal + loss_per_hold * approach_holds);
+}
+
+INSTANTIATE_TEST_SUITE_P(SendPeriodTimesMultiplier, FriAssemblyAtTwoMilliseconds,
+                         ::testing::Values(SunrisePeriod{2, 1}, SunrisePeriod{1, 2}),
+                         [](const ::testing::TestParamInfo<SunrisePeriod>& period) {
+                           return std::to_string(period.param.send_period_ms) + "msX" +
+                                  std::to_string(period.param.receive_multiplier);
+                         });
+
+// A robot controller whose period is not the configured one (the Sunrise's sendPeriod 1 ms
+// x receiveMultiplier 2 against --period-ms 1; the KRC's 2 ms sample times against 1 ms) is
+// refused at its first message: the run ends, the controller never ran, nothing was
+// commanded, and the refusal names both periods.
+TEST(FriAssembly, RefusesARobotControllerAtAnotherPeriod) {
+  struct Case {
+    std::uint32_t receive_multiplier;
+    std::uint32_t krc_period_ms;
+    fri::PeriodCheck expected;
+    const char* robot_period;
+  };
+  for (const Case& c : {Case{2, 0, fri::PeriodCheck::kIiwaDisagrees, "runs at 2 ms (sendPeriod 1 ms x receiveMultiplier 2)"},
+                        Case{1, 2, fri::PeriodCheck::kLwrDisagrees, "runs at 2 ms (desiredMsrSampleTime"}}) {
+    FriAssemblyOptions options;
+    options.period_ms = 1;
+    options.sunrise_receive_multiplier = c.receive_multiplier;
+    options.krc_period_ms = c.krc_period_ms;
+    options.max_sample_age_ns = kTolerantAgeNs;
+    FriAssembly run(options);
+    const char* reason = "";
+    ASSERT_TRUE(run.start(reason)) << reason;
+    int steps = 0;
+    while (run.step() && steps < 5'000) ++steps;  // a few ms: the first messages tell the periods
+    run.finish();
+    EXPECT_LT(steps, 5'000) << "never refused";
+    EXPECT_EQ(run.period_check(), c.expected) << fri::to_string(run.period_check());
+    EXPECT_EQ(run.controller().report().cycles, 0u) << "the controller ran";
+    EXPECT_EQ(run.sunrise_report().active_replies, 0u);
+    EXPECT_EQ(run.krc_report().command_replies, 0u);
+    const std::string refusal = run.period_refusal();
+    EXPECT_NE(refusal.find("configured for a period of 1 ms"), std::string::npos) << refusal;
+    EXPECT_NE(refusal.find(c.robot_period), std::string::npos) << refusal;
+    EXPECT_STRNE(fri::to_string(c.expected), "?");
+  }
 }
 
 }  // namespace
