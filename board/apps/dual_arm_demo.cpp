@@ -59,7 +59,7 @@ constexpr double kDefaultDuration = 120.0;  // s
 
 constexpr const char* kUsage =
     "usage: concerto-demo [options]\n"
-    "Runs the dual-arm compressor assembly (KUKA LBR iiwa14 and LWR4+) in simulation at 1 kHz\n"
+    "Runs the dual-arm compressor assembly (KUKA LBR iiwa14 and LWR4+) in simulation (at 1 kHz unless --period-ms)\n"
     "and prints each state change and a summary.\n"
     "  --duration S      simulated seconds at most, a finite number above 0 (default 120; the run\n"
     "                    ends when both arms finish, after about 54 s: a larger S changes nothing)\n"
@@ -72,7 +72,8 @@ constexpr const char* kUsage =
     "                    the cycle clocked by the iiwa's packets, the LWR4's latest sample age-checked\n"
     "    --clock iiwa|timer   what clocks the cycle (default iiwa: its packets; timer: a local 1 kHz timer)\n"
     "    --period-ms N        the cell's period, the controller's dt and both simulated controllers' send period\n"
-    "                         (default 1); robot controllers that tell another period are refused (exit 1)\n"
+    "                         (default 1; without --port fri the simulation's step); robot controllers that\n"
+    "                         tell another period are refused (exit 1)\n"
     "    --max-sample-age-ms N  a sample older than this at a cycle is a fault (default: 3 periods with\n"
     "                         real controllers; 100 with the simulated ones, which share this host's CPUs:\n"
     "                         a shared host stalls threads for tens of ms)\n"
@@ -841,7 +842,9 @@ int run_cell(const Arguments& args) {
                 args.options.disturbance ? "pushes on the iiwa" : "no disturbance",
                 static_cast<unsigned long long>(args.options.seed));
     flush_stdout();
-    AssemblySimulation sim(args.options);
+    AssemblyOptions options = args.options;
+    options.period_ns = 1'000'000LL * args.period_ms;  // the simulation's step: the controller's dt
+    AssemblySimulation sim(options);
     s = run_assembly(sim, trace, rows, dump.get(), [] {});
     end = run_end(sim, s, true);
     end_time = sim.record().t;

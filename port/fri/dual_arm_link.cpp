@@ -77,7 +77,7 @@ PeriodCheck DualArmLink::check_period(std::int64_t configured_ns) const noexcept
 
 std::int64_t DualArmLink::cycle_period_ns() const noexcept {
   if (config_.clock == CycleClock::kIiwaPackets && iiwa_.received()) {
-    return static_cast<std::int64_t>(iiwa_.send_period_ms()) * iiwa_.receive_multiplier() * 1'000'000;
+    return iiwa_.reply_period_ns();
   }
   return config_.timer_period_ns;
 }
