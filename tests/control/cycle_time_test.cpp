@@ -5,6 +5,7 @@
 // time at every period.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -51,12 +52,23 @@ Vector7 home() {
   return q;
 }
 
-// The controller's parameters at a period: dt, and a sample age limit of three periods
-// (the default 3 ms is below a 4 ms period, which check() refuses).
+// The controller's parameters at a period: dt, a sample age limit of three periods (the
+// default 3 ms is below a 4 ms period, which check() refuses) and the period as the compute
+// budget (at 4 ms the 3 ms overrun limit is one cycle: a cycle slowed past the default
+// 0.5 ms, as under the sanitizers, would latch it though it fits its period).
 control::ControllerParameters at_period(std::int64_t period_ns) {
   control::ControllerParameters p;
   p.cycle_time = static_cast<double>(period_ns) / 1e9;
   p.max_sample_age_ns = 3 * period_ns;
+  p.compute_budget_ns = static_cast<double>(period_ns);
+  return p;
+}
+
+// The same for a run in simulated time, as AssemblySimulation's: the host's compute time
+// moves no robot (a sanitizer's first cycle takes milliseconds), so overruns never latch.
+control::ControllerParameters simulated_at_period(std::int64_t period_ns) {
+  control::ControllerParameters p = at_period(period_ns);
+  p.max_overrun_time_ns = std::numeric_limits<std::int64_t>::max();
   return p;
 }
 
@@ -70,7 +82,8 @@ struct PeriodicCell {
   Vector7 q = home();
   std::int64_t now_ns = 0;
 
-  explicit PeriodicCell(std::int64_t period) : period_ns(period), controller(std::make_unique<C>(at_period(period))) {
+  PeriodicCell(std::int64_t period, const control::ControllerParameters& parameters)
+      : period_ns(period), controller(std::make_unique<C>(parameters)) {
     EXPECT_EQ(controller->template set_chain<0>(robots::kKukaIiwa14), ChainStatus::kOk);
     auto& r = controller->template robot<0>();
     for (int j = 0; j < 7; ++j) {
@@ -115,7 +128,7 @@ class AtPeriod : public ::testing::TestWithParam<std::int64_t> {};
 // planned one cycle ahead with the cycle's dt, so the motion ends on its planned duration.
 TEST_P(AtPeriod, ACartesianMotionTakesItsPlannedDuration) {
   const std::int64_t period_ns = GetParam();
-  PeriodicCell<CartesianController> cell(period_ns);
+  PeriodicCell<CartesianController> cell(period_ns, simulated_at_period(period_ns));
   Context probe;  // the target relative to the start pose
   ASSERT_EQ(probe.set_chain<Arm>(robots::kKukaIiwa14), ChainStatus::kOk);
   probe.set_values<Arm>(home());
@@ -139,7 +152,7 @@ TEST_P(AtPeriod, ACartesianMotionTakesItsPlannedDuration) {
 // and 0.5 rad/s^2, sets 2.9 s; slow enough for the flange to stay below its 0.25 m/s limit).
 TEST_P(AtPeriod, AJointMotionTakesItsPlannedDuration) {
   const std::int64_t period_ns = GetParam();
-  PeriodicCell<JointController> cell(period_ns);
+  PeriodicCell<JointController> cell(period_ns, simulated_at_period(period_ns));
   auto& motion = cell.controller->machine().region<0>().skill<Move>();
   Vector7 d;
   d << 0.3, -0.2, 0.25, 0.6, -0.4, 0.3, 0.5;
@@ -162,7 +175,7 @@ TEST_P(AtPeriod, TheFaultLimitsAreTimesNotCycleCounts) {
   const std::int64_t period_ns = GetParam();
   const auto cycles_for = [&](std::int64_t limit_ns) { return static_cast<int>((limit_ns + period_ns - 1) / period_ns); };
   {
-    PeriodicCell<JointController> cell(period_ns);
+    PeriodicCell<JointController> cell(period_ns, simulated_at_period(period_ns));
     cell.controller->machine().region<0>().skill<Move>().parameters.goal = home();
     ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
     cell.controller->qp_settings().max_iterations = 0;  // every solve stops at once: a fallback
@@ -174,7 +187,7 @@ TEST_P(AtPeriod, TheFaultLimitsAreTimesNotCycleCounts) {
     EXPECT_EQ(r.fallbacks, static_cast<std::uint64_t>(latch));
   }
   {
-    PeriodicCell<JointController> cell(period_ns);
+    PeriodicCell<JointController> cell(period_ns, at_period(period_ns));
     cell.controller->machine().region<0>().skill<Move>().parameters.goal = home();
     control::ControllerParameters p = cell.controller->parameters();
     p.compute_budget_ns = 1.0;  // every cycle overruns
