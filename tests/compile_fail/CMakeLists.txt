@@ -6,16 +6,29 @@ foreach(dir IN LISTS concerto_eigen_dirs)
   list(APPEND concerto_check_flags -isystem ${dir})
 endforeach()
 
-# concerto_compile_check(NAME SOURCE pass|fail [MESSAGE [ALSO]]): MESSAGE in the first error,
-# ALSO anywhere in the diagnostic (cmake/compile_check.cmake).
+# concerto_compile_check(NAME SOURCE pass|fail [MESSAGE [ALSO]] [MAX_LINE n] [MAX_BYTES n]):
+# MESSAGE in the first error, ALSO anywhere in the diagnostic, the first error within the
+# diagnostic's first MAX_LINE lines, at most MAX_BYTES bytes in all (cmake/compile_check.cmake).
 function(concerto_compile_check name source expect)
+  cmake_parse_arguments(PARSE_ARGV 3 check "" "MAX_LINE;MAX_BYTES" "")
   set(extra)
-  if(ARGC GREATER 4)
-    set(extra "-DALSO=${ARGV4}")
+  list(LENGTH check_UNPARSED_ARGUMENTS positional)
+  if(positional GREATER 1)
+    list(GET check_UNPARSED_ARGUMENTS 1 also)
+    list(APPEND extra "-DALSO=${also}")
   endif()
+  set(message "")
+  if(positional GREATER 0)
+    list(GET check_UNPARSED_ARGUMENTS 0 message)
+  endif()
+  foreach(bound IN ITEMS MAX_LINE MAX_BYTES)
+    if(DEFINED check_${bound})
+      list(APPEND extra "-D${bound}=${check_${bound}}")
+    endif()
+  endforeach()
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} "-DFLAGS=${concerto_check_flags}"
-                   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/${source} -DEXPECT=${expect} "-DMESSAGE=${ARGV3}" ${extra}
+                   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/${source} -DEXPECT=${expect} "-DMESSAGE=${message}" ${extra}
                    -P ${PROJECT_SOURCE_DIR}/cmake/compile_check.cmake)
   set_tests_properties(${name} PROPERTIES LABELS compile_check)
 endfunction()
@@ -76,7 +89,67 @@ concerto_compile_check(compile_fail.wrench_slot_user_skill wrench_slot_user_skil
 concerto_compile_check(compile_fail.wrench_slot_activation wrench_slot_activation_fail.cpp fail "${concerto_wrench_rule}"
   "concerto::expr::InputSlot<6, 3>")
 concerto_compile_check(compile_fail.wrench_slot_user_skill_twin wrench_slot_user_skill_pass.cpp pass)
-concerto_compile_check(compile_fail.skill_without_operands skill_without_operands_fail.cpp fail
-                       "concerto: a state's skill declares what it evaluates")
 concerto_compile_check(compile_fail.node_without_operands node_without_operands_fail.cpp fail
                        "concerto: a skill, a constraint, a monitor and an expression node declare what they evaluate")
+
+# The skill protocol (include/concerto/skill/README.md): a skill missing any member does not
+# compile, the member's rule first (within the diagnostic's first 10 lines with GCC 12 and
+# clang 14) and the skill named through SkillProtocol's argument.
+function(concerto_protocol_check member rule)
+  string(REPLACE "_" ";" words "${member}")
+  set(skill "SkillWithout")
+  foreach(word IN LISTS words)
+    string(SUBSTRING "${word}" 0 1 first)
+    string(TOUPPER "${first}" first)
+    string(SUBSTRING "${word}" 1 -1 rest)
+    string(APPEND skill "${first}${rest}")
+  endforeach()
+  concerto_compile_check(compile_fail.skill_without_${member} skill_without_${member}_fail.cpp fail
+                         "concerto: ${rule}" "SkillProtocol<(concerto::compile_check::)?${skill}>" ${ARGN}
+                         MAX_BYTES 20000)
+endfunction()
+concerto_protocol_check(type "a skill declares static constexpr skill::SkillType kType" MAX_LINE 10)
+concerto_protocol_check(rows "a skill declares static constexpr int kRows" MAX_LINE 10)
+concerto_protocol_check(operands "a skill declares what it evaluates, using Operands" MAX_LINE 11)
+concerto_protocol_check(weights "a skill has a member skill::SkillWeights weights" MAX_LINE 10)
+concerto_protocol_check(task_rows "a skill has template .* bool write_task_rows" MAX_LINE 10)
+concerto_protocol_check(progress_rows "a skill has template .* bool write_progress_rows" MAX_LINE 10)
+concerto_protocol_check(activate "a skill has template <class Context> void activate" MAX_LINE 10)
+concerto_protocol_check(step "a skill has template <class Context> void step" MAX_LINE 10)
+concerto_protocol_check(progress "a skill has double progress.. const" MAX_LINE 10)
+concerto_protocol_check(progress_rate "a skill has double progress_rate.. const" MAX_LINE 10)
+concerto_protocol_check(nominal_progress_rate "a skill has double nominal_progress_rate.. const" MAX_LINE 10)
+# A Type I slave of a master-slave composition in a state: three more template levels.
+concerto_protocol_check(progress_tracking "a Type I skill has template .* bool write_progress_tracking" MAX_LINE 13)
+concerto_compile_check(compile_fail.complete_skill_twin complete_skill_pass.cpp pass)
+
+# A controller's configuration (control/configuration_rules.hpp): robots on distinct joint
+# groups of the space, wrench slots inside the inputs and disjoint, every skill's groups in
+# the space. Each with one cycle instantiated: the rule first, the robots or the skill and
+# group named, and a short diagnostic (a stray feature group printed 131 KB before).
+concerto_compile_check(compile_fail.wrench_slots_overlap wrench_slots_overlap_fail.cpp fail
+  "concerto: two robots' wrench slots overlap"
+  "WrenchSlotsAreDisjoint<concerto::control::Robot<concerto::expr::JointGroup<0, 7>, 0>, concerto::control::Robot<concerto::expr::JointGroup<1, 7>, 3> ?>"
+  MAX_LINE 10 MAX_BYTES 20000)
+concerto_compile_check(compile_fail.wrench_slot_beyond_inputs wrench_slot_beyond_inputs_fail.cpp fail
+  "concerto: a robot's wrench slot .* lies outside the context's inputs"
+  "WrenchSlotFitsInputs<16, concerto::control::Robot<concerto::expr::JointGroup<1, 7>, 12> ?>"
+  MAX_LINE 10 MAX_BYTES 20000)
+set(concerto_group_rule "concerto: a skill's variable group .* is not in the controller's variable space")
+concerto_compile_check(compile_fail.feature_group_outside_space feature_group_outside_space_fail.cpp fail
+  "${concerto_group_rule}"
+  "SkillGroupIsInSpace<concerto::skill::JointMotion<concerto::expr::JointGroup<0, 7>, concerto::expr::FeatureGroup<5, 1> ?>, concerto::expr::FeatureGroup<5, 1>, "
+  MAX_LINE 10 MAX_BYTES 20000)
+concerto_compile_check(compile_fail.joint_group_outside_space joint_group_outside_space_fail.cpp fail
+  "${concerto_group_rule}"
+  "SkillGroupIsInSpace<concerto::skill::Hold<concerto::expr::JointGroup<3, 6> ?>, concerto::expr::JointGroup<3, 6>, "
+  MAX_LINE 10 MAX_BYTES 20000)
+concerto_compile_check(compile_fail.robot_outside_space robot_outside_space_fail.cpp fail
+  "concerto: a robot's joint group is not in the controller's variable space"
+  "RobotGroupIsInSpace<concerto::control::Robot<concerto::expr::JointGroup<3, 6>(, -1)? ?>, "
+  MAX_LINE 10 MAX_BYTES 20000)
+concerto_compile_check(compile_fail.two_robots_one_group two_robots_one_group_fail.cpp fail
+  "concerto: two robots of a controller drive one joint group"
+  "RobotsDriveDistinctGroups<concerto::control::Robot<concerto::expr::JointGroup<0, 7>(, -1)? ?>, concerto::control::Robot<concerto::expr::JointGroup<0, 7>(, -1)? ?> ?>"
+  MAX_LINE 10 MAX_BYTES 20000)
+concerto_compile_check(compile_fail.cell_configuration_twin cell_configuration_pass.cpp pass)

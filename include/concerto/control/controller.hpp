@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "concerto/control/configuration_rules.hpp"
 #include "concerto/control/controlled_robot.hpp"
 #include "concerto/control/controller_parameters.hpp"
 #include "concerto/control/cycle_report.hpp"
@@ -82,9 +83,12 @@ class Controller {
   static_assert(kRowsNeeded <= kTaskRows,
                 "concerto: the QP capacity is too small for the state machine (the sum over regions of each "
                 "region's largest state, plus couplings and always-active skills, plus one recovery row per joint)");
-  static_assert(wrench_slots_fit<Context::kInputs, Robots...>,
-                "concerto: a robot's wrench slot [slot, slot + 6) lies outside the context's inputs");
-  static_assert(wrench_slots_disjoint<Robots...>, "concerto: two robots' wrench slots overlap");
+  // configuration_rules.hpp: each fails with the rule, naming the robots or the skill and group.
+  static_assert(robots_in_space<Space, Robots...>);
+  static_assert(robots_on_distinct_groups<Robots...>);
+  static_assert(wrench_slots_fit<Context::kInputs, Robots...>);
+  static_assert(wrench_slots_disjoint<Robots...>);
+  static_assert(machine_groups_in_space<Machine, Space>);
   // A skill reading a sensor no robot provides would read zeros unchecked (a guarded motion
   // pressing on): provided_inputs.hpp fails with the rule, naming skill, slot and robots.
   static_assert(machine_reads_provided_inputs<Machine, Robots...>);

@@ -4,13 +4,11 @@
 
 #include <tuple>
 
+#include "concerto/control/configuration_rules.hpp"
 #include "concerto/control/controlled_robot.hpp"
 #include "concerto/expr/inputs_read.hpp"
 
 namespace concerto::control {
-
-// Doubles of the context's inputs a robot's wrench takes: [F; tau], base coordinates.
-inline constexpr int kWrenchWidth = 6;
 
 // The slot lies inside the wrench slot of one of the robots.
 template <class Slot, class... Robots>
@@ -55,21 +53,5 @@ struct AllInputsAreProvided<std::tuple<Skill...>, Robots...> {
 template <class Machine, class... Robots>
 inline constexpr bool machine_reads_provided_inputs =
     detail::AllInputsAreProvided<typename Machine::SkillTypes, Robots...>::value;
-
-// Each robot's wrench slot fits the context's inputs and no two robots share doubles.
-template <int kInputs, class... Robots>
-inline constexpr bool wrench_slots_fit = ((Robots::kWrench == kNoWrench ||
-                                           (Robots::kWrench >= 0 && Robots::kWrench + kWrenchWidth <= kInputs)) &&
-                                          ...);
-template <class... Robots>
-inline constexpr bool wrench_slots_disjoint = [] {
-  constexpr int slots[] = {Robots::kWrench...};
-  for (int a = 0; a < static_cast<int>(sizeof...(Robots)); ++a)
-    for (int b = a + 1; b < static_cast<int>(sizeof...(Robots)); ++b)
-      if (slots[a] != kNoWrench && slots[b] != kNoWrench && slots[a] < slots[b] + kWrenchWidth &&
-          slots[b] < slots[a] + kWrenchWidth)
-        return false;
-  return true;
-}();
 
 }  // namespace concerto::control

@@ -8,8 +8,8 @@
 #include <tuple>
 #include <utility>
 
-#include "concerto/expr/inputs_read.hpp"
 #include "concerto/fsm/region.hpp"
+#include "concerto/skill/skill_protocol.hpp"
 #include "concerto/skill/skill_type.hpp"
 
 namespace concerto::fsm {
@@ -38,10 +38,7 @@ template <class... R, class... C, class... A>
 class Machine<Regions<R...>, Couplings<C...>, Always<A...>> {
   static_assert(sizeof...(R) > 0, "concerto: a state machine has at least one region");
   static_assert(sizeof...(R) < 64, "concerto: at most 63 regions");
-  static_assert((expr::DeclaresOperands<A> && ...),
-                "concerto: an always-active skill declares what it evaluates, using Operands = "
-                "expr::Operands<its constraints, monitors and expressions> (expr::Operands<> for none): the controller "
-                "checks the input slots they read");
+  static_assert((skill::SkillProtocol<A>::value && ...));  // the always-active skills, as a state's
 
  public:
   using Self = Machine<Regions<R...>, Couplings<C...>, Always<A...>>;

@@ -4,8 +4,7 @@
 
 #include <concepts>
 
-#include "concerto/expr/inputs_read.hpp"
-#include "concerto/skill/skill_concept.hpp"
+#include "concerto/skill/skill_protocol.hpp"
 
 namespace concerto::fsm {
 
@@ -27,13 +26,11 @@ struct NoEntry {
 // from the present situation (a retreat 10 cm above wherever the insertion ended) and
 // commands the application's devices through Io (close a gripper). activate() then starts
 // the skill from the current pose.
-template <StateTag Tag, skill::Skill SkillType, class Entry = NoEntry>
+// SkillType is checked against the whole skill protocol by skill::SkillProtocol (not by a
+// constraint on the parameter, so that the first error names the missing member).
+template <StateTag Tag, class SkillType, class Entry = NoEntry>
 struct State {
-  // Not in skill::Skill, so that the message names the member (skill_concept.hpp).
-  static_assert(expr::DeclaresOperands<SkillType>,
-                "concerto: a state's skill declares what it evaluates, using Operands = expr::Operands<its "
-                "constraints, monitors and expressions> (expr::Operands<> for none): the controller checks the "
-                "input slots they read");
+  static_assert(skill::SkillProtocol<SkillType>::value);
   using tag = Tag;
   using skill_type = SkillType;
   using entry = Entry;

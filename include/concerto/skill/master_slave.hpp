@@ -11,7 +11,7 @@ namespace concerto::skill {
 // rate, so a stalled master stops the slave): J_s x = ds_master + K (s_master - s_slave),
 // weighted as the slave's progress. |s_slave - s_master| decays with time constant 1 / K.
 // Master of Type I or II, slave of Type I; the composite has the master's type and progress.
-template <Skill Master, Skill Slave>
+template <class Master, class Slave>
 struct MasterSlave : SkillPair<Master, Slave> {
   static_assert(has_progress<Master>, "concerto: master_slave needs a master of Type I or II");
   static_assert(is_type_i<Slave>, "concerto: master_slave needs a slave of Type I");
@@ -33,7 +33,7 @@ struct MasterSlave : SkillPair<Master, Slave> {
   }
 };
 
-template <Skill Master, Skill Slave>
+template <class Master, class Slave>
 [[nodiscard]] MasterSlave<Master, Slave> master_slave(const Master& master, const Slave& slave, double gain) noexcept {
   return {{master, slave}, gain};
 }

@@ -8,7 +8,7 @@ namespace concerto::skill {
 
 // The composite has the first skill's type and progress (the second's goes on unobserved
 // by enclosing compositions).
-template <Skill First, Skill Second>
+template <class First, class Second>
 struct Parallel : SkillPair<First, Second> {
   static constexpr SkillType kType = First::kType;
   static constexpr int kRows = First::kRows + Second::kRows;
@@ -24,7 +24,7 @@ struct Parallel : SkillPair<First, Second> {
   }
 };
 
-template <Skill First, Skill Second>
+template <class First, class Second>
 [[nodiscard]] Parallel<First, Second> parallel(const First& first, const Second& second) noexcept {
   return {{first, second}};
 }

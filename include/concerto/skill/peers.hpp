@@ -10,7 +10,7 @@ namespace concerto::skill {
 // J_si x = ds_i + K (s_j - s_i). These rows replace both skills' progress rows; the gap
 // s_1 - s_2 decays with time constant 1 / (2 K), and both adapt when one is held back.
 // The composite is Type I, its progress the mean.
-template <Skill First, Skill Second>
+template <class First, class Second>
 struct Peers : SkillPair<First, Second> {
   static_assert(is_type_i<First> && is_type_i<Second>, "concerto: peers couples two skills of Type I");
   static constexpr SkillType kType = SkillType::kI;
@@ -50,7 +50,7 @@ struct Peers : SkillPair<First, Second> {
   }
 };
 
-template <Skill First, Skill Second>
+template <class First, class Second>
 [[nodiscard]] Peers<First, Second> peers(const First& first, const Second& second, double gain) noexcept {
   return {{first, second}, gain};
 }

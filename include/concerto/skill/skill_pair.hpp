@@ -3,15 +3,17 @@
 #pragma once
 
 #include "concerto/expr/expression.hpp"
-#include "concerto/skill/skill_concept.hpp"
+#include "concerto/skill/skill_protocol.hpp"
 
 namespace concerto::skill {
 
 // The base of the composition patterns. The composite's progress is the first skill's
 // (the master, the primary) unless the pattern defines its own (peers: the mean); a
-// coupling that tracks the composite's progress acts on the first skill.
-template <Skill First, Skill Second>
+// coupling that tracks the composite's progress acts on the first skill. Both skills are
+// checked against the whole protocol first (skill_protocol.hpp), before any pattern's rule.
+template <class First, class Second>
 struct SkillPair {
+  static_assert(SkillProtocol<First>::value && SkillProtocol<Second>::value);
   using Operands = expr::Operands<First, Second>;
   First first;
   Second second;

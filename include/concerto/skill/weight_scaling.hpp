@@ -18,7 +18,7 @@ namespace concerto::skill {
 // activation is a scalar expression, evaluated once per cycle in write_task_rows. first is
 // the primary (Type I or II), second the reactive skill (Type III); the composite has the
 // primary's type and progress.
-template <Skill Primary, Skill Reactive, class Activation>
+template <class Primary, class Reactive, class Activation>
 struct WeightScaling : SkillPair<Primary, Reactive> {
   static_assert(has_progress<Primary>, "concerto: weight_scaling needs a first skill of Type I or II");
   static_assert(Reactive::kType == SkillType::kIII, "concerto: weight_scaling scales a Type III skill");
@@ -61,7 +61,7 @@ struct WeightScaling : SkillPair<Primary, Reactive> {
   [[nodiscard]] double progress_scale() const noexcept { return scale_progress ? 1.0 - w : 1.0; }
 };
 
-template <Skill Primary, Skill Reactive, expr::Expression Activation>
+template <class Primary, class Reactive, expr::Expression Activation>
 [[nodiscard]] WeightScaling<Primary, Reactive, Activation> weight_scaling(const Primary& primary,
                                                                           const Reactive& reactive,
                                                                           const Activation& activation, double alpha,

@@ -1,0 +1,11 @@
+// Must not compile: a state's skill without kType, entering a state; the first error states
+// the member's rule and names the skill. (Twin: complete_skill_pass.cpp.)
+#include "protocol_skills.hpp"
+
+using namespace concerto;
+using namespace concerto::compile_check;
+struct SkillWithoutType : piece::Rows, piece::OperandsOfNone, piece::Weights, piece::TaskRows,
+                          piece::ProgressRows, piece::Activate, piece::Step, piece::Progress,
+                          piece::ProgressRate, piece::NominalProgressRate, piece::ProgressTracking {};
+static_assert(sizeof(OneSkillMachine<SkillWithoutType>) > 0);
+int main() { return 0; }
