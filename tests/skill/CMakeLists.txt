@@ -14,3 +14,7 @@ concerto_add_test(concerto_skill_nested_composition_test nested_composition_test
 target_link_libraries(concerto_skill_nested_composition_test PRIVATE concerto_allocation_counter)
 concerto_add_test(concerto_skill_collision_avoidance_test collision_avoidance_test.cpp)
 concerto_add_test(concerto_skill_coupled_motions_test coupled_motions_test.cpp)
+# The skill guide's worked example (include/concerto/skill/README.md quotes keep_height.hpp)
+# in a controller cycle.
+concerto_add_test(concerto_skill_keep_height_test keep_height_test.cpp)
+target_compile_definitions(concerto_skill_keep_height_test PRIVATE CONCERTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
