@@ -7,7 +7,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <string>
 #include <thread>
 
 #include "apps/fri_assembly.hpp"
@@ -27,9 +29,9 @@ namespace cell = board::cell;
 // fault is well above that. The test of the age check itself silences the KRC for longer.
 constexpr std::int64_t kTolerantAgeNs = 100'000'000;
 // Likewise the compute budget (the 1 ms period): a cycle preempted by the simulated
-// controllers' threads, or slowed tenfold under ASan, overruns it now and then, and three
-// in a row would latch a fault that says nothing about FRI. Overruns are still counted.
-constexpr int kTolerantOverruns = 1'000'000;
+// controllers' threads, or slowed tenfold under ASan, overruns it now and then, and 3 ms of
+// them in a row would latch a fault that says nothing about FRI. Overruns are still counted.
+constexpr std::int64_t kTolerantOverrunTimeNs = 1'000'000'000'000;  // 1000 s
 
 const board::PhaseRecord* phase(const AssemblySummary& s, int arm, int state) {
   for (int k = 0; k < s.phase_count[static_cast<std::size_t>(arm)]; ++k)
@@ -65,7 +67,7 @@ TEST(FriAssembly, PrePickUnderAPushOverFri) {
   FriAssemblyOptions options;
   options.duration = 20.0;  // at most; the loop ends 1.5 s after the first push (pre-pick 3.4-6.2 s)
   options.max_sample_age_ns = kTolerantAgeNs;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   FriAssembly run(options);
   const char* reason = "";
   ASSERT_TRUE(run.start(reason)) << reason;
@@ -173,7 +175,7 @@ TEST(FriAssembly, ASilentLwr4IsAFaultAtTheAgeLimit) {
   FriAssemblyOptions options;
   options.duration = 6.0;
   options.max_sample_age_ns = 50'000'000;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   options.lwr_faults.network.burst_every = 2'500;  // from the KRC's 2,500th message (2.5 s) on
   options.lwr_faults.network.burst_length = 400;
   FriAssembly run(options);
@@ -226,7 +228,7 @@ TEST(FriAssembly, ALateLwr4IsHeldNotClamped) {
   FriAssemblyOptions options;
   options.duration = 4.0;
   options.max_sample_age_ns = kTolerantAgeNs;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   options.lwr_faults.delay = 0.0015;  // about one measurement in 700
   options.lwr_faults.delay_ms = 30;
   FriAssembly run(options);
@@ -266,7 +268,7 @@ TEST(FriAssembly, ASilentIiwaStopsBothArmsOnTheFallbackTimer) {
   FriAssemblyOptions options;
   options.duration = 6.0;
   options.max_sample_age_ns = 50'000'000;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   options.iiwa_faults.burst_every = 2'500;  // from the Sunrise's 2,500th message (2.5 s) on
   options.iiwa_faults.burst_length = 400;
   FriAssembly run(options);
@@ -316,7 +318,7 @@ TEST(FriAssembly, ALocalTimerClocksBothArms) {
   options.iiwa_faults.foreign = 1.0;
   options.lwr_faults.network.foreign = 1.0;
   options.max_sample_age_ns = kTolerantAgeNs;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   FriAssembly run(options);
   const char* reason = "";
   ASSERT_TRUE(run.start(reason)) << reason;
@@ -356,7 +358,7 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   FriAssemblyOptions options;
   options.duration = 2.5;
   options.max_sample_age_ns = kTolerantAgeNs;
-  options.max_overruns_in_row = kTolerantOverruns;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
   options.iiwa_controller = "127.0.0.1";
   options.lwr_controller = "127.0.0.1";
   options.bind_address = "127.0.0.1";
@@ -431,6 +433,113 @@ TEST(FriAssembly, RunsAgainstControllersItDidNotStart) {
   }
   EXPECT_GT(iiwa_moved, 0.05);
   EXPECT_GT(lwr_moved, 0.05);
+}
+
+// --port fri --period-ms 2: the cell's dt is the robot controllers' period, told by their
+// messages (the Sunrise's sendPeriod x receiveMultiplier, here 2 x 1 and 1 x 2 ms, the KRC's
+// sample times 2 ms), and the assembly runs at it: through the approach into the pre-pick,
+// the approach on its planned time within 1 % (plus what holds cost), every reply within
+// both controllers' contracts, no command clamped, no fault.
+struct SunrisePeriod {
+  std::uint32_t send_period_ms;
+  std::uint32_t receive_multiplier;
+};
+class FriAssemblyAtTwoMilliseconds : public ::testing::TestWithParam<SunrisePeriod> {};
+
+TEST_P(FriAssemblyAtTwoMilliseconds, RunsTheAssemblyWithTheControllersPeriod) {
+  FriAssemblyOptions options;
+  options.period_ms = 2;
+  options.sunrise_send_period_ms = GetParam().send_period_ms;
+  options.sunrise_receive_multiplier = GetParam().receive_multiplier;
+  options.duration = 12.0;  // at most; the loop ends 1 s into the pre-pick (about 4.5 s)
+  options.max_sample_age_ns = kTolerantAgeNs;
+  options.max_overrun_time_ns = kTolerantOverrunTimeNs;
+  FriAssembly run(options);
+  const char* reason = "";
+  ASSERT_TRUE(run.start(reason)) << reason;
+  std::array<double, 512> holds{};
+  std::size_t hold_count = 0;
+  bool held = false;
+  while (run.step()) {
+    const double pre_pick_entered = run.recorder().pre_pick_entered();
+    if (pre_pick_entered >= 0.0 && run.time() > pre_pick_entered + 1.0) break;
+    const bool iiwa_held = (run.controller().report().held & (1u << cell::kIiwaArm)) != 0;
+    if (iiwa_held && !held && hold_count < holds.size()) holds[hold_count++] = run.time();
+    held = iiwa_held;
+  }
+  run.finish();
+  const AssemblySummary s = run.summary();
+  EXPECT_EQ(run.link_status(), fri::DualArmLinkStatus::kOk);
+  EXPECT_EQ(run.period_check(), fri::PeriodCheck::kAgrees) << run.period_refusal();
+  EXPECT_EQ(run.link().iiwa().reply_period_ns(), 2'000'000);
+  EXPECT_EQ(run.link().lwr().command_period_ns(), 2'000'000);
+  EXPECT_EQ(run.controller().parameters().cycle_time, 0.002);
+  EXPECT_EQ(run.controller().context().cycle_time(), 0.002);
+  EXPECT_EQ(run.sunrise_report().violations(), 0u) << run.sunrise_report().first_violation.data();
+  EXPECT_EQ(run.krc_report().violations(), 0u) << run.krc_report().first_violation.data();
+  EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
+  EXPECT_EQ(run.link().iiwa().faults(), 0u);
+  EXPECT_EQ(run.link().lwr().faults(), 0u);
+  EXPECT_GT(run.sunrise_report().active_replies, 1'000u);
+  EXPECT_EQ(s.safe_stop_cycles, 0u);
+  EXPECT_EQ(s.fallbacks, 0u);
+  EXPECT_EQ(s.faults_seen, 0u) << control::fault_name(s.faults_seen);
+
+  const board::PhaseRecord* approach = phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::Approach>);
+  ASSERT_NE(approach, nullptr);
+  ASSERT_NE(phase(s, cell::kIiwaArm, cell::IiwaRegion::index_of<cell::PrePick>), nullptr);
+  int approach_holds = 0;
+  for (std::size_t k = 0; k < hold_count; ++k) approach_holds += holds[k] >= approach->start && holds[k] < approach->end;
+  const auto& limits = run.controller().machine().region<cell::kIiwaArm>().skill<cell::Approach>().parameters.limits;
+  const double loss_per_hold = limits.v_max / (2.0 * limits.a_max);  // a hold re-accelerates from rest
+  const double took = approach->end - approach->start;
+  std::printf("approach at 2 ms (Sunrise %u ms x %u): %.3f s, profile %.3f s, %d holds in it\n", GetParam().send_period_ms,
+              GetParam().receive_multiplier, took, approach->nominal, approach_holds);
+  EXPECT_GE(took, 0.99 * approach->nominal);
+  EXPECT_LE(took, 1.01 * approach->nominal + loss_per_hold * approach_holds);
+}
+
+INSTANTIATE_TEST_SUITE_P(SendPeriodTimesMultiplier, FriAssemblyAtTwoMilliseconds,
+                         ::testing::Values(SunrisePeriod{2, 1}, SunrisePeriod{1, 2}),
+                         [](const ::testing::TestParamInfo<SunrisePeriod>& period) {
+                           return std::to_string(period.param.send_period_ms) + "msX" +
+                                  std::to_string(period.param.receive_multiplier);
+                         });
+
+// A robot controller whose period is not the configured one (the Sunrise's sendPeriod 1 ms
+// x receiveMultiplier 2 against --period-ms 1; the KRC's 2 ms sample times against 1 ms) is
+// refused at its first message: the run ends, the controller never ran, nothing was
+// commanded, and the refusal names both periods.
+TEST(FriAssembly, RefusesARobotControllerAtAnotherPeriod) {
+  struct Case {
+    std::uint32_t receive_multiplier;
+    std::uint32_t krc_period_ms;
+    fri::PeriodCheck expected;
+    const char* robot_period;
+  };
+  for (const Case& c : {Case{2, 0, fri::PeriodCheck::kIiwaDisagrees, "runs at 2 ms (sendPeriod 1 ms x receiveMultiplier 2)"},
+                        Case{1, 2, fri::PeriodCheck::kLwrDisagrees, "runs at 2 ms (desiredMsrSampleTime"}}) {
+    FriAssemblyOptions options;
+    options.period_ms = 1;
+    options.sunrise_receive_multiplier = c.receive_multiplier;
+    options.krc_period_ms = c.krc_period_ms;
+    options.max_sample_age_ns = kTolerantAgeNs;
+    FriAssembly run(options);
+    const char* reason = "";
+    ASSERT_TRUE(run.start(reason)) << reason;
+    int steps = 0;
+    while (run.step() && steps < 5'000) ++steps;  // a few ms: the first messages tell the periods
+    run.finish();
+    EXPECT_LT(steps, 5'000) << "never refused";
+    EXPECT_EQ(run.period_check(), c.expected) << fri::to_string(run.period_check());
+    EXPECT_EQ(run.controller().report().cycles, 0u) << "the controller ran";
+    EXPECT_EQ(run.sunrise_report().active_replies, 0u);
+    EXPECT_EQ(run.krc_report().command_replies, 0u);
+    const std::string refusal = run.period_refusal();
+    EXPECT_NE(refusal.find("configured for a period of 1 ms"), std::string::npos) << refusal;
+    EXPECT_NE(refusal.find(c.robot_period), std::string::npos) << refusal;
+    EXPECT_STRNE(fri::to_string(c.expected), "?");
+  }
 }
 
 }  // namespace
