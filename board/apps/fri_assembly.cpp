@@ -250,12 +250,12 @@ void FriAssembly::sense(const fri::CycleTick& tick) noexcept {
   iiwa.measured = link_->iiwa().joint_state();
   lwr.measured = link_->lwr().joint_state();
   // A robot whose controller does not take this cycle's command (Sunrise outside
-  // COMMANDING_ACTIVE, or silent so that the fallback timer drives the cycle and no reply
-  // goes out; the KRC in monitor mode; either overdue, its message so late that the next
-  // reply could step past the guard) is held where it stands, and restarts from rest.
-  iiwa.accepts_commands = link_->iiwa().session_state() == fri::SessionState::kCommandingActive &&
-                          !tick.timer_driven && !tick.iiwa_overdue;
-  lwr.accepts_commands = link_->lwr().accepts_commands() && !tick.lwr_overdue;
+  // COMMANDING_ACTIVE, in a safety stop or with a drive not active, or silent so that the
+  // fallback timer drives the cycle and no reply goes out; the KRC in monitor mode or with a
+  // drive unpowered; either overdue, its message so late that the next reply could step past
+  // the guard) is held where it stands, and restarts from rest.
+  iiwa.accepts_commands = iiwa_takes_commands(link_->iiwa(), tick);
+  lwr.accepts_commands = lwr_takes_commands(link_->lwr(), tick);
   lwr.wrench = link_->lwr_wrench();
   // Each new iiwa sample once through the estimator (its tare and filter count samples).
   if (iiwa.measured.valid && iiwa.measured.stamp_ns != last_iiwa_stamp_) {
@@ -338,7 +338,7 @@ std::string FriAssembly::period_refusal() const {
   };
   const std::string configured = "the cell is configured for a period of " + ms(period_ns_);
   if (period_check_ == fri::PeriodCheck::kIiwaDisagrees) {
-    const fri::IiwaSession& s = link_->iiwa();
+    const fri::iiwa::Session& s = link_->iiwa();
     return configured + " but the iiwa's controller runs at " + ms(s.reply_period_ns()) + " (sendPeriod " +
            std::to_string(s.send_period_ms()) + " ms x receiveMultiplier " + std::to_string(s.receive_multiplier()) +
            "): nothing commanded";

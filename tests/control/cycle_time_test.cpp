@@ -17,7 +17,7 @@
 #include "concerto/skill/cartesian_motion.hpp"
 #include "concerto/skill/hold.hpp"
 #include "concerto/skill/joint_motion.hpp"
-#include "robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
 
 namespace concerto::test {
 namespace {

@@ -15,7 +15,7 @@
 #include "concerto/skill/hold.hpp"
 #include "concerto/skill/skill_protocol.hpp"
 #include "keep_height.hpp"
-#include "robots/kuka_iiwa14.hpp"
+#include "concerto/robots/kuka_iiwa14.hpp"
 
 namespace concerto::test {
 namespace {
