@@ -344,7 +344,7 @@ void BM_FlangeWrenchEstimate(benchmark::State& state) {
     state.SkipWithError("iiwa14 chain does not configure");
     return;
   }
-  kinematics.update(kArmPose.data());
+  kinematics.update(Eigen::Map<const Eigen::Matrix<double, 7, 1>>(kArmPose.data()));
   Eigen::Matrix<double, 6, 7> jacobian = kinematics.flange_jacobian();
   Eigen::Matrix3d rotation = kinematics.flange().rotation;
   // Away from singularities as the estimator's accuracy bound defines it: s_min >= 0.1 m.

@@ -1,5 +1,6 @@
 // Cost of one kinematics update (flange pose + geometric Jacobian from joint positions):
-// concerto's ChainKinematics and expression evaluation against Orocos KDL on the same chain.
+// concerto's ChainFrames update on its ChainModel (what the evaluation context runs once per
+// robot per cycle) and expression evaluation against Orocos KDL on the same chain.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -12,14 +13,17 @@
 #include <kdl/jntarray.hpp>
 
 #include "concerto/expr.hpp"
-#include "concerto/kinematics/chain_kinematics.hpp"
+#include "concerto/kinematics/chain_frames.hpp"
+#include "concerto/kinematics/chain_model.hpp"
 #include "robots/kuka_iiwa14.hpp"
 #include "robots/kuka_lwr4.hpp"
 #include "support/kdl_chain.hpp"
 
 namespace {
 
-using concerto::ChainKinematics;
+using concerto::ChainFrames;
+using concerto::ChainModel;
+using Positions = Eigen::Map<const Eigen::Matrix<double, 7, 1>>;
 using concerto::ChainStatus;
 using concerto::Frame;
 using Configuration = std::array<double, 7>;
@@ -46,13 +50,14 @@ const std::array<Configuration, kConfigurations> kIiwaQ = random_configurations(
 const std::array<Configuration, kConfigurations> kLwrQ = random_configurations(concerto::robots::kKukaLwr4, 2);
 
 void BM_ConcertoIiwa14(benchmark::State& state) {
-  ChainKinematics<7> kin;
-  if (kin.configure(concerto::robots::kKukaIiwa14) != ChainStatus::kOk) state.SkipWithError("configure failed");
+  ChainModel<7> model;
+  ChainFrames<7> kin;
+  if (model.configure(concerto::robots::kKukaIiwa14) != ChainStatus::kOk) state.SkipWithError("configure failed");
   std::size_t i = 0;
   for (auto _ : state) {
     const double* q = kIiwaQ[i++ % kConfigurations].data();
     benchmark::DoNotOptimize(q);
-    kin.update(q);
+    kin.update(model, Positions(q));
     benchmark::DoNotOptimize(kin.flange());
     benchmark::DoNotOptimize(kin.flange_jacobian());
     benchmark::ClobberMemory();
@@ -61,10 +66,12 @@ void BM_ConcertoIiwa14(benchmark::State& state) {
 BENCHMARK(BM_ConcertoIiwa14);
 
 void BM_ConcertoIiwa14AndLwr4(benchmark::State& state) {
-  ChainKinematics<7> iiwa;
-  ChainKinematics<7> lwr;
-  if (iiwa.configure(concerto::robots::kKukaIiwa14) != ChainStatus::kOk ||
-      lwr.configure(concerto::robots::kKukaLwr4) != ChainStatus::kOk) {
+  ChainModel<7> iiwa_model;
+  ChainModel<7> lwr_model;
+  ChainFrames<7> iiwa;
+  ChainFrames<7> lwr;
+  if (iiwa_model.configure(concerto::robots::kKukaIiwa14) != ChainStatus::kOk ||
+      lwr_model.configure(concerto::robots::kKukaLwr4) != ChainStatus::kOk) {
     state.SkipWithError("configure failed");
   }
   std::size_t i = 0;
@@ -74,8 +81,8 @@ void BM_ConcertoIiwa14AndLwr4(benchmark::State& state) {
     const double* qb = kLwrQ[k].data();
     benchmark::DoNotOptimize(qa);
     benchmark::DoNotOptimize(qb);
-    iiwa.update(qa);
-    lwr.update(qb);
+    iiwa.update(iiwa_model, Positions(qa));
+    lwr.update(lwr_model, Positions(qb));
     benchmark::DoNotOptimize(iiwa.flange());
     benchmark::DoNotOptimize(iiwa.flange_jacobian());
     benchmark::DoNotOptimize(lwr.flange());

@@ -15,10 +15,10 @@ constexpr std::int64_t kPeriodNs = 1'000'000;
 
 AssemblySimulation::AssemblySimulation(const AssemblyOptions& options)
     : options_(options),
-      arms_{Arm{AssemblyArm(robots::kKukaIiwa14, cell::iiwa_home(), 1.4, cell::iiwa_task()),
+      arms_{Arm{AssemblyArm(robots::kKukaIiwa14, cell::iiwa_base(), cell::iiwa_home(), 1.4, cell::iiwa_task()),
                 WrenchSensor(options.seed * 2 + 1, (Vector6() << 0.8, -0.5, 1.1, 0.02, -0.03, 0.01).finished(), 0.5, 0.02),
                 WrenchTare(100)},
-            Arm{AssemblyArm(cell::lwr4_in_world(), cell::lwr_home(), 1.9, cell::lwr_task()),
+            Arm{AssemblyArm(robots::kKukaLwr4, cell::lwr_base(), cell::lwr_home(), 1.9, cell::lwr_task()),
                 WrenchSensor(options.seed * 2 + 2, (Vector6() << -0.6, 0.9, -0.7, -0.01, 0.02, 0.03).finished(), 0.5, 0.02),
                 WrenchTare(100)}},
       push_(pre_pick_pushes()),

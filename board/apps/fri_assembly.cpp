@@ -35,9 +35,8 @@ std::array<double, N> to_array(const cell::Vector7& v) {
 
 }  // namespace
 
-FriArmWorld::FriArmWorld(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max,
-                         const cell::ArmTask& task, Reports reports, std::uint64_t seed, ArmWorldTruth& truth)
-    : arm_(chain, home, velocity_max, task), reports_(reports), truth_(truth),
+FriArmWorld::FriArmWorld(const AssemblyArm& arm, Reports reports, std::uint64_t seed, ArmWorldTruth& truth)
+    : arm_(arm), reports_(reports), truth_(truth),
       rng_state_(seed * 0x9E3779B97F4A7C15ull + 1) {
   torque_bias_ = {0.4, -0.3, 0.2, 0.5, -0.1, 0.05, 0.02};
 }
@@ -135,11 +134,11 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   } else {
     link.iiwa_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
     link.lwr_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
-    iiwa_world_ = std::make_unique<FriArmWorld>(robots::kKukaIiwa14, cell::iiwa_home(), 1.4, cell::iiwa_task(),
+    iiwa_world_ = std::make_unique<FriArmWorld>(AssemblyArm(robots::kKukaIiwa14, cell::iiwa_base(), cell::iiwa_home(), 1.4, cell::iiwa_task()),
                                                 FriArmWorld::Reports::kExternalTorques, options.seed * 2 + 1,
                                                 truth_[kIiwaArm]);
     if (options.disturbance) iiwa_world_->add_person(&pre_pick_started_);
-    lwr_world_ = std::make_unique<FriArmWorld>(cell::lwr4_in_world(), cell::lwr_home(), 1.9, cell::lwr_task(),
+    lwr_world_ = std::make_unique<FriArmWorld>(AssemblyArm(robots::kKukaLwr4, cell::lwr_base(), cell::lwr_home(), 1.9, cell::lwr_task()),
                                                FriArmWorld::Reports::kTcpWrench, options.seed * 2 + 2, truth_[kLwrArm]);
     sunrise_ = std::make_unique<fri::SimulatedSunrise>();
     krc_ = std::make_unique<fri::lwr4::SimulatedKrc>();

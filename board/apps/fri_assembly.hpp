@@ -65,8 +65,8 @@ class FriArmWorld final : public fri::SimulatedArm {
  public:
   enum class Reports : std::uint8_t { kExternalTorques, kTcpWrench };  // iiwa (Sunrise), LWR4 (KRC)
 
-  FriArmWorld(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max, const cell::ArmTask& task,
-              Reports reports, std::uint64_t seed, ArmWorldTruth& truth);
+  // arm: the simulated arm, placed and tooled (AssemblyArm's constructor).
+  FriArmWorld(const AssemblyArm& arm, Reports reports, std::uint64_t seed, ArmWorldTruth& truth);
 
   // The person pushes (pre_pick_pushes()) from when `started` is first seen set: the client
   // raises it when the iiwa enters its pre-pick, as the person sees the arm move off.

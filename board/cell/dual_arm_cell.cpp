@@ -71,7 +71,11 @@ void configure_arm(Region& region, const ArmTask& task) {
 
 void configure(Controller& controller) {
   (void)controller.set_chain<kIiwaArm>(robots::kKukaIiwa14);
-  (void)controller.set_chain<kLwrArm>(lwr4_in_world());
+  (void)controller.set_chain<kLwrArm>(robots::kKukaLwr4);
+  (void)controller.set_base<kIiwaArm>(iiwa_base());
+  (void)controller.set_base<kLwrArm>(lwr_base());
+  (void)controller.set_tool<kIiwaArm>(tool_in_flange());
+  (void)controller.set_tool<kLwrArm>(tool_in_flange());
   auto& iiwa = controller.robot<kIiwaArm>();
   auto& lwr = controller.robot<kLwrArm>();
   set_limits(robots::kKukaIiwa14, iiwa.limits);

@@ -40,16 +40,15 @@ constexpr int kLwrArm = 1;
 using Vector7 = Eigen::Matrix<double, 7, 1>;
 
 // ---- geometry (m, rad; world = the iiwa's base frame, z up) -------------------------------
-// The LWR4's base 0.9 m along -y from the iiwa's, same orientation: the workspaces overlap
-// between y = -0.6 and -0.3. A chain cannot carry a base pose, so a fixed first segment
-// puts every LWR4 frame and Jacobian in world coordinates.
+// Each arm's base pose in the world (configuration of its kinematic model, ChainModel::set_base):
+// the iiwa's is the world; the LWR4's 0.9 m along -y from it, same orientation: the
+// workspaces overlap between y = -0.6 and -0.3. Every frame and Jacobian is in world coordinates.
 inline constexpr double kLwrBaseY = -0.9;
-inline SerialChain<8> lwr4_in_world() noexcept {
-  SerialChain<8> chain;
-  chain.segments[0] = {JointType::kFixed, {0.0, kLwrBaseY, 0.0}, {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, 0.0, 0.0, 0.0};
-  for (int i = 0; i < 7; ++i) chain.segments[static_cast<std::size_t>(i + 1)] = robots::kKukaLwr4.segments[static_cast<std::size_t>(i)];
-  chain.segment_count = 8;
-  return chain;
+inline Frame iiwa_base() noexcept { return Frame::identity(); }
+inline Frame lwr_base() noexcept {
+  Frame base;
+  base.origin = Eigen::Vector3d(0.0, kLwrBaseY, 0.0);
+  return base;
 }
 // Start configurations (rad): both flanges 0.5 m up, pointing down, flange x along -world x;
 // iiwa flange at (0.45, 0, 0.5), LWR4 flange at (0.45, -0.9, 0.5) (found by a damped least
@@ -68,6 +67,13 @@ inline Vector7 lwr_home() noexcept {
 inline constexpr double kToolLength = 0.12;
 inline constexpr double kToolRadius = 0.05;
 inline constexpr double kForearmRadius = 0.07;
+// Both arms' TCP (ChainModel::set_tool): the tool tip, kToolLength along flange z, the
+// flange's axes. The skills' targets stay flange poses (ArmTask).
+inline Frame tool_in_flange() noexcept {
+  Frame tool;
+  tool.origin = Eigen::Vector3d(0.0, 0.0, kToolLength);
+  return tool;
+}
 
 // Flange positions of each arm's task (the tool keeps its start orientation throughout).
 struct ArmTask {
@@ -183,8 +189,8 @@ using LwrRegion = ArmRegion<Lwr, LwrChi, kLwrArm, kLwrWrench, Motion<Lwr, LwrChi
 // Collision avoidance between the arms, throughout: the tool capsules (wrist, link 6's
 // origin, to the tool tip) and the forearm capsules (elbow, link 4's origin, to the wrist),
 // four pairs.
-inline auto tool_tip_of_iiwa() noexcept { return expr::apply(expr::flange<Iiwa>(), Eigen::Vector3d(0.0, 0.0, kToolLength)); }
-inline auto tool_tip_of_lwr() noexcept { return expr::apply(expr::flange<Lwr>(), Eigen::Vector3d(0.0, 0.0, kToolLength)); }
+inline auto tool_tip_of_iiwa() noexcept { return expr::origin(expr::tool<Iiwa>()); }
+inline auto tool_tip_of_lwr() noexcept { return expr::origin(expr::tool<Lwr>()); }
 inline auto make_collision_avoidance() noexcept {
   const auto iiwa_wrist = expr::origin(expr::link_frame<Iiwa>(5));
   const auto lwr_wrist = expr::origin(expr::link_frame<Lwr>(5));

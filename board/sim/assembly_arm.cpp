@@ -2,23 +2,15 @@
 
 namespace concerto::board {
 
-AssemblyArm::AssemblyArm(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max,
-                         const cell::ArmTask& task) noexcept
-    : servo_(home, cell::Vector7::Constant(velocity_max), kServoTimeConstant) {
-  (void)truth_.configure(chain);
-  truth_.update(servo_.position().data());
+void AssemblyArm::start(const cell::ArmTask& task) noexcept {
+  truth_.update(servo_.position());
   bore_.entry = task.bore_entry;
   rotor_tip_ = task.grasp - Eigen::Vector3d(0.0, 0.0, cell::kToolLength);  // the rotor waits under the grasp pose
   previous_tip_z_ = tool_tip().z();
 }
 
-Eigen::Vector3d AssemblyArm::tool_tip() const noexcept {
-  const Frame& flange = truth_.flange();
-  return flange.origin + flange.rotation * Eigen::Vector3d(0.0, 0.0, cell::kToolLength);
-}
-
 AssemblyArm::Vector6 AssemblyArm::load(const Eigen::Vector3d& push, double dt) noexcept {
-  truth_.update(servo_.position().data());
+  truth_.update(servo_.position());
   const Frame& flange = truth_.flange();
   const Eigen::Vector3d tip = tool_tip();
   Eigen::Vector3d at_tip = Eigen::Vector3d::Zero();

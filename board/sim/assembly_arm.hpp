@@ -22,8 +22,17 @@ class AssemblyArm {
   static constexpr double kRotorWeight = 0.15 * 9.81;  // N
   static constexpr double kGraspReach = 0.01;  // m: the fingers close around the rotor when the tip is this near it
 
-  // chain: the arm in world coordinates; velocity_max: every joint's (rad/s).
-  AssemblyArm(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max, const cell::ArmTask& task) noexcept;
+  // chain placed at `base` (its pose in world coordinates), with the cell's tool
+  // (cell::tool_in_flange()); velocity_max: every joint's (rad/s).
+  template <int kMaxSegments>
+  AssemblyArm(const SerialChain<kMaxSegments>& chain, const Frame& base, const cell::Vector7& home, double velocity_max,
+              const cell::ArmTask& task) noexcept
+      : servo_(home, cell::Vector7::Constant(velocity_max), kServoTimeConstant) {
+    (void)truth_.configure(chain);
+    (void)truth_.set_base(base);
+    (void)truth_.set_tool(cell::tool_in_flange());
+    start(task);
+  }
 
   // The wrench on the arm at its present position: the bore's force and the rotor's weight
   // at the tool tip while it holds the rotor, `push` (N, world) at the flange; flange
@@ -49,7 +58,8 @@ class AssemblyArm {
   [[nodiscard]] double insertion_depth() const noexcept { return insertion_depth_; }
 
  private:
-  [[nodiscard]] Eigen::Vector3d tool_tip() const noexcept;
+  [[nodiscard]] Eigen::Vector3d tool_tip() const noexcept { return truth_.tool().origin; }
+  void start(const cell::ArmTask& task) noexcept;
 
   JointServo<7> servo_;
   ChainKinematics<7> truth_;

@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
                  concerto::to_string(status));
     return kExitChainError;
   }
-  kinematics.update(q.data());
+  kinematics.update(Eigen::Map<const Eigen::VectorXd>(q.data(), joints));
 
   const concerto::Frame& flange = kinematics.flange();
   for (int r = 0; r < 3; ++r) {

@@ -134,8 +134,7 @@ TEST(ChainFile, HugeAxisConfiguresAsItsDirection) {
   EXPECT_EQ(r.chain->segments[0].axis, (std::array<double, 3>{1e154, 1e154, 1e154}));
   ChainKinematics<3> kin;
   ASSERT_EQ(kin.configure(*r.chain), ChainStatus::kOk);
-  const double q[3] = {0.0, 0.0, 0.0};
-  kin.update(q);
+  kin.update(Eigen::Vector3d::Zero());
   // At q = 0 the base-frame axes are the rows' axes turned by the rows' rpy (j3: roll 0.3).
   const Eigen::Vector3d j3 = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, -1, 1).normalized();
   EXPECT_LE((kin.joint_axis(0) - Eigen::Vector3d(1, 1, 1).normalized()).cwiseAbs().maxCoeff(), 1e-16);

@@ -119,7 +119,7 @@ void expect_matches_kdl(const SerialChain<kMaxSegments>& chain, std::uint64_t se
     q_kdl.data = q;
     ASSERT_GE(fk.JntToCart(q_kdl, pose), 0);
     ASSERT_EQ(jac_solver.JntToJac(q_kdl, jac), 0);
-    kin.update(q.data());
+    kin.update(q);
     ASSERT_TRUE(all_near(to_matrix(kin.flange()), to_matrix(pose), kPoseTolerance)) << describe(q);
     ASSERT_TRUE(all_near(kin.flange_jacobian().leftCols(n), jac.data, kJacobianTolerance)) << describe(q);
   }
@@ -132,7 +132,7 @@ void expect_matches_reference(const SerialChain<kMaxSegments>& chain, const std:
   ChainKinematics<7> kin;
   ASSERT_EQ(kin.configure(chain), ChainStatus::kOk);
   for (const test::KinematicsSample& s : samples) {
-    kin.update(s.q.data());
+    kin.update(s.q);
     EXPECT_TRUE(all_near(to_matrix(kin.flange()), s.pose, kPoseTolerance)) << describe(s.q);
     EXPECT_TRUE(all_near(kin.flange_jacobian(), s.jacobian, kJacobianTolerance)) << describe(s.q);
   }
@@ -232,11 +232,11 @@ TEST(ChainKinematicsKdl, LargerCapacityLeavesExtraColumnsZero) {
   ChainKinematics<16> kin;
   ASSERT_EQ(kin.configure(robots::kKukaIiwa14), ChainStatus::kOk);
   const Eigen::VectorXd q = random_configurations(robots::kKukaIiwa14, 1, 3)[0];
-  kin.update(q.data());
+  kin.update(q);
   EXPECT_TRUE(kin.flange_jacobian().rightCols<9>().isZero(0.0));
   ChainKinematics<7> exact;
   ASSERT_EQ(exact.configure(robots::kKukaIiwa14), ChainStatus::kOk);
-  exact.update(q.data());
+  exact.update(q);
   EXPECT_TRUE(all_near(kin.flange_jacobian().leftCols<7>(), exact.flange_jacobian(), 0.0));
   EXPECT_TRUE(all_near(to_matrix(kin.flange()), to_matrix(exact.flange()), 0.0));
 }
@@ -271,7 +271,7 @@ void expect_links_match_kdl(const SerialChain<kMaxSegments>& chain, std::uint64_
   for (const Eigen::VectorXd& q : random_configurations(chain, 200, seed)) {
     q_kdl.data = q;
     ASSERT_GE(fk.JntToCart(q_kdl, frames), 0);
-    kin.update(q.data());
+    kin.update(q);
     for (int j = 0; j < n; ++j) {
       SCOPED_TRACE("joint " + std::to_string(j) + ", " + describe(q));
       const int seg = moving[static_cast<std::size_t>(j)];
@@ -312,7 +312,7 @@ TEST(ChainKinematics, PointJacobianAtFlangeIsFlangeJacobian) {
   ChainKinematics<7> kin;
   ASSERT_EQ(kin.configure(robots::kKukaIiwa14), ChainStatus::kOk);
   const Eigen::VectorXd q = random_configurations(robots::kKukaIiwa14, 1, 9)[0];
-  kin.update(q.data());
+  kin.update(q);
   ChainKinematics<7>::Jacobian j;
   kin.point_jacobian(6, kin.flange().origin, j);
   EXPECT_TRUE(all_near(j, kin.flange_jacobian(), 1e-15));
@@ -376,8 +376,8 @@ TEST(ChainKinematicsConfigure, HugeAxesGiveTheirDirection) {
       ASSERT_EQ(a.configure(huge), ChainStatus::kOk);
       ASSERT_EQ(b.configure(small), ChainStatus::kOk);
       EXPECT_EQ(a.failed_segment(), -1);
-      a.update(q.data());
-      b.update(q.data());
+      a.update(q);
+      b.update(q);
       EXPECT_TRUE(all_near(a.joint_axis(3), b.joint_axis(3), 1e-15)) << c.huge[0] << " " << c.huge[1];
       EXPECT_NEAR(a.joint_axis(3).norm(), 1.0, 1e-15);
       EXPECT_TRUE(all_near(to_matrix(a.flange()), to_matrix(b.flange()), 1e-15));

@@ -118,7 +118,7 @@ TEST(FlangeWrenchEstimator, RecoversKnownWrenchesAwayFromSingularities) {
   double worst = 0.0;
   for (int trial = 0; trial < 2000; ++trial) {
     const Vector7 q = random_configuration(rng);
-    k.update(q.data());
+    k.update(q);
     const Jacobian& j = k.flange_jacobian();
     const double s_min = smallest_singular_value(j);
     if (s_min < kMinSingularValue) continue;
@@ -165,7 +165,7 @@ TEST(FlangeWrenchEstimator, AForceOnAToolPointIsAWrenchAboutTheFlangeOrigin) {
   int checked = 0;
   while (checked < 50) {
     const Vector7 q = random_configuration(rng);
-    k.update(q.data());
+    k.update(q);
     if (smallest_singular_value(k.flange_jacobian()) < kMinSingularValue) continue;
     ++checked;
     const Eigen::Matrix3d& r = k.flange().rotation;
@@ -198,7 +198,7 @@ TEST(FlangeWrenchEstimator, TheTareRemovesAConstantJointTorqueBias) {
   ASSERT_EQ(e.configure(settings(kTare)), FlangeWrenchConfigStatus::kOk);
   // At rest in one configuration, with +-0.2 N m of alternating noise that averages to 0.
   Vector7 q = random_configuration(rng);
-  k.update(q.data());
+  k.update(q);
   for (int n = 0; n < kTare; ++n) {
     const Vector7 noisy = bias + Vector7::Constant(n % 2 == 0 ? 0.2 : -0.2);
     const FlangeWrenchEstimate r = e.update(noisy, k.flange_jacobian(), k.flange().rotation, n);
@@ -213,7 +213,7 @@ TEST(FlangeWrenchEstimator, TheTareRemovesAConstantJointTorqueBias) {
   int checked = 0;
   while (checked < 20) {
     q = random_configuration(rng);
-    k.update(q.data());
+    k.update(q);
     if (smallest_singular_value(k.flange_jacobian()) < kMinSingularValue) continue;
     ++checked;
     const Vector6 w = random_wrench(rng);
@@ -240,7 +240,7 @@ TEST(FlangeWrenchEstimator, TheLowPassStepResponseIsItsClosedForm) {
   ChainKinematics<7> k = iiwa();
   Vector7 q;
   q << 0.3, 0.6, -0.2, -1.2, 0.4, 0.9, 0.1;
-  k.update(q.data());
+  k.update(q);
   ASSERT_GE(smallest_singular_value(k.flange_jacobian()), kMinSingularValue);
   const double fc = 5.0;    // Hz
   const double t = 0.002;   // s
@@ -282,7 +282,7 @@ TEST(FlangeWrenchEstimator, NearASingularityTheDampedEstimateStaysBounded) {
     SCOPED_TRACE(eps);
     Vector7 q;
     q << 0.4, eps, -0.3, eps, 0.7, eps, 0.2;
-    k.update(q.data());
+    k.update(q);
     const Jacobian& j = k.flange_jacobian();
     Eigen::JacobiSVD<Jacobian> svd(j, Eigen::ComputeFullU | Eigen::ComputeFullV);
     ASSERT_LT(svd.singularValues()(5), 1e-2) << "not near a singularity";
@@ -321,7 +321,7 @@ TEST(FlangeWrenchEstimator, NonFiniteInputGivesTheStatusNeverANaNWrench) {
   ChainKinematics<7> k = iiwa();
   Vector7 q;
   q << 0.3, 0.6, -0.2, -1.2, 0.4, 0.9, 0.1;
-  k.update(q.data());
+  k.update(q);
   const Jacobian& j = k.flange_jacobian();
   const Eigen::Matrix3d& r = k.flange().rotation;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -375,7 +375,7 @@ TEST(FlangeWrenchEstimator, TakesAJointStatesArray) {
   ChainKinematics<7> k = iiwa();
   Vector7 q;
   q << 0.3, 0.6, -0.2, -1.2, 0.4, 0.9, 0.1;
-  k.update(q.data());
+  k.update(q);
   Vector6 w;
   w << 1.0, 2.0, 3.0, 0.1, 0.2, 0.3;
   const Vector7 tau = joint_torques(k, w);
@@ -408,7 +408,7 @@ TEST(FlangeWrenchEstimator, AnUpdateAllocatesNothing) {
     test::CountingScope scope;
     for (int n = 0; n < 5000; ++n) {
       Vector7 q = Vector7::Constant(0.001 * n);
-      k.update(q.data());
+      k.update(q);
       Vector7 tau = Vector7::Constant(std::sin(0.01 * n));
       const FlangeWrenchEstimate est = e.update(n % 97 == 0 ? bad : tau, k.flange_jacobian(), k.flange().rotation, n);
       sum += est.wrench.force.x();

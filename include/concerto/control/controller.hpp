@@ -110,6 +110,15 @@ class Controller {
   [[nodiscard]] ChainStatus set_chain(const SerialChain<kMaxSegments>& chain) noexcept {
     return ctx_.template set_chain<typename RobotAt<I>::Group>(chain);
   }
+  // Configuration (not RT): robot I's base pose in the cell frame, its TCP in its flange frame.
+  template <int I>
+  [[nodiscard]] ChainStatus set_base(const Frame& base_in_cell) noexcept {
+    return ctx_.template set_base<typename RobotAt<I>::Group>(base_in_cell);
+  }
+  template <int I>
+  [[nodiscard]] ChainStatus set_tool(const Frame& tool_in_flange) noexcept {
+    return ctx_.template set_tool<typename RobotAt<I>::Group>(tool_in_flange);
+  }
   template <int I>
   [[nodiscard]] RobotChannel<RobotAt<I>>& robot() noexcept {
     return std::get<static_cast<std::size_t>(I)>(channels_);

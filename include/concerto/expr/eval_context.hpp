@@ -8,7 +8,11 @@
 #include <tuple>
 
 #include "concerto/expr/variable_space.hpp"
-#include "concerto/kinematics/chain_kinematics.hpp"
+#include <Eigen/Core>
+
+#include "concerto/core/frame.hpp"
+#include "concerto/kinematics/chain_frames.hpp"
+#include "concerto/kinematics/chain_model.hpp"
 
 namespace concerto::expr {
 
@@ -20,8 +24,11 @@ struct GroupState {
 template <class G>
 struct GroupState<G, true> {
   std::array<double, static_cast<std::size_t>(G::size)> values{};
-  ChainKinematics<G::size> kinematics;
+  ChainModel<G::size> model;    // configuration: the chain, its base in the cell, its tool
+  ChainFrames<G::size> frames;  // this update's frames and Jacobians
   bool configured = false;
+
+  void update() noexcept { frames.update(model, Eigen::Map<const Eigen::Matrix<double, G::size, 1>>(values.data())); }
 };
 }  // namespace detail
 
@@ -36,15 +43,33 @@ class EvalContext {
   static constexpr int kParameters = kParameterCapacity;
 
   // Configuration (not RT): attach a robot's kinematic chain; its joint count must equal
-  // the group's size.
+  // the group's size. A base or tool set before or after stays.
   template <class G, int kMaxSegments>
   [[nodiscard]] ChainStatus set_chain(const SerialChain<kMaxSegments>& chain) noexcept {
     static_assert(G::kIsRobot, "concerto: only a JointGroup has a kinematic chain");
     auto& s = state<G>();
     if (chain.joint_count() != G::size) return ChainStatus::kJointCountMismatch;
-    const ChainStatus status = s.kinematics.configure(chain);
+    const ChainStatus status = s.model.configure(chain);
     s.configured = status == ChainStatus::kOk;
-    if (s.configured) s.kinematics.update(s.values.data());
+    if (s.configured) s.update();
+    return status;
+  }
+  // Configuration (not RT): the pose of robot G's base in the cell frame (m), and of its
+  // tool centre point in its flange frame; every frame of G is recomputed at once.
+  template <class G>
+  [[nodiscard]] ChainStatus set_base(const Frame& base_in_cell) noexcept {
+    static_assert(G::kIsRobot, "concerto: only a JointGroup has a base");
+    auto& s = state<G>();
+    const ChainStatus status = s.model.set_base(base_in_cell);
+    if (status == ChainStatus::kOk && s.configured) s.update();
+    return status;
+  }
+  template <class G>
+  [[nodiscard]] ChainStatus set_tool(const Frame& tool_in_flange) noexcept {
+    static_assert(G::kIsRobot, "concerto: only a JointGroup has a tool");
+    auto& s = state<G>();
+    const ChainStatus status = s.model.set_tool(tool_in_flange);
+    if (status == ChainStatus::kOk && s.configured) s.update();
     return status;
   }
   template <class G>
@@ -58,16 +83,23 @@ class EvalContext {
   void set_values(const Vec& values) noexcept {
     auto& s = state<G>();
     for (int i = 0; i < G::size; ++i) s.values[static_cast<std::size_t>(i)] = values[i];
-    if constexpr (G::kIsRobot) s.kinematics.update(s.values.data());
+    if constexpr (G::kIsRobot) s.update();
   }
   template <class G>
   [[nodiscard]] const double* values() const noexcept {
     return state<G>().values.data();
   }
+  // This update's frames and Jacobians of robot G, in the cell frame.
   template <class G>
-  [[nodiscard]] const ChainKinematics<G::size>& kinematics() const noexcept {
+  [[nodiscard]] const ChainFrames<G::size>& kinematics() const noexcept {
     static_assert(G::kIsRobot, "concerto: only a JointGroup has kinematics");
-    return state<G>().kinematics;
+    return state<G>().frames;
+  }
+  // Robot G's configuration: its folded chain, base and tool.
+  template <class G>
+  [[nodiscard]] const ChainModel<G::size>& model() const noexcept {
+    static_assert(G::kIsRobot, "concerto: only a JointGroup has a kinematic model");
+    return state<G>().model;
   }
 
   void set_time(double t) noexcept { time_ = t; }

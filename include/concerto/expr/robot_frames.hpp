@@ -1,5 +1,5 @@
-// Leaves that read a robot's kinematics from the context: the flange frame and the frame
-// of any link, with the geometric Jacobian (twist of the frame origin, base coordinates).
+// Leaves that read a robot's kinematics from the context: the flange frame, the tool (TCP)
+// frame and the frame of any link, with the geometric Jacobian (twist of the frame origin, cell coordinates).
 #pragma once
 
 #include "concerto/expr/expression.hpp"
@@ -7,8 +7,8 @@
 
 namespace concerto::expr {
 
-// The frame of link `link` of robot G (the child link of joint `link`, 0-based), or the
-// flange when link == kFlange. The kinematics was computed when the joint positions were
+// The frame of link `link` of robot G (the child link of joint `link`, 0-based), the
+// flange when link == kFlange, or the TCP (the flange times the model's tool) when link == kTool. The kinematics was computed when the joint positions were
 // set, so any number of these cost one copy each.
 template <class G>
 struct RobotFrame {
@@ -16,6 +16,7 @@ struct RobotFrame {
   static constexpr bool kIsExpression = true;
   using Operands = expr::Operands<>;
   static constexpr int kFlange = -1;
+  static constexpr int kTool = -2;
   using Kind = FrameKind;
   using Cols = Columns<typename G::BlockType>;
   int link = kFlange;
@@ -27,6 +28,9 @@ struct RobotFrame {
     if (link == kFlange) {
       r.value = kin.flange();
       r.jacobian = kin.flange_jacobian();
+    } else if (link == kTool) {
+      r.value = kin.tool();
+      r.jacobian = kin.tool_jacobian();
     } else {
       r.value = kin.link_frame(link);
       kin.point_jacobian(link, r.value.origin, r.jacobian);
@@ -38,6 +42,10 @@ struct RobotFrame {
 template <class G>
 [[nodiscard]] constexpr RobotFrame<G> flange() noexcept {
   return {RobotFrame<G>::kFlange};
+}
+template <class G>
+[[nodiscard]] constexpr RobotFrame<G> tool() noexcept {
+  return {RobotFrame<G>::kTool};
 }
 template <class G>
 [[nodiscard]] constexpr RobotFrame<G> link_frame(int link) noexcept {
