@@ -14,3 +14,7 @@ if(TARGET concerto-kin)
   target_compile_definitions(concerto_kin_test PRIVATE CONCERTO_KIN_PATH="$<TARGET_FILE:concerto-kin>")
   add_dependencies(concerto_kin_test concerto-kin)
 endif()
+
+# Base and tool as configuration (ChainModel / ChainFrames): a base equals a fixed first
+# segment exactly, the tool frame and Jacobian against composition and differences.
+concerto_add_test(chain_model_test chain_model_test.cpp)
