@@ -158,12 +158,15 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   link.timer_period_ns = static_cast<std::int64_t>(options.period_ms) * 1'000'000;
   link_ = std::make_unique<fri::DualArmLink>(link);
 
-  (void)iiwa_model_.configure(robots::kKukaIiwa14);
+  // The iiwa's wrench from its external joint torques, estimated by the controller with
+  // its own kinematics of each cycle.
   FlangeWrenchEstimatorSettings estimator;
   estimator.sample_period_s = dt;
   estimator.tare_samples = 100;
   estimator.cutoff_hz = 10.0;
-  (void)iiwa_estimator_.configure(estimator);
+  auto& iiwa = controller_->robot<kIiwaArm>();
+  (void)iiwa.torque_wrench.configure(estimator);
+  iiwa.wrench_from_joint_torques = true;
 }
 
 FriAssembly::~FriAssembly() {
@@ -251,15 +254,8 @@ void FriAssembly::sense(const fri::CycleTick& tick) noexcept {
                           !tick.timer_driven && !tick.iiwa_overdue;
   lwr.accepts_commands = link_->lwr().accepts_commands() && !tick.lwr_overdue;
   lwr.wrench = link_->lwr_wrench();
-  // Each new iiwa sample once through the estimator (its tare and filter count samples).
-  if (iiwa.measured.valid && iiwa.measured.stamp_ns != last_iiwa_stamp_) {
-    last_iiwa_stamp_ = iiwa.measured.stamp_ns;
-    iiwa_model_.update(iiwa.measured.position.data());
-    const FlangeWrenchEstimate estimate = iiwa_estimator_.update(
-        iiwa.measured.external_torque, iiwa_model_.flange_jacobian(), iiwa_model_.flange().rotation, iiwa.measured.stamp_ns);
-    iiwa_wrench_ = estimate.wrench;
-  }
-  iiwa.wrench = iiwa_wrench_;
+  // The iiwa's wrench: the controller estimates it from measured.external_torque, each new
+  // sample once (RobotChannel::wrench_from_joint_torques, set at construction).
 }
 
 bool FriAssembly::step() noexcept {

@@ -137,7 +137,7 @@ class FriAssembly {
   [[nodiscard]] const fri::SimulatedSunriseReport& sunrise_report() const noexcept { return sunrise_report_; }
   [[nodiscard]] const fri::lwr4::SimulatedKrcReport& krc_report() const noexcept { return krc_report_; }
   // The iiwa's flange wrench estimate of the last cycle (flange coordinates).
-  [[nodiscard]] const Wrench& iiwa_wrench() const noexcept { return iiwa_wrench_; }
+  [[nodiscard]] const Wrench& iiwa_wrench() const noexcept { return controller_->robot<cell::kIiwaArm>().wrench; }
   // The person's force on the iiwa (truth, N) at the last cycle.
   [[nodiscard]] double push_truth() const noexcept { return truth_[cell::kIiwaArm].push.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t trace_drops() const noexcept { return trace_drops_; }
@@ -170,10 +170,6 @@ class FriAssembly {
   fri::SimulatedSunriseReport sunrise_report_;
   fri::lwr4::SimulatedKrcReport krc_report_;
   fri::DualArmLinkStatus link_status_ = fri::DualArmLinkStatus::kOk;
-  ChainKinematics<7> iiwa_model_;  // the client's model of the iiwa, for the wrench estimate
-  FlangeWrenchEstimator<7> iiwa_estimator_;
-  Wrench iiwa_wrench_;
-  std::int64_t last_iiwa_stamp_ = -1;
   std::array<std::uint32_t, 2> releases_seen_{};
   AssemblyRecorder recorder_;
   double t_ = 0.0;

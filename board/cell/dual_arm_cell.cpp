@@ -78,6 +78,13 @@ void configure(Controller& controller) {
   (void)controller.set_tool<kLwrArm>(tool_in_flange());
   auto& iiwa = controller.robot<kIiwaArm>();
   auto& lwr = controller.robot<kLwrArm>();
+  // The paper's admittance moves the flange with the wrench at the flange: the skills of
+  // this cell read it about the flange origin. The sensors report the flange wrench with
+  // the rotor's weight in it (a contact the skills react to) and no payload to remove.
+  WrenchCompensationSettings wrench;
+  wrench.about = WrenchReference::kFlange;
+  (void)iiwa.wrench_compensation.configure(wrench);
+  (void)lwr.wrench_compensation.configure(wrench);
   set_limits(robots::kKukaIiwa14, iiwa.limits);
   set_limits(robots::kKukaLwr4, lwr.limits);
   iiwa.name = "iiwa";

@@ -196,6 +196,29 @@ TEST(WrenchCompensator, LoadCompensatedByTheRobotIsNotRemovedTwice) {
   }
 }
 
+// The same wrench about the flange origin for skills specified on the flange.
+TEST(WrenchCompensator, AboutTheFlangeOrigin) {
+  ChainKinematics<7> k = iiwa();
+  SimulatedSensor sensor;
+  WrenchCompensationSettings s = settings(2.0);
+  s.about = WrenchReference::kFlange;
+  WrenchCompensator c;
+  ASSERT_EQ(c.configure(s), WrenchCompensationConfigStatus::kOk);
+  std::mt19937_64 rng(1607);
+  k.update(random_configuration(rng));
+  c.request_tare();
+  ASSERT_EQ(c.compute(sensor.read(k.flange(), k.tool()), k.frames()).status, WrenchCompensationStatus::kTared);
+  const Eigen::Vector3d force(-6.0, 2.0, 9.0);
+  const Eigen::Vector3d moment(0.5, -0.4, 0.3);  // about the TCP
+  for (int n = 0; n < 20; ++n) {
+    k.update(random_configuration(rng));
+    const CompensatedWrench r = c.compute(sensor.read(k.flange(), k.tool(), force, moment), k.frames());
+    const Eigen::Vector3d about_flange = moment + (k.tool().origin - k.flange().origin).cross(force);
+    EXPECT_LT((r.wrench.force - force).norm(), kTolerance);
+    EXPECT_LT((r.wrench.torque - about_flange).norm(), kTolerance);
+  }
+}
+
 TEST(WrenchCompensator, TareWaitsForAValidSampleAndSettingsAreChecked) {
   ChainKinematics<7> k = iiwa();
   SimulatedSensor sensor;

@@ -9,13 +9,15 @@
 #include "concerto/port/joint_command.hpp"
 #include "concerto/port/joint_state.hpp"
 #include "concerto/port/wrench.hpp"
+#include "concerto/sensing/flange_wrench_estimator.hpp"
+#include "concerto/sensing/wrench_compensator.hpp"
 #include "concerto/task/joint_limits.hpp"
 
 namespace concerto::control {
 
 inline constexpr int kNoWrench = -1;
 
-// G: the robot's expr::JointGroup. kWrenchSlot: where its skills read the flange wrench
+// G: the robot's expr::JointGroup. kWrenchSlot: where its skills read the wrench at the TCP
 // (base coordinates, [F; tau], six inputs of the context), or kNoWrench.
 template <class G, int kWrenchSlot = kNoWrench>
 struct Robot {
@@ -36,10 +38,22 @@ struct RobotChannel {
   task::JointLimits<R::kDof> limits;
   const char* name = "robot";
   const char* speed_limit_name = "flange speed";  // its flange speed limit in cycle reports
+  // The payload, the sensor's frame and bias: what the skills read is wrench_compensation's
+  // output, at the TCP in cell coordinates (tare: wrench_compensation.request_tare()).
+  WrenchCompensator wrench_compensation;
+  // A robot that reports external joint torques but no wrench (the iiwa over Sunrise FRI):
+  // when set, the controller itself writes `wrench` from measured.external_torque through
+  // torque_wrench (configured by the application) once per new sample, with the flange
+  // Jacobian and rotation of this cycle's kinematics (no second forward pass), before it
+  // checks the inputs; the port then leaves `wrench` alone.
+  bool wrench_from_joint_torques = false;
+  FlangeWrenchEstimator<R::kDof> torque_wrench;
 
   // Inputs of this cycle (from the port).
   JointState<R::kDof> measured;
-  Wrench wrench;  // flange coordinates, used when R::kWrench != kNoWrench
+  // The raw wrench, used when R::kWrench != kNoWrench: sensor axes about the sensor origin
+  // (wrench_compensation's sensor frame; the identity, the default, makes it the flange).
+  Wrench wrench;
   // The robot executes this cycle's command (an FRI session commanding and this cycle's
   // reply going out, its drives enabled). While it does not, the controller holds it: its
   // velocity is zero in the QP (the other robots plan around it standing), its command
@@ -59,6 +73,7 @@ struct RobotChannel {
   Vector last_reading = Vector::Zero();  // rad
   std::int64_t last_reading_stamp_ns = 0;
   bool has_last_reading = false;
+  std::int64_t last_torque_stamp_ns = -1;  // the sample torque_wrench last took
 };
 
 }  // namespace concerto::control

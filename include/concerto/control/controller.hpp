@@ -43,7 +43,8 @@ namespace concerto::control {
 //     can (v_max (stamp difference + max_sample_delay) + reading_margin) is a measurement
 //     fault. Any of these latches a fault.
 //  2. kinematics on the measured joint positions, once per robot (EvalContext::set_values);
-//     the wrench into the context in base coordinates.
+//     the wrench into the context: compensated (RobotChannel::wrench_compensation: bias and
+//     payload weight removed) at the TCP, in base (cell) coordinates, with this cycle's frames.
 //  3. hard rows: joint velocity bounds (position, velocity, acceleration limits; a joint
 //     beyond its hard threshold latches a fault) and each flange's linear speed:
 //     u' J_v qdot <= v_max with u the direction of the last commanded flange velocity, the
@@ -156,6 +157,7 @@ class Controller {
     report_.qp_status = qp::QpStatus::kInvalidInput;
     report_.solve_ns = 0.0;
     ++report_.cycles;
+    estimate_wrenches();
     std::uint32_t cycle_faults = validate_inputs(now_ns);
     const double dt = parameters_.cycle_time;
 
@@ -319,14 +321,45 @@ class Controller {
     r.flange_velocity.setZero();
   }
 
+  // The robot's kinematics on its measured position (EvalContext::set_values), once per cycle.
+  template <int I, class R>
+  void load_kinematics(const R& r) noexcept {
+    using G = typename RobotAt<I>::Group;
+    Eigen::Matrix<double, G::size, 1> q;
+    for (int j = 0; j < G::size; ++j) q[j] = r.measured.position[static_cast<std::size_t>(j)];
+    ctx_.template set_values<G>(q);
+    kinematics_loaded_[static_cast<std::size_t>(I)] = true;
+  }
+
+  // Robots whose wrench comes from joint torques: each new valid sample through the
+  // estimator, with this cycle's kinematics (computed here, so load_measurements() does
+  // not compute it again). Before the input checks, which see the estimate.
+  void estimate_wrenches() noexcept {
+    kinematics_loaded_.fill(false);
+    for_each_robot([&]<int I>(auto& r) {
+      if constexpr (RobotAt<I>::kWrench != kNoWrench) {
+        if (!r.wrench_from_joint_torques || !r.measured.valid || r.measured.stamp_ns == r.last_torque_stamp_ns) return;
+        r.last_torque_stamp_ns = r.measured.stamp_ns;
+        load_kinematics<I>(r);
+        const auto& frames = ctx_.template kinematics<typename RobotAt<I>::Group>();
+        r.wrench = r.torque_wrench
+                       .update(r.measured.external_torque, frames.flange_jacobian(), frames.flange().rotation,
+                               r.measured.stamp_ns)
+                       .wrench;
+      }
+    });
+  }
+
   void load_measurements() noexcept {
     for_each_robot([&]<int I>(auto& r) {
       using G = typename RobotAt<I>::Group;
-      Eigen::Matrix<double, G::size, 1> q;
-      for (int j = 0; j < G::size; ++j) q[j] = r.measured.position[static_cast<std::size_t>(j)];
-      ctx_.template set_values<G>(q);  // the robot's kinematics, once per cycle
+      if (!kinematics_loaded_[static_cast<std::size_t>(I)]) load_kinematics<I>(r);
       if constexpr (RobotAt<I>::kWrench != kNoWrench) {
-        const Wrench base = r.wrench.in_base(ctx_.template kinematics<G>().flange().rotation);
+        // This cycle's frames: the payload's weight and the bias out, at the TCP in cell
+        // coordinates. A raw wrench that is invalid or not finite latched a fault in
+        // validate_inputs(); the skills then read zero, never the bad values.
+        const CompensatedWrench compensated = r.wrench_compensation.compute(r.wrench, ctx_.template kinematics<G>());
+        const Wrench& base = compensated.wrench;
         double* in = ctx_.inputs() + RobotAt<I>::kWrench;
         for (int k = 0; k < 3; ++k) {
           in[k] = base.force[k];
@@ -539,6 +572,7 @@ class Controller {
   bool parameters_valid_ = true;  // the parameters in use passed their check (false: constructed with invalid ones)
   bool restart_pending_ = false;  // a reset cleared a latched fault: restart the commands from the robots
   bool started_ = false;
+  std::array<bool, static_cast<std::size_t>(kRobots)> kinematics_loaded_{};  // this cycle's, per robot
 };
 
 }  // namespace concerto::control

@@ -18,6 +18,12 @@ struct Payload {
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();   // m, flange coordinates
 };
 
+// The point the compensated wrench's torque is taken about (its axes are the cell's).
+enum class WrenchReference : std::uint8_t {
+  kTcp,     // the tool centre point (ChainModel::set_tool): what a skill on the TCP expects
+  kFlange,  // the flange origin: for skills specified on the flange (the paper's admittance)
+};
+
 // The compensation of one robot's wrench (configuration, WrenchCompensator::configure):
 struct WrenchCompensationSettings {
   Payload payload;
@@ -29,6 +35,7 @@ struct WrenchCompensationSettings {
   // The robot's own controller already removes the load (Sunrise's load data, the KRC's
   // tool): its wrench is then taken as it comes, the payload's weight never removed twice.
   bool load_compensated_by_robot = false;
+  WrenchReference about = WrenchReference::kTcp;
 };
 
 enum class WrenchCompensationConfigStatus : std::uint8_t {

@@ -32,8 +32,9 @@ enum class WrenchCompensationStatus : std::uint8_t {
 }
 
 struct CompensatedWrench {
-  // force (N) and torque (N m) about the TCP origin, both in cell coordinates; exerted by
-  // the environment on the robot (concerto::Wrench's sign); stamp and validity of the raw one.
+  // force (N) and torque (N m) about the TCP origin (the flange's with
+  // WrenchReference::kFlange), both in cell coordinates; exerted by the environment on the
+  // robot (concerto::Wrench's sign); stamp and validity of the raw one.
   Wrench wrench;
   WrenchCompensationStatus status = WrenchCompensationStatus::kInvalid;
 };
@@ -46,13 +47,25 @@ struct CompensatedWrench {
 //  3. the payload's weight, unless load_compensated_by_robot: F -= m g and
 //     tau_s -= (p_com - p_s) x m g, with p_com the centre of mass in cell coordinates (the
 //     payload hangs on the sensor: its weight reads as an environment force m g at p_com);
-//  4. the torque about the TCP: tau = tau_s - (p_tcp - p_s) x F.
+//  4. the torque about the TCP: tau = tau_s - (p_tcp - p_s) x F (about the flange origin
+//     instead with settings.about == WrenchReference::kFlange).
 // Tare: request_tare() (any thread, lock-free) asks the next compute() to take its sample
 // as the bias, with the payload's weight at that pose (from the model) removed first, so
 // only the sensor's offset is recorded: the robot must be still and untouched then.
 // tare_now() does the same at once for a caller that owns the cycle (not concurrently with compute()).
 class WrenchCompensator {
  public:
+  WrenchCompensator() noexcept = default;
+  // Copies (configuration, not RT) carry the settings, the bias and a pending request.
+  WrenchCompensator(const WrenchCompensator& other) noexcept
+      : settings_(other.settings_), bias_(other.bias_), tare_requested_(other.tare_pending()) {}
+  WrenchCompensator& operator=(const WrenchCompensator& other) noexcept {
+    settings_ = other.settings_;
+    bias_ = other.bias_;
+    tare_requested_.store(other.tare_pending(), std::memory_order_release);
+    return *this;
+  }
+
   [[nodiscard]] WrenchCompensationConfigStatus configure(const WrenchCompensationSettings& settings) noexcept {
     const WrenchCompensationConfigStatus status = check(settings);
     if (status == WrenchCompensationConfigStatus::kOk) settings_ = settings;
@@ -105,7 +118,8 @@ class WrenchCompensator {
       torque -= lever.cross(weight);
     }
     out.wrench.force = force;
-    out.wrench.torque = torque - (tcp.origin - p_s).cross(force);
+    const Eigen::Vector3d& reference = settings_.about == WrenchReference::kTcp ? tcp.origin : flange.origin;
+    out.wrench.torque = torque - (reference - p_s).cross(force);
     out.wrench.valid = true;
     out.status = WrenchCompensationStatus::kOk;
     return out;
