@@ -13,6 +13,7 @@
 #include "concerto/control/controller.hpp"
 #include "concerto/fsm/machine.hpp"
 #include "concerto/skill/cartesian_motion.hpp"
+#include "concerto/kinematics/chain_kinematics.hpp"
 #include "concerto/skill/hold.hpp"
 #include "robots/kuka_iiwa14.hpp"
 #include "support/allocation_counter.hpp"
@@ -605,6 +606,91 @@ TEST(Controller, ACycleAllocatesNothing) {
   escape(p);
   delete p;
   EXPECT_GT(control_scope.allocations(), 0u);
+}
+
+// The wrench the skills read: the raw flange wrench with a 2 kg payload's weight removed,
+// moved to the TCP, in cell coordinates, from this cycle's frames (compensation written
+// out here from the physics: weight m g at the centre of mass, a known force at the TCP).
+TEST(Controller, TheSkillsReadTheCompensatedWrenchAtTheTcp) {
+  Cell cell;
+  auto& r = cell.controller->robot<0>();
+  Frame tool;
+  tool.origin = Eigen::Vector3d(0.02, 0.0, 0.14);
+  ASSERT_EQ(cell.controller->set_tool<0>(tool), ChainStatus::kOk);
+  WrenchCompensationSettings compensation;
+  compensation.payload = {2.0, Eigen::Vector3d(0.01, -0.02, 0.07)};
+  ASSERT_EQ(r.wrench_compensation.configure(compensation), WrenchCompensationConfigStatus::kOk);
+  const Eigen::Vector3d push(4.0, -3.0, 6.0);  // N at the TCP, cell coordinates
+  CountingScope scope;
+  for (int k = 0; k < 200; ++k) {
+    cell.measure();
+    // The sensor at the flange sees the weight at the centre of mass and the push at the
+    // TCP; the kinematics of the measured pose, as the controller computes it.
+    Context probe;
+    ASSERT_EQ(probe.set_chain<Arm>(robots::kKukaIiwa14), ChainStatus::kOk);
+    ASSERT_EQ(probe.set_tool<Arm>(tool), ChainStatus::kOk);
+    probe.set_values<Arm>(cell.q);
+    const Frame& flange = probe.kinematics<Arm>().flange();
+    const Eigen::Vector3d weight(0.0, 0.0, -9.81 * 2.0);
+    const Eigen::Vector3d com = flange.apply(compensation.payload.center_of_mass);
+    const Eigen::Vector3d moment =
+        (probe.kinematics<Arm>().tool().origin - flange.origin).cross(push) + (com - flange.origin).cross(weight);
+    r.wrench.force = flange.rotation.transpose() * (push + weight);
+    r.wrench.torque = flange.rotation.transpose() * moment;
+    (void)cell.cycle();
+    const double* in = cell.controller->context().inputs() + kWrenchSlot;
+    EXPECT_LT((Eigen::Vector3d(in[0], in[1], in[2]) - push).norm(), 1e-9) << "cycle " << k;
+    EXPECT_LT(Eigen::Vector3d(in[3], in[4], in[5]).norm(), 1e-9) << "no moment about the TCP, cycle " << k;
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+}
+
+// A robot with joint torques and no wrench: the controller's estimate, from its own
+// kinematics of the cycle, equals an estimator fed the same samples with a separate
+// forward pass, and takes each sample once; no heap.
+TEST(Controller, EstimatesTheWrenchFromJointTorquesWithItsKinematics) {
+  Cell cell;
+  auto& r = cell.controller->robot<0>();
+  FlangeWrenchEstimatorSettings settings;
+  settings.sample_period_s = 0.001;
+  settings.tare_samples = 5;
+  ASSERT_EQ(r.torque_wrench.configure(settings), FlangeWrenchConfigStatus::kOk);
+  r.wrench_from_joint_torques = true;
+  FlangeWrenchEstimator<7> reference;
+  ASSERT_EQ(reference.configure(settings), FlangeWrenchConfigStatus::kOk);
+  ChainKinematics<7> model;
+  ASSERT_EQ(model.configure(robots::kKukaIiwa14), ChainStatus::kOk);
+  int estimated = 0;
+  CountingScope scope;
+  for (int k = 0; k < 300; ++k) {
+    const Wrench held = r.wrench;  // the port leaves the wrench alone (measure() resets it)
+    cell.measure();
+    r.wrench = held;
+    r.measured.fields = kJointPosition | kJointExternalTorque;
+    for (int j = 0; j < 7; ++j)
+      r.measured.external_torque[static_cast<std::size_t>(j)] = k < 5 ? 0.1 * j : 0.1 * j + 2.0 * std::sin(0.01 * k + j);
+    const bool repeat = k % 4 == 3;  // an old sample again: not taken twice
+    if (repeat) r.measured.stamp_ns = cell.now_ns - kPeriodNs;
+    FlangeWrenchEstimate expected;
+    if (!repeat) {
+      model.update(cell.q);
+      expected = reference.update(r.measured.external_torque, model.flange_jacobian(), model.flange().rotation,
+                                  r.measured.stamp_ns);
+      ++estimated;
+    }
+    const Wrench before = r.wrench;
+    (void)cell.cycle();
+    if (repeat) {
+      EXPECT_EQ(r.wrench.force, before.force) << "cycle " << k;
+      continue;
+    }
+    EXPECT_LT((r.wrench.force - expected.wrench.force).norm(), 1e-12) << "cycle " << k;
+    EXPECT_LT((r.wrench.torque - expected.wrench.torque).norm(), 1e-12) << "cycle " << k;
+    EXPECT_EQ(r.wrench.valid, expected.wrench.valid) << "cycle " << k;
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_GT(estimated, 200);
+  EXPECT_GT(r.wrench.force.norm(), 1.0) << "the estimate follows the torques";
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Core>
 
@@ -38,6 +39,7 @@ class ChainFrames {
   void update(const ChainModel<kMaxDof>& model, const Eigen::MatrixBase<Derived>& q) noexcept {
     static_assert(Derived::ColsAtCompileTime == 1 || Derived::RowsAtCompileTime == 1, "concerto: joint positions are a vector");
     dof_ = model.dof();
+    prismatic_mask_ = model.prismatic_mask();
     Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     for (int j = 0; j < dof_; ++j) {
@@ -47,7 +49,6 @@ class ChainFrames {
       if (!joint.origin_is_translation) r = r * joint.origin.rotation;
       axes_[k] = r * joint.axis;
       origins_[k] = p;
-      prismatic_[k] = joint.prismatic;
       if (joint.prismatic) {
         p += axes_[k] * q[j];
       } else {
@@ -64,20 +65,18 @@ class ChainFrames {
     if (has_tool_) {
       tool_ = flange_ * model.tool();
       for (int j = 0; j < dof_; ++j) write_column(j, tool_.origin, tool_jacobian_);
-    } else {
-      tool_ = flange_;
     }
   }
 
   [[nodiscard]] int dof() const noexcept { return dof_; }
   [[nodiscard]] const Frame& link_frame(int j) const noexcept { return links_[static_cast<std::size_t>(j)]; }
   [[nodiscard]] const Frame& flange() const noexcept { return flange_; }
-  [[nodiscard]] const Frame& tool() const noexcept { return tool_; }
+  [[nodiscard]] const Frame& tool() const noexcept { return has_tool_ ? tool_ : flange_; }
   [[nodiscard]] const Jacobian& flange_jacobian() const noexcept { return jacobian_; }
   [[nodiscard]] const Jacobian& tool_jacobian() const noexcept { return has_tool_ ? tool_jacobian_ : jacobian_; }
   [[nodiscard]] const Eigen::Vector3d& joint_axis(int j) const noexcept { return axes_[static_cast<std::size_t>(j)]; }
   [[nodiscard]] const Eigen::Vector3d& joint_origin(int j) const noexcept { return origins_[static_cast<std::size_t>(j)]; }
-  [[nodiscard]] bool prismatic(int j) const noexcept { return prismatic_[static_cast<std::size_t>(j)]; }
+  [[nodiscard]] bool prismatic(int j) const noexcept { return ((prismatic_mask_ >> j) & 1u) != 0; }
 
   // Geometric Jacobian of a point rigidly attached to link `link` (given in cell
   // coordinates), rows [v; w]; columns past `link` are zero.
@@ -93,7 +92,7 @@ class ChainFrames {
   void write_column(int j, const Eigen::Vector3d& point, Jacobian& out) const noexcept {
     const auto k = static_cast<std::size_t>(j);
     const Eigen::Vector3d& z = axes_[k];
-    if (prismatic_[k]) {
+    if (prismatic(j)) {
       out(0, j) = z.x();
       out(1, j) = z.y();
       out(2, j) = z.z();
@@ -139,7 +138,7 @@ class ChainFrames {
   std::array<Frame, kMaxDof> links_{};
   std::array<Eigen::Vector3d, kMaxDof> axes_{};
   std::array<Eigen::Vector3d, kMaxDof> origins_{};
-  std::array<bool, kMaxDof> prismatic_{};
+  std::uint32_t prismatic_mask_ = 0;  // bit j: joint j is prismatic (the model's)
   Frame flange_;
   Frame tool_;
   Jacobian jacobian_ = Jacobian::Zero();

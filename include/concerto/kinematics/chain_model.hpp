@@ -67,6 +67,7 @@ template <int kMaxDof>
 class ChainModel {
  public:
   static_assert(kMaxDof > 0, "a chain has at least one joint");
+  static_assert(kMaxDof <= 32, "concerto: at most 32 moving joints (the prismatic mask)");
   static constexpr int kCapacity = kMaxDof;
 
   template <int kMaxSegments>
@@ -103,6 +104,7 @@ class ChainModel {
       joint.origin = pending * origin;
       joint.axis = axis;
       joint.prismatic = s.type == JointType::kPrismatic;
+      if (joint.prismatic) prismatic_mask_ |= 1u << (n - 1);
       classify_axis(axis, joint);
       pending = Frame{};
     }
@@ -136,6 +138,8 @@ class ChainModel {
   [[nodiscard]] int failed_segment() const noexcept { return failed_segment_; }
   [[nodiscard]] const FoldedJoint& joint(int j) const noexcept { return joints_[static_cast<std::size_t>(j)]; }
   [[nodiscard]] bool prismatic(int j) const noexcept { return joint(j).prismatic; }
+  // Bit j set: joint j is prismatic.
+  [[nodiscard]] std::uint32_t prismatic_mask() const noexcept { return prismatic_mask_; }
   // The fixed transform from the last joint's link frame to the flange.
   [[nodiscard]] const Frame& tip() const noexcept { return tip_; }
   [[nodiscard]] const Frame& base() const noexcept { return base_; }
@@ -192,6 +196,7 @@ class ChainModel {
   Frame base_;
   Frame tool_;
   bool has_tool_ = false;
+  std::uint32_t prismatic_mask_ = 0;
   int dof_ = 0;
   int failed_segment_ = -1;
 };
