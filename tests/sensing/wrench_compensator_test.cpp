@@ -96,19 +96,27 @@ struct SimulatedSensor {
   }
 };
 
+// Configures `c`, moves `k` to a random pose and tares there through a request the next
+// compute() honours (zero wrench, valid, the bias recorded).
+void tare_at_a_random_pose(const WrenchCompensationSettings& s, const SimulatedSensor& sensor, std::mt19937_64& rng,
+                           ChainKinematics<7>& k, WrenchCompensator& c) {
+  ASSERT_EQ(c.configure(s), WrenchCompensationConfigStatus::kOk);
+  k.update(random_configuration(rng));
+  c.request_tare();
+  const CompensatedWrench tared = c.compute(sensor.read(k.flange(), k.tool()), k.frames());
+  ASSERT_EQ(tared.status, WrenchCompensationStatus::kTared);
+  EXPECT_TRUE(tared.wrench.valid);
+  EXPECT_TRUE(tared.wrench.force.isZero(0.0));
+}
+
 double norm6(const Wrench& w) { return std::sqrt(w.force.squaredNorm() + w.torque.squaredNorm()); }
 
 TEST(WrenchCompensator, RemovesTwoKilogramsThroughFiftyOrientations) {
   ChainKinematics<7> k = iiwa();
   SimulatedSensor sensor;
   WrenchCompensator c;
-  ASSERT_EQ(c.configure(settings(2.0)), WrenchCompensationConfigStatus::kOk);
   std::mt19937_64 rng(1601);
-  k.update(random_configuration(rng));
-  c.request_tare();
-  const CompensatedWrench tared = c.compute(sensor.read(k.flange(), k.tool()), k.frames());
-  ASSERT_EQ(tared.status, WrenchCompensationStatus::kTared);
-  EXPECT_TRUE(tared.wrench.valid);
+  tare_at_a_random_pose(settings(2.0), sensor, rng, k, c);
   EXPECT_LT((c.bias() - kBias).norm(), kTolerance) << "the tare recorded the sensor's offset, not the payload";
   double worst = 0.0;
   double raw_smallest = std::numeric_limits<double>::infinity();
@@ -132,11 +140,8 @@ TEST(WrenchCompensator, WrongMassLeavesItsPredictedResidual) {
   ChainKinematics<7> k = iiwa();
   SimulatedSensor sensor;
   WrenchCompensator c;
-  ASSERT_EQ(c.configure(settings(2.0)), WrenchCompensationConfigStatus::kOk);
   std::mt19937_64 rng(1602);
-  k.update(random_configuration(rng));
-  c.request_tare();
-  ASSERT_EQ(c.compute(sensor.read(k.flange(), k.tool()), k.frames()).status, WrenchCompensationStatus::kTared);
+  tare_at_a_random_pose(settings(2.0), sensor, rng, k, c);
   ASSERT_EQ(c.configure(settings(2.2)), WrenchCompensationConfigStatus::kOk);  // the bias stays
   for (int n = 0; n < 50; ++n) {
     k.update(random_configuration(rng));
@@ -203,11 +208,8 @@ TEST(WrenchCompensator, AboutTheFlangeOrigin) {
   WrenchCompensationSettings s = settings(2.0);
   s.about = WrenchReference::kFlange;
   WrenchCompensator c;
-  ASSERT_EQ(c.configure(s), WrenchCompensationConfigStatus::kOk);
   std::mt19937_64 rng(1607);
-  k.update(random_configuration(rng));
-  c.request_tare();
-  ASSERT_EQ(c.compute(sensor.read(k.flange(), k.tool()), k.frames()).status, WrenchCompensationStatus::kTared);
+  tare_at_a_random_pose(s, sensor, rng, k, c);
   const Eigen::Vector3d force(-6.0, 2.0, 9.0);
   const Eigen::Vector3d moment(0.5, -0.4, 0.3);  // about the TCP
   for (int n = 0; n < 20; ++n) {

@@ -24,4 +24,12 @@ struct Frame {
   [[nodiscard]] Eigen::Vector3d apply(const Eigen::Vector3d& point) const noexcept { return origin + rotation * point; }
 };
 
+// A frame that configuration may accept as a pose: finite, its rotation orthonormal within
+// 1e-9 (the largest entry of R'R - I) and proper (determinant +1, no reflection).
+[[nodiscard]] inline bool is_rigid_transform(const Frame& f) noexcept {
+  if (!f.rotation.allFinite() || !f.origin.allFinite()) return false;
+  const double off = (f.rotation.transpose() * f.rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  return off <= 1e-9 && f.rotation.determinant() > 0.0;
+}
+
 }  // namespace concerto

@@ -119,14 +119,14 @@ class ChainModel {
   // The pose of the chain's root (the frame its first segment is given in) in the cell
   // frame. Every frame, axis and Jacobian of ChainFrames is then in cell coordinates.
   [[nodiscard]] ChainStatus set_base(const Frame& base_in_cell) noexcept {
-    if (!valid_frame(base_in_cell)) return ChainStatus::kBadFrame;
+    if (!is_rigid_transform(base_in_cell)) return ChainStatus::kBadFrame;
     base_ = base_in_cell;
     if (dof_ > 0) fold_base();
     return ChainStatus::kOk;
   }
   // The pose of the tool centre point (TCP) in the flange frame (the chain's last frame).
   [[nodiscard]] ChainStatus set_tool(const Frame& tool_in_flange) noexcept {
-    if (!valid_frame(tool_in_flange)) return ChainStatus::kBadFrame;
+    if (!is_rigid_transform(tool_in_flange)) return ChainStatus::kBadFrame;
     tool_ = tool_in_flange;
     has_tool_ = !(tool_.origin.isZero(0.0) && tool_.rotation.isIdentity(0.0));
     return ChainStatus::kOk;
@@ -148,13 +148,6 @@ class ChainModel {
   [[nodiscard]] bool has_tool() const noexcept { return has_tool_; }
 
  private:
-  // Orthonormal within 1e-9 (|R'R - I|_max) and a determinant of +1, all finite.
-  static bool valid_frame(const Frame& f) noexcept {
-    if (!f.rotation.allFinite() || !f.origin.allFinite()) return false;
-    const double off = (f.rotation.transpose() * f.rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-    return off <= 1e-9 && f.rotation.determinant() > 0.0;
-  }
-
   void fold_base() noexcept {
     FoldedJoint& first = joints_[0];
     first.origin = base_ * first_origin_;

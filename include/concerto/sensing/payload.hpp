@@ -61,10 +61,7 @@ enum class WrenchCompensationConfigStatus : std::uint8_t {
 [[nodiscard]] inline WrenchCompensationConfigStatus check(const WrenchCompensationSettings& s) noexcept {
   if (!std::isfinite(s.payload.mass) || s.payload.mass < 0.0) return WrenchCompensationConfigStatus::kBadMass;
   if (!s.payload.center_of_mass.allFinite()) return WrenchCompensationConfigStatus::kBadCenterOfMass;
-  const Frame& f = s.sensor_in_flange;
-  if (!f.rotation.allFinite() || !f.origin.allFinite()) return WrenchCompensationConfigStatus::kBadSensorFrame;
-  const double off = (f.rotation.transpose() * f.rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (off > 1e-9 || f.rotation.determinant() <= 0.0) return WrenchCompensationConfigStatus::kBadSensorFrame;
+  if (!is_rigid_transform(s.sensor_in_flange)) return WrenchCompensationConfigStatus::kBadSensorFrame;
   if (!s.gravity.allFinite()) return WrenchCompensationConfigStatus::kBadGravity;
   return WrenchCompensationConfigStatus::kOk;
 }
