@@ -14,7 +14,7 @@
 
 namespace concerto {
 
-// update(model, q) (RT: no heap, O(dof), about 80 flops per joint plus 12 per joint for
+// update(model, q) (RT: no heap, O(dof), about 80 flops per joint plus 18 per joint for
 // the tool Jacobian when the model has a tool) computes, from joint positions q (rad or m),
 // all in the cell frame (the model's base applied):
 //   link_frame(j)       pose of joint j's child link,
@@ -63,8 +63,15 @@ class ChainFrames {
     for (int j = 0; j < dof_; ++j) write_column(j, flange_.origin, jacobian_);
     has_tool_ = model.has_tool();
     if (has_tool_) {
-      tool_ = flange_ * model.tool();
-      for (int j = 0; j < dof_; ++j) write_column(j, tool_.origin, tool_jacobian_);
+      // The TCP as a point of the flange: v_tcp = v_flange - (R t) x w, written as the
+      // expression apply(flange, t) computes it (the same operations, the same bits).
+      const Frame& tool = model.tool();
+      const Eigen::Vector3d arm = flange_.rotation * tool.origin;
+      tool_.origin = flange_.origin + arm;
+      tool_.rotation = flange_.rotation * tool.rotation;
+      tool_jacobian_.template topRows<3>() = jacobian_.template topRows<3>();
+      tool_jacobian_.template topRows<3>().noalias() += (-so3::skew(arm)).eval() * jacobian_.template bottomRows<3>();
+      tool_jacobian_.template bottomRows<3>() = jacobian_.template bottomRows<3>();
     }
   }
 
