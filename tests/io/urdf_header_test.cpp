@@ -59,8 +59,8 @@ TEST(UrdfGeneratedHeader, SameKinematicsAsTheRuntimeImportExactly) {
   std::mt19937_64 rng(0x9a7);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   for (int k = 0; k < 1000; ++k) {
-    double q[7];
-    for (double& v : q) v = u(rng);
+    Eigen::Matrix<double, 7, 1> q;
+    for (int j = 0; j < 7; ++j) q[j] = u(rng);
     from_header.update(q);
     from_urdf.update(q);
     ASSERT_EQ(from_header.flange().origin, from_urdf.flange().origin);

@@ -199,7 +199,7 @@ void expect_matches_kdl(const std::string& urdf, const UrdfChainResult& imported
     q_kdl.data = q;
     ASSERT_GE(fk.JntToCart(q_kdl, pose), 0);
     ASSERT_EQ(jac_solver.JntToJac(q_kdl, jac), 0);
-    kin.update(q.data());
+    kin.update(q);
     ASSERT_TRUE(all_near(to_matrix(kin.flange()), to_matrix(pose), kPoseTolerance)) << describe(q);
     ASSERT_TRUE(all_near(kin.flange_jacobian().leftCols(n), jac.data, kJacobianTolerance)) << describe(q);
   }
@@ -226,8 +226,7 @@ TEST(UrdfImportKdl, ComparisonCanFail) {
   KDL::JntArray q(6);
   KDL::Frame pose;
   ASSERT_GE(fk.JntToCart(q, pose), 0);
-  const double zero[6] = {};
-  kin.update(zero);
+  kin.update(Eigen::Matrix<double, 6, 1>::Zero());
   EXPECT_FALSE(all_near(to_matrix(kin.flange()), to_matrix(pose), kPoseTolerance));
   EXPECT_TRUE(all_near(to_matrix(kin.flange()), to_matrix(pose), 1e-8));
 }
