@@ -36,9 +36,8 @@ std::array<double, N> to_array(const cell::Vector7& v) {
 
 }  // namespace
 
-FriArmWorld::FriArmWorld(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max,
-                         const cell::ArmTask& task, Reports reports, std::uint64_t seed, ArmWorldTruth& truth)
-    : arm_(chain, home, velocity_max, task), reports_(reports), truth_(truth),
+FriArmWorld::FriArmWorld(const AssemblyArm& arm, Reports reports, std::uint64_t seed, ArmWorldTruth& truth)
+    : arm_(arm), reports_(reports), truth_(truth),
       rng_state_(seed * 0x9E3779B97F4A7C15ull + 1) {
   torque_bias_ = {0.4, -0.3, 0.2, 0.5, -0.1, 0.05, 0.02};
 }
@@ -139,11 +138,11 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   } else {
     link.iiwa_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
     link.lwr_udp = {"127.0.0.1", 0, "127.0.0.1", 0};
-    iiwa_world_ = std::make_unique<FriArmWorld>(robots::kKukaIiwa14, cell::iiwa_home(), 1.4, cell::iiwa_task(),
+    iiwa_world_ = std::make_unique<FriArmWorld>(AssemblyArm(robots::kKukaIiwa14, cell::iiwa_base(), cell::iiwa_home(), 1.4, cell::iiwa_task()),
                                                 FriArmWorld::Reports::kExternalTorques, options.seed * 2 + 1,
                                                 truth_[kIiwaArm]);
     if (options.disturbance) iiwa_world_->add_person(&pre_pick_started_);
-    lwr_world_ = std::make_unique<FriArmWorld>(cell::lwr4_in_world(), cell::lwr_home(), 1.9, cell::lwr_task(),
+    lwr_world_ = std::make_unique<FriArmWorld>(AssemblyArm(robots::kKukaLwr4, cell::lwr_base(), cell::lwr_home(), 1.9, cell::lwr_task()),
                                                FriArmWorld::Reports::kTcpWrench, options.seed * 2 + 2, truth_[kLwrArm]);
     sunrise_ = std::make_unique<fri::SimulatedSunrise>();
     krc_ = std::make_unique<fri::lwr4::SimulatedKrc>();
@@ -163,12 +162,15 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   link.timer_period_ns = period_ns_;
   link_ = std::make_unique<fri::DualArmLink>(link);
 
-  (void)iiwa_model_.configure(robots::kKukaIiwa14);
+  // The iiwa's wrench from its external joint torques, estimated by the controller with
+  // its own kinematics of each cycle.
   FlangeWrenchEstimatorSettings estimator;
   estimator.sample_period_s = dt;
   estimator.tare_samples = 100;
   estimator.cutoff_hz = 10.0;
-  (void)iiwa_estimator_.configure(estimator);
+  auto& iiwa = controller_->robot<kIiwaArm>();
+  (void)iiwa.torque_wrench.configure(estimator);
+  iiwa.wrench_from_joint_torques = true;
 }
 
 FriAssembly::~FriAssembly() {
@@ -257,15 +259,8 @@ void FriAssembly::sense(const fri::CycleTick& tick) noexcept {
   iiwa.accepts_commands = iiwa_takes_commands(link_->iiwa(), tick);
   lwr.accepts_commands = lwr_takes_commands(link_->lwr(), tick);
   lwr.wrench = link_->lwr_wrench();
-  // Each new iiwa sample once through the estimator (its tare and filter count samples).
-  if (iiwa.measured.valid && iiwa.measured.stamp_ns != last_iiwa_stamp_) {
-    last_iiwa_stamp_ = iiwa.measured.stamp_ns;
-    iiwa_model_.update(iiwa.measured.position.data());
-    const FlangeWrenchEstimate estimate = iiwa_estimator_.update(
-        iiwa.measured.external_torque, iiwa_model_.flange_jacobian(), iiwa_model_.flange().rotation, iiwa.measured.stamp_ns);
-    iiwa_wrench_ = estimate.wrench;
-  }
-  iiwa.wrench = iiwa_wrench_;
+  // The iiwa's wrench: the controller estimates it from measured.external_torque, each new
+  // sample once (RobotChannel::wrench_from_joint_torques, set at construction).
 }
 
 bool FriAssembly::step() noexcept {

@@ -77,8 +77,8 @@ class FriArmWorld final : public fri::SimulatedArm {
  public:
   enum class Reports : std::uint8_t { kExternalTorques, kTcpWrench };  // iiwa (Sunrise), LWR4 (KRC)
 
-  FriArmWorld(const SerialChain<8>& chain, const cell::Vector7& home, double velocity_max, const cell::ArmTask& task,
-              Reports reports, std::uint64_t seed, ArmWorldTruth& truth);
+  // arm: the simulated arm, placed and tooled (AssemblyArm's constructor).
+  FriArmWorld(const AssemblyArm& arm, Reports reports, std::uint64_t seed, ArmWorldTruth& truth);
 
   // The person pushes (pre_pick_pushes()) from when `started` is first seen set: the client
   // raises it when the iiwa enters its pre-pick, as the person sees the arm move off.
@@ -167,7 +167,7 @@ class FriAssembly {
   [[nodiscard]] const fri::SimulatedSunriseReport& sunrise_report() const noexcept { return sunrise_report_; }
   [[nodiscard]] const fri::lwr4::SimulatedKrcReport& krc_report() const noexcept { return krc_report_; }
   // The iiwa's flange wrench estimate of the last cycle (flange coordinates).
-  [[nodiscard]] const Wrench& iiwa_wrench() const noexcept { return iiwa_wrench_; }
+  [[nodiscard]] const Wrench& iiwa_wrench() const noexcept { return controller_->robot<cell::kIiwaArm>().wrench; }
   // The person's force on the iiwa (truth, N) at the last cycle.
   [[nodiscard]] double push_truth() const noexcept { return truth_[cell::kIiwaArm].push.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t trace_drops() const noexcept { return trace_drops_; }
@@ -202,10 +202,6 @@ class FriAssembly {
   fri::DualArmLinkStatus link_status_ = fri::DualArmLinkStatus::kOk;
   std::int64_t period_ns_;  // options_.period_ms: the controller's dt, which the robots' periods must equal
   fri::PeriodCheck period_check_ = fri::PeriodCheck::kNotYetKnown;
-  ChainKinematics<7> iiwa_model_;  // the client's model of the iiwa, for the wrench estimate
-  FlangeWrenchEstimator<7> iiwa_estimator_;
-  Wrench iiwa_wrench_;
-  std::int64_t last_iiwa_stamp_ = -1;
   std::array<std::uint32_t, 2> releases_seen_{};
   AssemblyRecorder recorder_;
   double t_ = 0.0;

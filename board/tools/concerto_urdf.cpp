@@ -75,8 +75,11 @@ const char* type_literal(concerto::JointType type) {
   return "JointType::kFixed";
 }
 
+// Appended piece by piece: GCC 12's -Wrestrict misfires at -O3 on "{" + std::string&&.
 std::string triple(const std::array<double, 3>& v) {
-  return "{" + literal(v[0]) + ", " + literal(v[1]) + ", " + literal(v[2]) + "}";
+  std::string out = "{";
+  out.append(literal(v[0])).append(", ").append(literal(v[1])).append(", ").append(literal(v[2])).append("}");
+  return out;
 }
 
 // Printable ASCII only, without '\\' (a URDF name or path may hold anything; a // comment must

@@ -199,7 +199,7 @@ void expect_matches_kdl(const std::string& urdf, const UrdfChainResult& imported
     q_kdl.data = q;
     ASSERT_GE(fk.JntToCart(q_kdl, pose), 0);
     ASSERT_EQ(jac_solver.JntToJac(q_kdl, jac), 0);
-    kin.update(q.data());
+    kin.update(q);
     ASSERT_TRUE(all_near(to_matrix(kin.flange()), to_matrix(pose), kPoseTolerance)) << describe(q);
     ASSERT_TRUE(all_near(kin.flange_jacobian().leftCols(n), jac.data, kJacobianTolerance)) << describe(q);
   }
@@ -226,8 +226,7 @@ TEST(UrdfImportKdl, ComparisonCanFail) {
   KDL::JntArray q(6);
   KDL::Frame pose;
   ASSERT_GE(fk.JntToCart(q, pose), 0);
-  const double zero[6] = {};
-  kin.update(zero);
+  kin.update(Eigen::Matrix<double, 6, 1>::Zero());
   EXPECT_FALSE(all_near(to_matrix(kin.flange()), to_matrix(pose), kPoseTolerance));
   EXPECT_TRUE(all_near(to_matrix(kin.flange()), to_matrix(pose), 1e-8));
 }
@@ -529,6 +528,13 @@ TEST(UrdfImportErrors, TipNotBelowBase) {
                "is the base");
 }
 
+// prefix followed by i, appended: GCC 12's -Wrestrict misfires at -O3 on "l" + std::string&&.
+std::string numbered(const char* prefix, int i) {
+  std::string name(prefix);
+  name.append(std::to_string(i));
+  return name;
+}
+
 TEST(UrdfImportErrors, MoreJointsThanTheCapacity) {
   UrdfChainRequest req = kinematics_only("base", "tcp");
   req.max_joints = 6;
@@ -540,9 +546,8 @@ TEST(UrdfImportErrors, MoreJointsThanTheCapacity) {
   // More URDF joints on the path than a chain holds (kUrdfMaxSegments).
   std::string b = link("l0");
   for (int i = 1; i <= kUrdfMaxSegments + 1; ++i) {
-    b += link("l" + std::to_string(i));
-    b += joint("j" + std::to_string(i), i == 1 ? "revolute" : "fixed", "l" + std::to_string(i - 1),
-               "l" + std::to_string(i), "0 0 0.01", "0 0 0", "0 0 1", i == 1 ? "lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"" : "");
+    b += link(numbered("l", i));
+    b += joint(numbered("j", i), i == 1 ? "revolute" : "fixed", numbered("l", i - 1), numbered("l", i), "0 0 0.01", "0 0 0", "0 0 1", i == 1 ? "lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"" : "");
   }
   expect_error(parse_urdf_chain(robot("long", b), kinematics_only("l0", "l33")), UrdfStatus::kTooManySegments,
                "33 joints on the path from 'l0' to 'l33', more than the capacity of 32 segments");
