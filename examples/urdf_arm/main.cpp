@@ -75,11 +75,19 @@ using Vector6 = Eigen::Matrix<double, 6, 1>;
 constexpr std::int64_t kPeriodNs = 1'000'000;  // 1 kHz
 
 // ---- the cell (m, rad, N; cell frame = the arm's base frame, z up) ---------------------------
-// Start: tool pointing down, flange at about (0.54, 0, 0.53): the shoulder 0.5 rad and the
-// elbow 1.2 rad forward, the wrist pitched back to vertical.
-Vector6 start_configuration() {
+// The tool pointing straight down, the flange at about (0.54, 0, 0.53): the shoulder 0.5 rad
+// and the elbow 1.2 rad forward, the wrist pitched back to vertical.
+Vector6 tool_down_configuration() {
   Vector6 q;
   q << 0.0, 0.5, 1.2, 0.0, M_PI - 1.7, 0.0;
+  return q;
+}
+// Start: the same with the wrist 0.3 rad short of vertical; the approach turns the tool
+// down, so the payload's weight turns in the sensor's axes (a tare alone cannot remove it).
+constexpr double kStartTilt = 0.3;  // rad
+Vector6 start_configuration() {
+  Vector6 q = tool_down_configuration();
+  q[4] -= kStartTilt;
   return q;
 }
 // The tool: a probe 0.1 m along flange z (the TCP at its tip), flange axes.
@@ -141,10 +149,11 @@ bool configure(Controller& controller, const io::UrdfChainResult& arm) {
   if (robot.wrench_compensation.configure(wrench) != WrenchCompensationConfigStatus::kOk) return false;
   robot.wrench_compensation.request_tare();  // the first cycle's sample: the arm is still and free
 
-  // Each state's parameters. Targets are flange poses; the start pose from the model.
+  // Each state's parameters. Targets are flange poses, here from the model: the approach
+  // ends kApproachDrop below the tool-down pose.
   Context probe;
   (void)probe.set_chain<Arm>(*arm.chain);
-  probe.set_values<Arm>(start_configuration());
+  probe.set_values<Arm>(tool_down_configuration());
   auto& region = controller.machine().region<0>();
   WeightScaledApproach& approach = region.skill<Approach>();
   approach.first.parameters.target = probe.kinematics<Arm>().flange();
@@ -270,8 +279,10 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(controller->report().cycles),
               static_cast<unsigned long long>(controller->report().fallbacks));
 
-  // The outcome. The payload's weight (14.7 N) is compensated: in free space the push stays
-  // in the deadband, w = 0 (uncompensated it would be tanh(0.2 (14.7 - 3)) = 0.98).
+  // The outcome. The payload's weight (14.7 N) is compensated at every orientation: in free
+  // space the push stays in the deadband, w = 0. (With the payload left out of the settings
+  // the tare takes the weight at the start tilt for the bias, and once the tool is down the
+  // misread weight, 2 sin(0.15) 14.7 N = 4.4 N, is above the 3 N deadband.)
   if (!(max_push_weight < 1e-9)) return fail("the approach was scaled into admittance in free space");
   // Contact fires 5 N into the 20 kN/m surface: 0.25 mm below it, plus one cycle of travel.
   if (!(std::abs(contact_height - (kSurfaceHeight - 5.0 / kSurfaceStiffness)) < 0.5e-3))

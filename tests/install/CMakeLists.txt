@@ -22,6 +22,25 @@ add_test(NAME install.add_subdirectory_consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/subdirectory_consume.cmake)
 set_tests_properties(install.find_package_consumer install.add_subdirectory_consumer PROPERTIES TIMEOUT 120)
 
+# The examples (examples/, each its own find_package(concerto) project) against the installed
+# package: each installs this build into its own scratch prefix (the tests may run in
+# parallel), configures and builds the example there and runs it; the example asserts its
+# outcome (contact, force held within 1 N, no fallback), so its exit code is the test's.
+# urdf_arm needs concerto::urdf, built where urdfdom and yaml-cpp are found.
+set(examples press_and_hold)
+if(TARGET concerto_urdf)
+  list(APPEND examples urdf_arm)
+endif()
+foreach(example IN LISTS examples)
+  add_test(NAME install.example.${example}
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/prefix-${example}
+                   -DCONSUMER_SOURCE=${PROJECT_SOURCE_DIR}/examples/${example}
+                   -DCONSUMER_BUILD=${CMAKE_CURRENT_BINARY_DIR}/example-${example}-build -DPROGRAMS=${example}
+                   -DCXX=${CMAKE_CXX_COMPILER} -DGENERATOR=${CMAKE_GENERATOR} -DSANITIZE=${CONCERTO_SANITIZE}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
+  set_tests_properties(install.example.${example} PROPERTIES TIMEOUT 120)
+endforeach()
+
 # The production port libraries hold no simulation: `nm -C` over each archive finds no symbol
 # of the simulated controllers, arm, drive, faulty link or in-process bus; the same check on
 # each sim library must find them (so a pattern that matches nothing cannot pass).
