@@ -134,7 +134,8 @@ struct Simulation {
     const Frame& tcp = model.kinematics<Iiwa>().tool();
     contact_force = kSurfaceStiffness * std::max(0.0, kSurfaceHeight - tcp.origin.z());
     const Eigen::Vector3d push(0.0, 0.0, contact_force);
-    const Eigen::Vector3d measured = push + Eigen::Vector3d(noise(random), noise(random), noise(random));
+    Eigen::Vector3d measured = push;
+    for (int i = 0; i < 3; ++i) measured[i] += noise(random);  // one draw per axis, in order
     for (int j = 0; j < 7; ++j) robot.measured.position[static_cast<std::size_t>(j)] = q[j];
     robot.measured.fields = kJointPosition;
     robot.measured.valid = true;
