@@ -52,3 +52,9 @@ foreach(check IN ITEMS "concerto_fri none" "concerto_socketcan none" "concerto_f
            COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DARCHIVE=$<TARGET_FILE:${library}> -DEXPECT=${expect}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_symbols_in_archive.cmake)
 endforeach()
+
+# The README's "Use concerto in your project" quotes the examples verbatim (each block after a
+# `<!-- snippet: PATH -->` line is in PATH), so what it shows is what the tests above build.
+add_test(NAME install.readme_snippets
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DMIN_SNIPPETS=4
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_snippets.cmake)
