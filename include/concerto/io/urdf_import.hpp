@@ -70,10 +70,10 @@ enum class LimitsWanted : std::uint8_t { kRequired, kNotWanted };
 //   max_joints: the capacity the chain is meant for (ChainKinematics<kMaxDof>'s kMaxDof);
 //     more moving joints on the path are kTooManyJoints.
 struct UrdfChainRequest {
-  std::string base_link;
-  std::string tip_link;
+  std::string base_link;  // not RT
+  std::string tip_link;  // not RT
   std::filesystem::path joint_limits_file;  // empty: none
-  std::vector<std::pair<std::string, double>> acceleration_max;
+  std::vector<std::pair<std::string, double>> acceleration_max;  // not RT
   LimitsWanted limits = LimitsWanted::kRequired;
   int max_joints = kUrdfMaxSegments;
 };
@@ -90,12 +90,12 @@ struct UrdfChainRequest {
 struct UrdfChainResult {
   UrdfStatus status = UrdfStatus::kOk;
   std::optional<SerialChain<kUrdfMaxSegments>> chain;
-  std::vector<std::string> names;         // one per segment: the URDF joint's name
-  std::vector<std::string> joint_names;   // one per moving joint, in joint order
-  std::vector<double> acceleration_max;   // rad/s^2 or m/s^2, one per moving joint
-  std::vector<bool> continuous;           // one per moving joint
-  std::string robot_name;                 // the URDF <robot name=...>
-  std::string error;  // "<source>: <reason>" ("<source>:<line>: <reason>" for the yaml)
+  std::vector<std::string> names;         // one per segment: the URDF joint's name (not RT)
+  std::vector<std::string> joint_names;   // one per moving joint, in joint order (not RT)
+  std::vector<double> acceleration_max;   // rad/s^2 or m/s^2, one per moving joint (not RT)
+  std::vector<bool> continuous;           // one per moving joint (not RT)
+  std::string robot_name;                 // the URDF <robot name=...> (not RT)
+  std::string error;  // "<source>: <reason>" ("<source>:<line>: <reason>" for the yaml) (not RT)
 
   [[nodiscard]] bool ok() const noexcept { return status == UrdfStatus::kOk; }
 };
@@ -107,7 +107,7 @@ struct UrdfChainResult {
 // Imports from the URDF file at `path` (`source` in messages is the path as given).
 [[nodiscard]] UrdfChainResult read_urdf_chain(const std::filesystem::path& path, const UrdfChainRequest& request);
 // Imports from URDF text; `source` names it in messages.
-[[nodiscard]] UrdfChainResult parse_urdf_chain(const std::string& urdf, const UrdfChainRequest& request,
-                                               const std::string& source = "<urdf>");
+[[nodiscard]] UrdfChainResult parse_urdf_chain(const std::string& urdf, const UrdfChainRequest& request,  // not RT
+                                               const std::string& source = "<urdf>");  // not RT
 
 }  // namespace concerto::io
