@@ -4,6 +4,7 @@
 //
 // The program is its own check: it exits 0 only if the force stayed within 1 N of its
 // target over the hold, the sequence finished, and no cycle fell back or faulted.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -84,6 +85,7 @@ constexpr double kNoiseSigma = 0.05;          // N per force axis, the sensor's 
 constexpr double kTargetForce = 12.0;         // N
 constexpr double kHoldTime = 1.0;             // s
 
+// not RT: the robot, its limits and tool, each state's parameters.
 void configure(Controller& controller) {
   (void)controller.set_chain<0>(robots::kKukaIiwa14);
   (void)controller.set_tool<0>(tool_in_flange());

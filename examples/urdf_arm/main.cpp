@@ -5,10 +5,12 @@
 // the pressing force settled where the insertion's row balance predicts (within 1 N), and
 // no cycle fell back, faulted or ended in the safe stop. Run it from anywhere: the URDF and
 // the limits are read from the folder given as its argument (default: this source folder).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include <Eigen/Core>
@@ -79,7 +81,7 @@ constexpr std::int64_t kPeriodNs = 1'000'000;  // 1 kHz
 // and the elbow 1.2 rad forward, the wrist pitched back to vertical.
 Vector6 tool_down_configuration() {
   Vector6 q;
-  q << 0.0, 0.5, 1.2, 0.0, M_PI - 1.7, 0.0;
+  q << 0.0, 0.5, 1.2, 0.0, std::numbers::pi - 1.7, 0.0;
   return q;
 }
 // Start: the same with the wrist 0.3 rad short of vertical; the approach turns the tool
@@ -119,7 +121,7 @@ constexpr double kForceWeight = 1.0;
 constexpr double kPredictedForce =
     kDesiredForce + kPressWeights.progress * kNominalSpeed / (kPressWeights.task * kForceWeight * kForceGain);  // 17.5 N
 
-// The arm from its URDF, the accelerations from its joint_limits.yaml (not RT).
+// not RT: the arm from its URDF, the accelerations from its joint_limits.yaml.
 io::UrdfChainResult load_arm(const std::string& data_dir) {
   io::UrdfChainRequest request;
   request.base_link = "base_link";
@@ -129,7 +131,7 @@ io::UrdfChainResult load_arm(const std::string& data_dir) {
   return io::read_urdf_chain(data_dir + "/six_axis_arm.urdf", request);
 }
 
-// Configures the controller for the imported arm (not RT).
+// not RT: configures the controller for the imported arm.
 bool configure(Controller& controller, const io::UrdfChainResult& arm) {
   if (controller.set_chain<0>(*arm.chain) != ChainStatus::kOk ||
       controller.set_tool<0>(tool_in_flange()) != ChainStatus::kOk) {
