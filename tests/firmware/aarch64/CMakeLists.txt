@@ -57,6 +57,6 @@ add_test(NAME aarch64.board_assembly_test.seeds_1_2
 add_test(NAME aarch64.board_assembly_test.seed_3_and_undisturbed
          COMMAND board_assembly_test --gtest_filter=Seeds/Assembly.*/2:AssemblyWithoutDisturbance.*)
 aarch64_test(control_controller_test ${root}/tests/control/controller_test.cpp)
-aarch64_test(control_parameter_handoff_test ${root}/tests/control/parameter_handoff_test.cpp)
-aarch64_test(control_spsc_ring_test ${root}/tests/control/spsc_ring_test.cpp)
+aarch64_test(core_parameter_handoff_test ${root}/tests/core/parameter_handoff_test.cpp)
+aarch64_test(core_spsc_ring_test ${root}/tests/core/spsc_ring_test.cpp)
 aarch64_test(fsm_state_machine_test ${root}/tests/fsm/state_machine_test.cpp)
