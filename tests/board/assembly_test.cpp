@@ -42,6 +42,16 @@ const board::PhaseRecord* phase(const AssemblySummary& s, int arm, int state) {
   return nullptr;
 }
 
+// Both arms through every state, both rotors at depth, the insertion force at most 30 N.
+void expect_both_rotors_in(const AssemblySummary& s) {
+  for (int a = 0; a < 2; ++a) {
+    EXPECT_TRUE(s.finished[static_cast<std::size_t>(a)]) << "arm " << a;
+    EXPECT_TRUE(s.inserted[static_cast<std::size_t>(a)]) << "arm " << a;
+    EXPECT_GE(s.insertion_depth[static_cast<std::size_t>(a)], 0.03 - 1e-3) << "arm " << a;
+    EXPECT_LE(s.peak_insertion_force[static_cast<std::size_t>(a)], 30.0) << "arm " << a;
+  }
+}
+
 class Assembly : public ::testing::TestWithParam<std::uint64_t> {};
 
 TEST_P(Assembly, BothRotorsGoInUnderPushesWithEveryGuarantee) {
@@ -49,14 +59,9 @@ TEST_P(Assembly, BothRotorsGoInUnderPushesWithEveryGuarantee) {
   options.seed = GetParam();
   const RunResult r = run_assembly(options);
   const AssemblySummary& s = r.summary;
-  // Both arms through every state, both rotors at depth, the insertion force bounded.
-  for (int a = 0; a < 2; ++a) {
-    EXPECT_TRUE(s.finished[static_cast<std::size_t>(a)]) << "arm " << a;
-    EXPECT_TRUE(s.inserted[static_cast<std::size_t>(a)]) << "arm " << a;
-    EXPECT_GE(s.insertion_depth[static_cast<std::size_t>(a)], 0.03 - 1e-3) << "arm " << a;
-    EXPECT_LE(s.peak_insertion_force[static_cast<std::size_t>(a)], 30.0) << "arm " << a;
+  expect_both_rotors_in(s);
+  for (int a = 0; a < 2; ++a)
     EXPECT_GT(s.peak_insertion_force[static_cast<std::size_t>(a)], 5.0) << "the guarded approach met the bore";
-  }
   EXPECT_EQ(s.phase_count[cell::kIiwaArm], 10);  // approach ... finished, no safe stop
   EXPECT_EQ(s.phase_count[cell::kLwrArm], 11);   // with the wait
   // The arms keep their distance.
@@ -116,12 +121,7 @@ TEST_P(AssemblyAtPeriod, BothRotorsGoInAndTheMotionsKeepTheirPlannedTime) {
   options.period_ns = GetParam();
   const RunResult r = run_assembly(options);
   const AssemblySummary& s = r.summary;
-  for (int a = 0; a < 2; ++a) {
-    EXPECT_TRUE(s.finished[static_cast<std::size_t>(a)]) << "arm " << a;
-    EXPECT_TRUE(s.inserted[static_cast<std::size_t>(a)]) << "arm " << a;
-    EXPECT_GE(s.insertion_depth[static_cast<std::size_t>(a)], 0.03 - 1e-3) << "arm " << a;
-    EXPECT_LE(s.peak_insertion_force[static_cast<std::size_t>(a)], 30.0) << "arm " << a;
-  }
+  expect_both_rotors_in(s);
   EXPECT_EQ(s.phase_count[cell::kIiwaArm], 10);  // no safe stop
   EXPECT_EQ(s.phase_count[cell::kLwrArm], 11);
   EXPECT_GE(s.min_distance, 0.05 - 0.002);
