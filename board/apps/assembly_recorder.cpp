@@ -95,8 +95,8 @@ void AssemblyRecorder::record(const cell::Controller& controller, double t, cons
   r.motion_task_weight = in_pre_pick ? (1.0 - pre_pick.w) * pre_pick.first.weights.task * factor : 0.0;
   r.motion_progress_weight = in_pre_pick ? (1.0 - pre_pick.w) * pre_pick.first.weights.progress * factor : 0.0;
   r.admittance_weight = in_pre_pick ? pre_pick.w * pre_pick.second.weights.task * factor : 0.0;
-  r.iiwa_force = controller.robot<kIiwaArm>().wrench.force.norm();
-  r.lwr_force = controller.robot<kLwrArm>().wrench.force.norm();
+  r.iiwa_force = controller.robot_control_state<kIiwaArm>().raw_wrench.force.norm();
+  r.lwr_force = controller.robot_control_state<kLwrArm>().raw_wrench.force.norm();
   r.push = push;
   r.min_distance = m.always<0>().minimum_distance();
   r.coupled = m.coupling_active(0);
@@ -105,8 +105,8 @@ void AssemblyRecorder::record(const cell::Controller& controller, double t, cons
   r.sync_error = r.coupled ? std::abs(slave - master) : 0.0;
   r.q = q;
   for (int j = 0; j < 7; ++j) {
-    r.q_cmd[static_cast<std::size_t>(j)] = controller.robot<kIiwaArm>().command.position[static_cast<std::size_t>(j)];
-    r.q_cmd[static_cast<std::size_t>(7 + j)] = controller.robot<kLwrArm>().command.position[static_cast<std::size_t>(j)];
+    r.q_cmd[static_cast<std::size_t>(j)] = controller.robot_output<kIiwaArm>().command.position[static_cast<std::size_t>(j)];
+    r.q_cmd[static_cast<std::size_t>(7 + j)] = controller.robot_output<kLwrArm>().command.position[static_cast<std::size_t>(j)];
   }
   r.qp_iterations = report.qp_iterations;
   r.compute_us = report.compute_ns * 1e-3;

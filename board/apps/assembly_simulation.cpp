@@ -40,16 +40,16 @@ AssemblySimulation::AssemblySimulation(const AssemblyOptions& options)
 
 template <int kArm>
 void AssemblySimulation::sense(Arm& arm, std::int64_t now_ns) noexcept {
-  auto& channel = controller_->robot<kArm>();
+  auto& inputs = controller_->robot_inputs<kArm>();
   const auto& q = arm.world.position();
   const auto& v = arm.world.velocity();
   for (int j = 0; j < 7; ++j) {
-    channel.measured.position[static_cast<std::size_t>(j)] = q[j];
-    channel.measured.velocity[static_cast<std::size_t>(j)] = v[j];
+    inputs.measured.position[static_cast<std::size_t>(j)] = q[j];
+    inputs.measured.velocity[static_cast<std::size_t>(j)] = v[j];
   }
-  channel.measured.fields = kJointPosition | kJointVelocity;
-  channel.measured.valid = true;
-  channel.measured.stamp_ns = now_ns;
+  inputs.measured.fields = kJointPosition | kJointVelocity;
+  inputs.measured.valid = true;
+  inputs.measured.stamp_ns = now_ns;
 
   // The true wrench on the robot (the bore and the rotor's weight at the tool tip, the
   // person's push at the flange), measured by the flange's sensor and tared.
@@ -58,16 +58,16 @@ void AssemblySimulation::sense(Arm& arm, std::int64_t now_ns) noexcept {
   const Vector6 truth = arm.world.load(pushed ? push_.force(t_ - pre_pick_entered) : Eigen::Vector3d::Zero(), dt_);
   bool ready = false;
   const Vector6 tared = arm.tare.apply(arm.sensor.read(truth), ready);
-  channel.wrench.force = tared.head<3>();
-  channel.wrench.torque = tared.tail<3>();
-  channel.wrench.valid = ready;
-  channel.wrench.stamp_ns = now_ns;
+  inputs.wrench.force = tared.head<3>();
+  inputs.wrench.torque = tared.tail<3>();
+  inputs.wrench.valid = ready;
+  inputs.wrench.stamp_ns = now_ns;
   recorder_.contact(kArm, arm.world.contact().norm());
 }
 
 template <int kArm>
 void AssemblySimulation::actuate(Arm& arm) noexcept {
-  const auto& command = controller_->robot<kArm>().command;
+  const auto& command = controller_->robot_output<kArm>().command;
   cell::Vector7 target = arm.world.position();
   if (command.mode == CommandMode::kPosition)
     for (int j = 0; j < 7; ++j) target[j] = command.position[static_cast<std::size_t>(j)];

@@ -77,7 +77,7 @@ CanArmSimulation::CanArmSimulation() {
   parameters.max_sample_age_ns = 3 * kPeriodNs;
   controller_ = std::make_unique<Controller>(parameters);
   (void)controller_->set_chain<0>(robots::kKukaIiwa14);
-  auto& r = controller_->robot<0>();
+  auto& r = controller_->robot_configuration<0>();
   r.name = "can arm";
   for (int j = 0; j < 7; ++j) {
     const ChainSegment* s = robots::kKukaIiwa14.joint(j);
@@ -160,7 +160,7 @@ void CanArmSimulation::step() noexcept {
   now_ns_ += kPeriodNs;
   cycle_masters();
   // The arm's measurement: all three buses' joints, as old as the oldest bus's sample.
-  auto& r = controller_->robot<0>();
+  auto& r = controller_->robot_inputs<0>();
   bool valid = true;
   std::int64_t oldest = now_ns_;
   gather(master0_.joint_state(), kFirstJoint[0], r.measured, valid, oldest);
@@ -173,9 +173,10 @@ void CanArmSimulation::step() noexcept {
   summary_.controller_faults |= controller_->report().faults;
   // The command reaches the drives with the next cycle's RPDOs (and takes effect at the
   // SYNC after them); a controller fault quick-stops the drives.
-  scatter(r.command, kFirstJoint[0], command0_);
-  scatter(r.command, kFirstJoint[1], command1_);
-  scatter(r.command, kFirstJoint[2], command2_);
+  const auto& command = controller_->robot_output<0>().command;
+  scatter(command, kFirstJoint[0], command0_);
+  scatter(command, kFirstJoint[1], command1_);
+  scatter(command, kFirstJoint[2], command2_);
   if (controller_->latched_faults() != 0) {
     master0_.quick_stop(now_ns_);
     master1_.quick_stop(now_ns_);
@@ -195,16 +196,17 @@ CanArmSummary CanArmSimulation::run(double hold_s) noexcept {
       summary_.motion_nominal_s = region.skill<Move>().profile().chi_profile().duration();
       nominal_read = true;
     }
-    const auto& c = controller_->robot<0>();
+    const auto& q_cmd = controller_->robot_control_state<0>().q_cmd;
+    const auto& measured = controller_->robot_inputs<0>().measured;
     for (int j = 0; j < 7; ++j)
       summary_.max_tracking_error =
-          std::max(summary_.max_tracking_error, std::abs(c.q_cmd[j] - c.measured.position[static_cast<std::size_t>(j)]));
+          std::max(summary_.max_tracking_error, std::abs(q_cmd[j] - measured.position[static_cast<std::size_t>(j)]));
   }
   summary_.reached = region.is_active<Stay>();
   summary_.motion_s = 1e-9 * static_cast<double>(now_ns_) - start;
   for (int k = 0; k < static_cast<int>(hold_s * 1000.0); ++k) step();
   const Eigen::Matrix<double, 7, 1> target = goal();
-  const auto& m = controller_->robot<0>().measured;
+  const auto& m = controller_->robot_inputs<0>().measured;
   for (int j = 0; j < 7; ++j)
     summary_.final_error = std::max(summary_.final_error, std::abs(m.position[static_cast<std::size_t>(j)] - target[j]));
   summary_.final_hold_error = region.skill<Stay>().error().cwiseAbs().maxCoeff();

@@ -125,8 +125,8 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   const double on_arrival_velocity = 0.95 * kMaxStep / (2.0 * dt);
   const bool timer = options.clock == fri::CycleClock::kLocalTimer;
   for (int j = 0; j < 7; ++j) {
-    double& iiwa_v = controller_->robot<kIiwaArm>().limits.velocity_max[j];
-    double& lwr_v = controller_->robot<kLwrArm>().limits.velocity_max[j];
+    double& iiwa_v = controller_->robot_configuration<kIiwaArm>().limits.velocity_max[j];
+    double& lwr_v = controller_->robot_configuration<kLwrArm>().limits.velocity_max[j];
     iiwa_v = std::min(iiwa_v, timer ? on_arrival_velocity : clocked_velocity);
     lwr_v = std::min(lwr_v, on_arrival_velocity);
   }
@@ -168,9 +168,7 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   estimator.sample_period_s = dt;
   estimator.tare_samples = 100;
   estimator.cutoff_hz = 10.0;
-  auto& iiwa = controller_->robot<kIiwaArm>();
-  (void)iiwa.torque_wrench.configure(estimator);
-  iiwa.wrench_from_joint_torques = true;
+  (void)controller_->set_wrench_from_joint_torques<kIiwaArm>(estimator);
 }
 
 FriAssembly::~FriAssembly() {
@@ -247,8 +245,8 @@ void FriAssembly::exchange_grippers_out() noexcept {
 }
 
 void FriAssembly::sense(const fri::CycleTick& tick) noexcept {
-  auto& iiwa = controller_->robot<kIiwaArm>();
-  auto& lwr = controller_->robot<kLwrArm>();
+  auto& iiwa = controller_->robot_inputs<kIiwaArm>();
+  auto& lwr = controller_->robot_inputs<kLwrArm>();
   iiwa.measured = link_->iiwa().joint_state();
   lwr.measured = link_->lwr().joint_state();
   // A robot whose controller does not take this cycle's command (Sunrise outside
@@ -260,7 +258,7 @@ void FriAssembly::sense(const fri::CycleTick& tick) noexcept {
   lwr.accepts_commands = lwr_takes_commands(link_->lwr(), tick);
   lwr.wrench = link_->lwr_wrench();
   // The iiwa's wrench: the controller estimates it from measured.external_torque, each new
-  // sample once (RobotChannel::wrench_from_joint_torques, set at construction).
+  // sample once (Controller::set_wrench_from_joint_torques, at construction).
 }
 
 bool FriAssembly::step() noexcept {
@@ -273,7 +271,7 @@ bool FriAssembly::step() noexcept {
   period_check_ = link_->check_period(period_ns_);
   if (period_check_ == fri::PeriodCheck::kIiwaDisagrees || period_check_ == fri::PeriodCheck::kLwrDisagrees) return false;
   if (period_check_ == fri::PeriodCheck::kNotYetKnown) {
-    link_->send(controller_->robot<kIiwaArm>().command, controller_->robot<kLwrArm>().command);  // nothing commanded yet
+    link_->send(controller_->robot_output<kIiwaArm>().command, controller_->robot_output<kLwrArm>().command);  // nothing commanded yet
     ++cycle_;
     return true;
   }
@@ -281,7 +279,7 @@ bool FriAssembly::step() noexcept {
   exchange_grippers_in();
   controller_->update(tick.now_ns, io_);
   exchange_grippers_out();
-  link_->send(controller_->robot<kIiwaArm>().command, controller_->robot<kLwrArm>().command);
+  link_->send(controller_->robot_output<kIiwaArm>().command, controller_->robot_output<kLwrArm>().command);
 
   const auto& report = controller_->report();
   if (report.status != control::CycleStatus::kNotStarted) {
@@ -294,8 +292,8 @@ bool FriAssembly::step() noexcept {
     held_before_ = report.held;
     std::array<double, 14> q{};
     for (std::size_t j = 0; j < 7; ++j) {
-      q[j] = controller_->robot<kIiwaArm>().measured.position[j];
-      q[7 + j] = controller_->robot<kLwrArm>().measured.position[j];
+      q[j] = controller_->robot_inputs<kIiwaArm>().measured.position[j];
+      q[7 + j] = controller_->robot_inputs<kLwrArm>().measured.position[j];
     }
     for (int a = 0; a < 2; ++a) {
       const auto k = static_cast<std::size_t>(a);
@@ -357,7 +355,7 @@ void FriAssembly::finish() {
   while (!sunrise_done_.load(std::memory_order_acquire) || !krc_done_.load(std::memory_order_acquire)) {
     fri::CycleTick tick;
     if (link_->wait_cycle(tick) != fri::DualArmLinkStatus::kOk) break;
-    link_->send(controller_->robot<kIiwaArm>().command, controller_->robot<kLwrArm>().command);
+    link_->send(controller_->robot_output<kIiwaArm>().command, controller_->robot_output<kLwrArm>().command);
   }
   if (sunrise_thread_.joinable()) sunrise_thread_.join();
   if (krc_thread_.joinable()) krc_thread_.join();

@@ -109,7 +109,7 @@ class FriArmWorld final : public fri::SimulatedArm {
   [[nodiscard]] double gaussian() noexcept;
 };
 
-// Whether a robot takes this cycle's command (RobotChannel::accepts_commands; held where it
+// Whether a robot takes this cycle's command (RobotInputs::accepts_commands; held where it
 // stands otherwise, and restarted from rest): its controller executes commands now (the
 // session's accepts_commands(): the iiwa in COMMANDING_ACTIVE with safety NORMAL and every
 // drive ACTIVE, the LWR4 in command mode with every drive powered) and this cycle's reply
@@ -167,7 +167,9 @@ class FriAssembly {
   [[nodiscard]] const fri::SimulatedSunriseReport& sunrise_report() const noexcept { return sunrise_report_; }
   [[nodiscard]] const fri::lwr4::SimulatedKrcReport& krc_report() const noexcept { return krc_report_; }
   // The iiwa's flange wrench estimate of the last cycle (flange coordinates).
-  [[nodiscard]] const Wrench& iiwa_wrench() const noexcept { return controller_->robot<cell::kIiwaArm>().wrench; }
+  [[nodiscard]] const Wrench& iiwa_wrench() const noexcept {
+    return controller_->robot_control_state<cell::kIiwaArm>().raw_wrench;
+  }
   // The person's force on the iiwa (truth, N) at the last cycle.
   [[nodiscard]] double push_truth() const noexcept { return truth_[cell::kIiwaArm].push.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t trace_drops() const noexcept { return trace_drops_; }

@@ -76,8 +76,8 @@ void configure(Controller& controller) {
   (void)controller.set_base<kLwrArm>(lwr_base());
   (void)controller.set_tool<kIiwaArm>(tool_in_flange());
   (void)controller.set_tool<kLwrArm>(tool_in_flange());
-  auto& iiwa = controller.robot<kIiwaArm>();
-  auto& lwr = controller.robot<kLwrArm>();
+  auto& iiwa = controller.robot_configuration<kIiwaArm>();
+  auto& lwr = controller.robot_configuration<kLwrArm>();
   // The paper's admittance moves the flange with the wrench at the flange: the skills of
   // this cell read it about the flange origin. The sensors report the flange wrench with
   // the rotor's weight in it (a contact the skills react to) and no payload to remove.

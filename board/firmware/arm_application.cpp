@@ -152,7 +152,7 @@ bool configure_application() noexcept {
   controller = new (controller_storage) Controller(control::ControllerParameters{}, Machine(make_avoidance(centre)));
   Controller& c = *controller;
   if (c.set_chain<0>(robots::kKukaIiwa14) != ChainStatus::kOk) return false;
-  auto& r = c.robot<0>();
+  auto& r = c.robot_configuration<0>();
   for (int j = 0; j < 7; ++j) {
     const ChainSegment* s = robots::kKukaIiwa14.joint(j);
     r.limits.position_min[j] = s->lower;
@@ -249,7 +249,7 @@ extern "C" bool concerto_firmware_cycle() noexcept {
   if (controller == nullptr || s.cycle >= kScenarioCycles) return false;
   Controller& c = *controller;
   const std::int64_t now_ns = s.cycle * kPeriodNs;
-  auto& r = c.robot<0>();
+  auto& r = c.robot_inputs<0>();
   for (int j = 0; j < 7; ++j) r.measured.position[static_cast<std::size_t>(j)] = s.q[j];
   r.measured.fields = kJointPosition;
   r.measured.valid = true;
@@ -263,11 +263,12 @@ extern "C" bool concerto_firmware_cycle() noexcept {
   const auto& report = c.update(now_ns, devices);
 
   if (report.status != control::CycleStatus::kOk) ++s.bad_cycles;
+  const JointCommand<7>& command = c.robot_output<0>().command;
   bool finite = true;
   for (int j = 0; j < 7; ++j) {
-    const double q = r.command.position[static_cast<std::size_t>(j)];
+    const double q = command.position[static_cast<std::size_t>(j)];
     finite = finite && std::isfinite(q);
-    if (r.command.mode == CommandMode::kPosition) s.q[j] = q;  // the ideal servo
+    if (command.mode == CommandMode::kPosition) s.q[j] = q;  // the ideal servo
   }
   if (!finite) ++s.nonfinite_cycles;
   const auto& avoidance = c.machine().always<0>();

@@ -89,7 +89,7 @@ constexpr double kHoldTime = 1.0;             // s
 void configure(Controller& controller) {
   (void)controller.set_chain<0>(robots::kKukaIiwa14);
   (void)controller.set_tool<0>(tool_in_flange());
-  auto& robot = controller.robot<0>();
+  auto& robot = controller.robot_configuration<0>();
   for (int j = 0; j < 7; ++j) {
     const ChainSegment* s = robots::kKukaIiwa14.joint(j);
     robot.limits.position_min[j] = s->lower;
@@ -130,7 +130,7 @@ struct Simulation {
     (void)model.set_chain<Iiwa>(robots::kKukaIiwa14);
     (void)model.set_tool<Iiwa>(tool_in_flange());
   }
-  void sense(control::RobotChannel<IiwaRobot>& robot, std::int64_t now_ns) {
+  void sense(control::RobotInputs<IiwaRobot>& robot, std::int64_t now_ns) {
     model.set_values<Iiwa>(q);
     const Frame& flange = model.kinematics<Iiwa>().flange();
     const Frame& tcp = model.kinematics<Iiwa>().tool();
@@ -147,7 +147,7 @@ struct Simulation {
     robot.wrench.valid = true;
     robot.wrench.stamp_ns = now_ns;
   }
-  void actuate(const control::RobotChannel<IiwaRobot>& robot) {
+  void actuate(const control::RobotOutput<IiwaRobot>& robot) {
     if (robot.command.mode == CommandMode::kPosition)
       for (int j = 0; j < 7; ++j) q[j] = robot.command.position[static_cast<std::size_t>(j)];
   }
@@ -165,16 +165,17 @@ int main() {
   configure(*controller);
   Simulation sim;
   NoDevices io;
-  auto& robot = controller->robot<0>();
+  auto& inputs = controller->robot_inputs<0>();
+  const auto& output = controller->robot_output<0>();
   const Press& press = controller->machine().region<0>().skill<Pressing>();
   double held_min = INFINITY, held_max = -INFINITY;  // N, the surface's force while the press counted it held
   double held_for = 0.0;                              // s, the press's time held when it ended
   bool finished = false;
   std::int64_t now_ns = 0;
   for (int k = 0; k < 5000 && !finished; ++k, now_ns += kPeriodNs) {
-    sim.sense(robot, now_ns);
+    sim.sense(inputs, now_ns);
     const auto& report = controller->update(now_ns, io);
-    sim.actuate(robot);
+    sim.actuate(output);
     if (report.status != control::CycleStatus::kOk || report.faults != 0) return fail("a cycle faulted");
     if (report.fallbacks != 0) return fail("a cycle fell back");
     const char* state = report.state_name[0];

@@ -69,7 +69,8 @@ using Region = fsm::Region<
 using Machine = fsm::Machine<fsm::Regions<Region>>;
 using ArmRobot = control::Robot<Arm, kWrench>;  // the wrench the skills read goes to slot kWrench
 using Controller = control::Controller<Machine, Context, 32, 2, ArmRobot>;
-using Channel = control::RobotChannel<ArmRobot>;
+using ArmInputs = control::RobotInputs<ArmRobot>;  // what the simulation writes before each cycle
+using ArmOutput = control::RobotOutput<ArmRobot>;  // what it reads after
 static_assert(Controller::kRowsNeeded <= 32);
 struct NoDevices {};
 
@@ -138,7 +139,7 @@ bool configure(Controller& controller, const io::UrdfChainResult& arm) {
     std::fprintf(stderr, "urdf_arm: the chain or the tool was refused\n");
     return false;
   }
-  auto& robot = controller.robot<0>();
+  auto& robot = controller.robot_configuration<0>();
   for (int j = 0; j < Arm::size; ++j) {  // the URDF's limits, the yaml's accelerations
     const ChainSegment* s = arm.chain->joint(j);
     robot.limits.position_min[j] = s->lower;
@@ -192,7 +193,7 @@ struct Simulation {
   double contact_force = 0.0;  // N, the surface's push on the TCP along +z
   double tcp_height = 0.0;     // m
 
-  void sense(Channel& robot, std::int64_t now_ns) {
+  void sense(ArmInputs& robot, std::int64_t now_ns) {
     model.set_values<Arm>(q);
     const Frame& flange = model.kinematics<Arm>().flange();
     const Frame& tcp = model.kinematics<Arm>().tool();
@@ -211,7 +212,7 @@ struct Simulation {
     robot.wrench.valid = true;
     robot.wrench.stamp_ns = now_ns;
   }
-  void actuate(const Channel& robot) {
+  void actuate(const ArmOutput& robot) {
     if (robot.command.mode == CommandMode::kPosition)
       for (int j = 0; j < Arm::size; ++j) q[j] = robot.command.position[static_cast<std::size_t>(j)];
   }
@@ -238,7 +239,8 @@ int main(int argc, char** argv) {
   (void)sim.model.set_tool<Arm>(tool_in_flange());
 
   NoDevices io;
-  auto& robot = controller->robot<0>();
+  auto& inputs = controller->robot_inputs<0>();
+  const auto& output = controller->robot_output<0>();
   const auto& region = controller->machine().region<0>();
   double max_push_weight = 0.0;      // the approach's scaling weight w, largest
   double contact_height = NAN;       // m, the TCP when the contact event fired
@@ -251,9 +253,9 @@ int main(int argc, char** argv) {
   // 5.5 s: the approach 1.7 s (0.15 m at 0.1 m/s), the guarded motion 1.3 s, the press
   // 1.5 s, the rest of it the hold.
   for (int k = 0; k < 5500; ++k, now_ns += kPeriodNs) {
-    sim.sense(robot, now_ns);
+    sim.sense(inputs, now_ns);
     const auto& report = controller->update(now_ns, io);
-    sim.actuate(robot);
+    sim.actuate(output);
     if (report.status != control::CycleStatus::kOk || report.faults != 0) return fail("a cycle faulted");
     if (report.fallbacks != 0) return fail("a cycle fell back");
     const char* state = report.state_name[0];

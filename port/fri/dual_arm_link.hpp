@@ -30,7 +30,7 @@
 // a period in this cycle and its reply may be carried forward another (the message arriving
 // just before the next cycle), so the test is |q + 2 qdot T - q_sent| for every joint. When
 // it could, the robot is overdue (CycleTick::lwr_overdue, iiwa_overdue) until its next reply
-// goes out, and the controller should hold it (RobotChannel::accepts_commands false): it then
+// goes out, and the controller should hold it (RobotInputs::accepts_commands false): it then
 // restarts from rest where it stands. Without a late message the test holds nothing as long
 // as the robot is planned within kOverdueStepShare max_step / (2 T) per joint.
 //

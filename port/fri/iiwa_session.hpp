@@ -170,7 +170,7 @@ class Session {
   // COMMANDING_ACTIVE and its RobotInfo says safety NORMAL and every one of the 7 drives
   // ACTIVE (WIRE.md section 1). A message without RobotInfo, without a safety state or with
   // fewer drive states cannot say so: false. The caller holds its robot while this is false
-  // (the board's RobotChannel::accepts_commands); the replies themselves follow the
+  // (the board's RobotInputs::accepts_commands); the replies themselves follow the
   // contract above whatever it says.
   [[nodiscard]] bool accepts_commands() const noexcept {
     return session_state_ == SessionState::kCommandingActive && robot_ready_;

@@ -188,7 +188,7 @@ TEST(FriAssembly, ASilentLwr4IsAFaultAtTheAgeLimit) {
   while (run.step()) {
     const auto& report = run.controller().report();
     const double previous = age;
-    age = 1e-9 * static_cast<double>(run.last_cycle_ns() - run.controller().robot<cell::kLwrArm>().measured.stamp_ns);
+    age = 1e-9 * static_cast<double>(run.last_cycle_ns() - run.controller().robot_inputs<cell::kLwrArm>().measured.stamp_ns);
     if (report.status == control::CycleStatus::kSafeStop && age_at_fault < 0.0) {
       faults = report.faults;
       age_at_fault = age;
@@ -212,8 +212,8 @@ TEST(FriAssembly, ASilentLwr4IsAFaultAtTheAgeLimit) {
   EXPECT_LE(run.sunrise_report().max_active_delta, 0.002 + 1e-12);
   EXPECT_GE(run.krc_report().lost, 400u);
   // Standstill at the end: the last commanded velocities are zero.
-  EXPECT_LT(run.controller().robot<cell::kIiwaArm>().qdot.norm(), 1e-9);
-  EXPECT_LT(run.controller().robot<cell::kLwrArm>().qdot.norm(), 1e-9);
+  EXPECT_LT(run.controller().robot_control_state<cell::kIiwaArm>().qdot.norm(), 1e-9);
+  EXPECT_LT(run.controller().robot_control_state<cell::kLwrArm>().qdot.norm(), 1e-9);
 }
 
 // The KRC sends a measurement 30 ms late now and then (as when its thread stalls: the late
@@ -282,7 +282,7 @@ TEST(FriAssembly, ASilentIiwaStopsBothArmsOnTheFallbackTimer) {
   while (run.step()) {
     const auto& report = run.controller().report();
     const double previous = age;
-    age = 1e-9 * static_cast<double>(run.last_cycle_ns() - run.controller().robot<cell::kIiwaArm>().measured.stamp_ns);
+    age = 1e-9 * static_cast<double>(run.last_cycle_ns() - run.controller().robot_inputs<cell::kIiwaArm>().measured.stamp_ns);
     if (report.status == control::CycleStatus::kSafeStop && age_at_fault < 0.0) {
       faults = report.faults;
       age_at_fault = age;
@@ -304,8 +304,8 @@ TEST(FriAssembly, ASilentIiwaStopsBothArmsOnTheFallbackTimer) {
   EXPECT_EQ(run.krc_report().observations(), 0u) << run.krc_report().first_observation.data();
   EXPECT_LE(run.krc_report().max_command_delta, 0.002 + fri::lwr4::SimulatedKrc::kWireQuantization);
   EXPECT_GE(run.sunrise_report().lost, 400u);
-  EXPECT_LT(run.controller().robot<cell::kIiwaArm>().qdot.norm(), 1e-9);
-  EXPECT_LT(run.controller().robot<cell::kLwrArm>().qdot.norm(), 1e-9);
+  EXPECT_LT(run.controller().robot_control_state<cell::kIiwaArm>().qdot.norm(), 1e-9);
+  EXPECT_LT(run.controller().robot_control_state<cell::kLwrArm>().qdot.norm(), 1e-9);
 }
 
 // A local timer clocks the cycle instead: both robots are answered as their messages

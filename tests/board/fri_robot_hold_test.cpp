@@ -1,5 +1,5 @@
 // The board's decision whether a robot on FRI takes this cycle's command
-// (RobotChannel::accepts_commands, board/apps/fri_assembly.hpp): the session's answer
+// (RobotInputs::accepts_commands, board/apps/fri_assembly.hpp): the session's answer
 // (the iiwa in COMMANDING_ACTIVE with safety NORMAL and every drive ACTIVE from RobotInfo,
 // the LWR4 in command mode with every drive powered) and the cycle's timing (the iiwa's
 // packet clocked it, neither robot overdue). Sessions are fed decoded messages; no sockets.

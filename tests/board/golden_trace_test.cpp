@@ -53,8 +53,8 @@ std::vector<Row> run_commands() {
   while (going) {
     going = sim.step();
     Row row{};
-    const auto& iiwa = sim.controller().robot<board::cell::kIiwaArm>().command.position;
-    const auto& lwr = sim.controller().robot<board::cell::kLwrArm>().command.position;
+    const auto& iiwa = sim.controller().robot_output<board::cell::kIiwaArm>().command.position;
+    const auto& lwr = sim.controller().robot_output<board::cell::kLwrArm>().command.position;
     for (std::size_t j = 0; j < 7; ++j) {
       row[j] = std::llround(iiwa[j] / kQuantum);
       row[7 + j] = std::llround(lwr[j] / kQuantum);

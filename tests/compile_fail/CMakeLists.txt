@@ -154,3 +154,16 @@ concerto_compile_check(compile_fail.two_robots_one_group two_robots_one_group_fa
   "RobotsDriveDistinctGroups<concerto::control::Robot<concerto::expr::JointGroup<0, 7>(, -1)? ?>, concerto::control::Robot<concerto::expr::JointGroup<0, 7>(, -1)? ?> ?>"
   MAX_LINE 10 MAX_BYTES 20000)
 concerto_compile_check(compile_fail.cell_configuration_twin cell_configuration_pass.cpp pass)
+
+# Who writes a robot's data (control/controlled_robot.hpp): the controller alone its command
+# and its own state, through const accessors, so writing either from outside is an error on
+# that very statement (the compilers' own words for writing through a const reference: GCC 12
+# "assignment of read-only location", clang 14 "cannot assign to return value because function
+# 'operator[]' returns a const value"); the twin writes the configuration and the inputs and
+# reads both.
+set(concerto_const_write "(assignment of read-only location|cannot assign to return value because function 'operator\\[\\]' returns a const value)")
+concerto_compile_check(compile_fail.robot_command_write robot_command_write_fail.cpp fail "${concerto_const_write}"
+  "robot_output<1>\\(\\)\\.command\\.position\\[3\\] = 0\\.5;" MAX_LINE 3 MAX_BYTES 20000)
+concerto_compile_check(compile_fail.robot_q_cmd_write robot_q_cmd_write_fail.cpp fail "${concerto_const_write}"
+  "robot_control_state<0>\\(\\)\\.q_cmd\\[2\\] = 0\\.5;" MAX_LINE 3 MAX_BYTES 20000)
+concerto_compile_check(compile_fail.robot_output_read_twin robot_output_read_pass.cpp pass)

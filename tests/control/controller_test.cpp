@@ -62,7 +62,7 @@ struct Cell {
                 const control::ControllerParameters& parameters = {}) {
     controller = std::make_unique<Controller>(parameters);
     EXPECT_EQ(controller->set_chain<0>(robots::kKukaIiwa14), ChainStatus::kOk);
-    auto& r = controller->robot<0>();
+    auto& r = controller->robot_configuration<0>();
     for (int j = 0; j < 7; ++j) {
       const ChainSegment* s = robots::kKukaIiwa14.joint(j);
       r.limits.position_min[j] = s->lower;
@@ -81,7 +81,7 @@ struct Cell {
     m.weights = {10.0, 1.0};
   }
   void measure() {
-    auto& r = controller->robot<0>();
+    auto& r = controller->robot_inputs<0>();
     for (int j = 0; j < 7; ++j) r.measured.position[static_cast<std::size_t>(j)] = q[j];
     r.measured.fields = kJointPosition;
     r.measured.valid = true;
@@ -96,7 +96,7 @@ struct Cell {
     return report;
   }
   void apply() {
-    const auto& c = controller->robot<0>().command;
+    const auto& c = controller->robot_output<0>().command;
     if (!frozen && c.mode == CommandMode::kPosition)
       for (int j = 0; j < 7; ++j) q[j] = c.position[static_cast<std::size_t>(j)];
     now_ns += kPeriodNs;
@@ -107,10 +107,10 @@ struct Cell {
   }
   [[nodiscard]] Vector7 command() const {
     Vector7 c;
-    for (int j = 0; j < 7; ++j) c[j] = controller->robot<0>().command.position[static_cast<std::size_t>(j)];
+    for (int j = 0; j < 7; ++j) c[j] = controller->robot_output<0>().command.position[static_cast<std::size_t>(j)];
     return c;
   }
-  [[nodiscard]] const Vector7& qdot() const { return controller->robot<0>().qdot; }
+  [[nodiscard]] const Vector7& qdot() const { return controller->robot_control_state<0>().qdot; }
 };
 
 TEST(Controller, RunsTheMotionThenHoldsWithItsReport) {
@@ -177,24 +177,24 @@ void expect_safe_ramp(Cell& cell, std::uint32_t bit, const std::function<void()>
 TEST(Controller, NanJointReadingGivesASafeRamp) {
   Cell cell;
   expect_safe_ramp(cell, control::kJointStateInvalid, [&] {
-    cell.controller->robot<0>().measured.position[3] = std::numeric_limits<double>::quiet_NaN();
+    cell.controller->robot_inputs<0>().measured.position[3] = std::numeric_limits<double>::quiet_NaN();
   });
 }
 
 TEST(Controller, StaleJointStateGivesASafeRamp) {
   Cell cell;
   expect_safe_ramp(cell, control::kJointStateInvalid,
-                   [&] { cell.controller->robot<0>().measured.stamp_ns = cell.now_ns - 10 * kPeriodNs; });
+                   [&] { cell.controller->robot_inputs<0>().measured.stamp_ns = cell.now_ns - 10 * kPeriodNs; });
 }
 
 TEST(Controller, WrenchSpikeGivesASafeRamp) {
   Cell cell;
-  expect_safe_ramp(cell, control::kWrenchLimit, [&] { cell.controller->robot<0>().wrench.force.x() = 400.0; });
+  expect_safe_ramp(cell, control::kWrenchLimit, [&] { cell.controller->robot_inputs<0>().wrench.force.x() = 400.0; });
 }
 
 TEST(Controller, WrenchTorqueSpikeGivesASafeRamp) {
   Cell cell;
-  expect_safe_ramp(cell, control::kWrenchLimit, [&] { cell.controller->robot<0>().wrench.torque.y() = 1e300; });
+  expect_safe_ramp(cell, control::kWrenchLimit, [&] { cell.controller->robot_inputs<0>().wrench.torque.y() = 1e300; });
 }
 
 // The joint's limit is moved to 15 mrad below its reading (a reading that jumped there
@@ -202,9 +202,9 @@ TEST(Controller, WrenchTorqueSpikeGivesASafeRamp) {
 TEST(Controller, JointBeyondItsHardThresholdGivesASafeRamp) {
   Cell cell;
   expect_safe_ramp(cell, control::kBeyondHardLimit, [&] {
-    auto& r = cell.controller->robot<0>();
-    r.limits.hard_margin = 0.005;
-    r.limits.position_max[0] = r.measured.position[0] - 0.015;
+    auto& limits = cell.controller->robot_configuration<0>().limits;
+    limits.hard_margin = 0.005;
+    limits.position_max[0] = cell.controller->robot_inputs<0>().measured.position[0] - 0.015;
   });
 }
 
@@ -212,7 +212,7 @@ TEST(Controller, LatchedFaultClearsOnlyThroughTheHandOff) {
   Cell cell;
   for (int k = 0; k < 100; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
   cell.measure();
-  cell.controller->robot<0>().measured.valid = false;
+  cell.controller->robot_inputs<0>().measured.valid = false;
   EXPECT_EQ(cell.cycle().status, control::CycleStatus::kSafeStop);
   for (int k = 0; k < 50; ++k) EXPECT_EQ(cell.step().status, control::CycleStatus::kSafeStop) << "latched";
   control::ControllerParameters p = cell.controller->parameters();
@@ -262,13 +262,14 @@ using BrokenController =
 TEST(Controller, InfeasibleConstraintSetGivesTheFallbackNeverANan) {
   auto controller = std::make_unique<BrokenController>();
   ASSERT_EQ(controller->set_chain<0>(robots::kKukaIiwa14), ChainStatus::kOk);
-  auto& r = controller->robot<0>();
-  r.limits.acceleration_max.setConstant(10.0);
+  auto& limits = controller->robot_configuration<0>().limits;
+  limits.acceleration_max.setConstant(10.0);
   for (int j = 0; j < 7; ++j) {
-    r.limits.position_min[j] = -3.0;
-    r.limits.position_max[j] = 3.0;
-    r.limits.velocity_max[j] = 1.0;
+    limits.position_min[j] = -3.0;
+    limits.position_max[j] = 3.0;
+    limits.velocity_max[j] = 1.0;
   }
+  auto& r = controller->robot_inputs<0>();
   NoDevices io;
   const Vector7 q = home();
   for (int k = 0; k < 3; ++k) {
@@ -283,7 +284,8 @@ TEST(Controller, InfeasibleConstraintSetGivesTheFallbackNeverANan) {
     EXPECT_NE(report.qp_status, qp::QpStatus::kOptimal);
     EXPECT_NE(report.faults & control::kSolveFailed, 0u);
     for (int j = 0; j < 7; ++j) {
-      EXPECT_EQ(r.command.position[static_cast<std::size_t>(j)], q[j]) << "at rest, the fallback holds";
+      EXPECT_EQ(controller->robot_output<0>().command.position[static_cast<std::size_t>(j)], q[j])
+          << "at rest, the fallback holds";
     }
   }
 }
@@ -300,7 +302,7 @@ TEST(Controller, FlangeSpeedStaysWithinTheLimitsTangentBound) {
   for (int k = 0; k < 4000 && cell.controller->machine().region<0>().is_active<Move>(); ++k) {
     const auto& r = cell.step();
     ASSERT_EQ(r.status, control::CycleStatus::kOk);
-    fastest = std::max(fastest, cell.controller->robot<0>().flange_velocity.norm());
+    fastest = std::max(fastest, cell.controller->robot_control_state<0>().flange_velocity.norm());
     bound_seen_binding = bound_seen_binding || r.constraints[static_cast<std::size_t>(r.constraint_count - 1)].binding;
   }
   EXPECT_LE(fastest, bound);
@@ -323,7 +325,7 @@ TEST(Controller, CommandStaysWithinTheTrackingBoundOfAStuckRobot) {
 // when it accepts commands again it starts from rest from there: no catch-up step.
 TEST(Controller, ARobotNotAcceptingCommandsIsHeldAndRestartsFromRest) {
   Cell cell(Eigen::Vector3d(0.0, -0.3, 0.1), 0.2);
-  auto& robot = cell.controller->robot<0>();
+  auto& robot = cell.controller->robot_inputs<0>();
   for (int k = 0; k < 600; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
   ASSERT_GT(cell.qdot().norm(), 0.05) << "moving when the robot drops out";
   robot.accepts_commands = false;
@@ -371,7 +373,7 @@ TEST(Controller, OverrunsInARowLatchAFault) {
 }
 
 // The joint's velocity limit times the cycle, rad: no command step may exceed it.
-double step_limit(const Cell& cell, int j) { return cell.controller->robot<0>().limits.velocity_max[j] * 1e-3; }
+double step_limit(const Cell& cell, int j) { return cell.controller->robot_configuration<0>().limits.velocity_max[j] * 1e-3; }
 
 // A finite glitch in one joint's reading (0.5 rad, inside the limits): the reading moved
 // further than the joint can between the two samples' stamps, so it is a measurement fault,
@@ -381,7 +383,7 @@ TEST(Controller, AReadingThatJumpsFurtherThanTheJointCanMoveIsAMeasurementFault)
   for (int k = 0; k < 500; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
   const Vector7 before = cell.command();
   cell.measure();
-  cell.controller->robot<0>().measured.position[2] += 0.5;
+  cell.controller->robot_inputs<0>().measured.position[2] += 0.5;
   const auto& r = cell.cycle();
   EXPECT_EQ(r.status, control::CycleStatus::kSafeStop);
   EXPECT_NE(r.faults & control::kMeasurementJump, 0u) << control::fault_name(r.faults);
@@ -397,7 +399,7 @@ TEST(Controller, TheMeasurementJumpBoundIsTheJointsReachBetweenTheSamples) {
     cell.frozen = true;  // readings change only by what the test adds
     for (int k = 0; k < 10; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
     const control::ControllerParameters& p = cell.controller->parameters();
-    const double reach = step_limit(cell, 4) + cell.controller->robot<0>().limits.velocity_max[4] * 1e-9 *
+    const double reach = step_limit(cell, 4) + cell.controller->robot_configuration<0>().limits.velocity_max[4] * 1e-9 *
                                                    static_cast<double>(p.max_sample_delay_ns) +
                          p.reading_margin;
     cell.q[4] += side * (reach - 1e-9);
@@ -441,7 +443,7 @@ TEST(Controller, AResetRestartsFromTheRobotsOwnCommandAtRest) {
   for (const bool reported : {true, false}) {
     SCOPED_TRACE(reported ? "commanded position reported" : "not reported");
     Cell cell;
-    auto& robot = cell.controller->robot<0>();
+    auto& robot = cell.controller->robot_inputs<0>();
     for (int k = 0; k < 500; ++k) ASSERT_EQ(cell.step().status, control::CycleStatus::kOk);
     cell.measure();
     robot.measured.valid = false;
@@ -477,7 +479,7 @@ TEST(Controller, AResetRestartsFromTheRobotsOwnCommandAtRest) {
 TEST(Controller, CommandingStartsFromTheRobotsOwnCommand) {
   Cell cell;
   cell.measure();
-  auto& robot = cell.controller->robot<0>();
+  auto& robot = cell.controller->robot_inputs<0>();
   const Vector7 robot_command = cell.q + Vector7::Constant(-0.003);
   for (int j = 0; j < 7; ++j) robot.measured.commanded_position[static_cast<std::size_t>(j)] = robot_command[j];
   robot.measured.fields |= kJointCommandedPosition;
@@ -548,7 +550,7 @@ TEST(Controller, InvalidParametersAtConstructionCommandNothing) {
     const auto& r = cell.step();
     EXPECT_EQ(r.status, control::CycleStatus::kNotStarted);
     EXPECT_NE(r.faults & control::kConfigurationInvalid, 0u);
-    EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kNone);
+    EXPECT_EQ(cell.controller->robot_output<0>().command.mode, CommandMode::kNone);
   }
   cell.controller->parameter_handoff().publish(control::ControllerParameters{});
   EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);
@@ -560,11 +562,11 @@ TEST(Controller, InvalidParametersAtConstructionCommandNothing) {
 TEST(Controller, InvalidLimitsOrSolverSettingsCommandNothing) {
   {
     Cell cell;
-    cell.controller->robot<0>().limits.velocity_max[3] = 0.0;
+    cell.controller->robot_configuration<0>().limits.velocity_max[3] = 0.0;
     const auto& r = cell.step();
     EXPECT_EQ(r.status, control::CycleStatus::kNotStarted);
     EXPECT_NE(r.faults & control::kConfigurationInvalid, 0u);
-    EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kNone);
+    EXPECT_EQ(cell.controller->robot_output<0>().command.mode, CommandMode::kNone);
   }
   {
     Cell cell;
@@ -572,7 +574,7 @@ TEST(Controller, InvalidLimitsOrSolverSettingsCommandNothing) {
     const auto& r = cell.step();
     EXPECT_EQ(r.status, control::CycleStatus::kNotStarted);
     EXPECT_NE(r.faults & control::kConfigurationInvalid, 0u);
-    EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kNone);
+    EXPECT_EQ(cell.controller->robot_output<0>().command.mode, CommandMode::kNone);
   }
 }
 
@@ -588,12 +590,12 @@ TEST(Controller, AnInvalidParameterSetIsIgnored) {
 TEST(Controller, NothingIsCommandedBeforeAValidJointState) {
   Cell cell;
   cell.measure();
-  cell.controller->robot<0>().measured.valid = false;
+  cell.controller->robot_inputs<0>().measured.valid = false;
   const auto& r = cell.cycle();
   EXPECT_EQ(r.status, control::CycleStatus::kNotStarted);
-  EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kNone);
+  EXPECT_EQ(cell.controller->robot_output<0>().command.mode, CommandMode::kNone);
   EXPECT_EQ(cell.step().status, control::CycleStatus::kOk);
-  EXPECT_EQ(cell.controller->robot<0>().command.mode, CommandMode::kPosition);
+  EXPECT_EQ(cell.controller->robot_output<0>().command.mode, CommandMode::kPosition);
 }
 
 TEST(Controller, ACycleAllocatesNothing) {
@@ -616,13 +618,14 @@ TEST(Controller, ACycleAllocatesNothing) {
 // out here from the physics: weight m g at the centre of mass, a known force at the TCP).
 TEST(Controller, TheSkillsReadTheCompensatedWrenchAtTheTcp) {
   Cell cell;
-  auto& r = cell.controller->robot<0>();
+  auto& r = cell.controller->robot_inputs<0>();
   Frame tool;
   tool.origin = Eigen::Vector3d(0.02, 0.0, 0.14);
   ASSERT_EQ(cell.controller->set_tool<0>(tool), ChainStatus::kOk);
   WrenchCompensationSettings compensation;
   compensation.payload = {2.0, Eigen::Vector3d(0.01, -0.02, 0.07)};
-  ASSERT_EQ(r.wrench_compensation.configure(compensation), WrenchCompensationConfigStatus::kOk);
+  ASSERT_EQ(cell.controller->robot_configuration<0>().wrench_compensation.configure(compensation),
+            WrenchCompensationConfigStatus::kOk);
   const Eigen::Vector3d push(4.0, -3.0, 6.0);  // N at the TCP, cell coordinates
   CountingScope scope;
   for (int k = 0; k < 200; ++k) {
@@ -650,25 +653,27 @@ TEST(Controller, TheSkillsReadTheCompensatedWrenchAtTheTcp) {
 
 // A robot with joint torques and no wrench: the controller's estimate, from its own
 // kinematics of the cycle, equals an estimator fed the same samples with a separate
-// forward pass, and takes each sample once; no heap.
+// forward pass, and takes each sample once; the port's wrench (here 300 N, above the
+// force limit) is not looked at; no heap.
 TEST(Controller, EstimatesTheWrenchFromJointTorquesWithItsKinematics) {
   Cell cell;
-  auto& r = cell.controller->robot<0>();
+  auto& r = cell.controller->robot_inputs<0>();
+  const auto& state = cell.controller->robot_control_state<0>();
   FlangeWrenchEstimatorSettings settings;
   settings.sample_period_s = 0.001;
   settings.tare_samples = 5;
-  ASSERT_EQ(r.torque_wrench.configure(settings), FlangeWrenchConfigStatus::kOk);
-  r.wrench_from_joint_torques = true;
+  ASSERT_EQ(cell.controller->set_wrench_from_joint_torques<0>(settings), FlangeWrenchConfigStatus::kOk);
+  ASSERT_TRUE(state.wrench_from_joint_torques);
   FlangeWrenchEstimator<7> reference;
   ASSERT_EQ(reference.configure(settings), FlangeWrenchConfigStatus::kOk);
   ChainKinematics<7> model;
   ASSERT_EQ(model.configure(robots::kKukaIiwa14), ChainStatus::kOk);
   int estimated = 0;
+  int commanded = 0;
   CountingScope scope;
   for (int k = 0; k < 300; ++k) {
-    const Wrench held = r.wrench;  // the port leaves the wrench alone (measure() resets it)
     cell.measure();
-    r.wrench = held;
+    r.wrench.force = Eigen::Vector3d(300.0, 0.0, 0.0);  // the port's: ignored for this robot
     r.measured.fields = kJointPosition | kJointExternalTorque;
     for (int j = 0; j < 7; ++j)
       r.measured.external_torque[static_cast<std::size_t>(j)] = k < 5 ? 0.1 * j : 0.1 * j + 2.0 * std::sin(0.01 * k + j);
@@ -681,19 +686,45 @@ TEST(Controller, EstimatesTheWrenchFromJointTorquesWithItsKinematics) {
                                   r.measured.stamp_ns);
       ++estimated;
     }
-    const Wrench before = r.wrench;
-    (void)cell.cycle();
+    const Wrench before = state.raw_wrench;
+    const auto& report = cell.cycle();
+    EXPECT_EQ(report.faults & control::kWrenchLimit, 0u) << "cycle " << k;
+    if (report.status == control::CycleStatus::kOk) ++commanded;
     if (repeat) {
-      EXPECT_EQ(r.wrench.force, before.force) << "cycle " << k;
+      EXPECT_EQ(state.raw_wrench.force, before.force) << "cycle " << k;
       continue;
     }
-    EXPECT_LT((r.wrench.force - expected.wrench.force).norm(), 1e-12) << "cycle " << k;
-    EXPECT_LT((r.wrench.torque - expected.wrench.torque).norm(), 1e-12) << "cycle " << k;
-    EXPECT_EQ(r.wrench.valid, expected.wrench.valid) << "cycle " << k;
+    EXPECT_LT((state.raw_wrench.force - expected.wrench.force).norm(), 1e-12) << "cycle " << k;
+    EXPECT_LT((state.raw_wrench.torque - expected.wrench.torque).norm(), 1e-12) << "cycle " << k;
+    EXPECT_EQ(state.raw_wrench.valid, expected.wrench.valid) << "cycle " << k;
   }
   EXPECT_EQ(scope.allocations(), 0u);
   EXPECT_GT(estimated, 200);
-  EXPECT_GT(r.wrench.force.norm(), 1.0) << "the estimate follows the torques";
+  EXPECT_GT(commanded, 250) << "commanded from the end of the tare";
+  EXPECT_TRUE(state.torque_wrench.tared());
+  EXPECT_GT(state.raw_wrench.force.norm(), 1.0) << "the estimate follows the torques";
+}
+
+// Estimator settings that fail their check: the status says which, and the robot is not
+// commanded (a configuration fault), although its port hands over a valid wrench: never a
+// silent fall back to a wrench the robot does not have.
+TEST(Controller, InvalidTorqueWrenchSettingsCommandNothing) {
+  Cell cell;
+  FlangeWrenchEstimatorSettings settings;
+  settings.damping = 0.0;
+  ASSERT_EQ(cell.controller->set_wrench_from_joint_torques<0>(settings), FlangeWrenchConfigStatus::kBadDamping);
+  for (int k = 0; k < 20; ++k) {
+    const auto& report = cell.step();
+    EXPECT_EQ(report.status, control::CycleStatus::kNotStarted) << k;
+    EXPECT_NE(report.faults & control::kConfigurationInvalid, 0u) << k;
+    EXPECT_EQ(cell.controller->robot_output<0>().command.mode, CommandMode::kNone) << k;
+  }
+  settings.damping = 0.005;
+  settings.tare_samples = 3;
+  ASSERT_EQ(cell.controller->set_wrench_from_joint_torques<0>(settings), FlangeWrenchConfigStatus::kOk);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(cell.step().status, control::CycleStatus::kNotStarted) << "taring, " << k;
+  EXPECT_EQ(cell.step().status, control::CycleStatus::kOk) << "valid settings: commanded once tared";
+  EXPECT_EQ(cell.controller->robot_output<0>().command.mode, CommandMode::kPosition);
 }
 
 }  // namespace

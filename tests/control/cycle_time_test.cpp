@@ -85,7 +85,7 @@ struct PeriodicCell {
   PeriodicCell(std::int64_t period, const control::ControllerParameters& parameters)
       : period_ns(period), controller(std::make_unique<C>(parameters)) {
     EXPECT_EQ(controller->template set_chain<0>(robots::kKukaIiwa14), ChainStatus::kOk);
-    auto& r = controller->template robot<0>();
+    auto& r = controller->template robot_configuration<0>();
     for (int j = 0; j < 7; ++j) {
       const ChainSegment* s = robots::kKukaIiwa14.joint(j);
       r.limits.position_min[j] = s->lower;
@@ -95,13 +95,13 @@ struct PeriodicCell {
     r.limits.acceleration_max.setConstant(10.0);
   }
   const typename C::Report& step() {
-    auto& r = controller->template robot<0>();
+    auto& r = controller->template robot_inputs<0>();
     for (int j = 0; j < 7; ++j) r.measured.position[static_cast<std::size_t>(j)] = q[j];
     r.measured.fields = kJointPosition;
     r.measured.valid = true;
     r.measured.stamp_ns = now_ns;
     const auto& report = controller->update(now_ns, io);
-    const auto& c = r.command;
+    const auto& c = controller->template robot_output<0>().command;
     if (c.mode == CommandMode::kPosition)
       for (int j = 0; j < 7; ++j) q[j] = c.position[static_cast<std::size_t>(j)];
     now_ns += period_ns;

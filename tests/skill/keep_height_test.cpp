@@ -69,7 +69,7 @@ struct RaiseCell {
   RaiseCell(double offset, double gain) {
     q << 0.3, 0.6, -0.2, -1.2, 0.4, 0.8, 0.1;
     EXPECT_EQ(controller->set_chain<0>(robots::kKukaIiwa14), ChainStatus::kOk);
-    auto& r = controller->robot<0>();
+    auto& r = controller->robot_configuration<0>();
     for (int j = 0; j < 7; ++j) {
       const ChainSegment* s = robots::kKukaIiwa14.joint(j);
       r.limits.position_min[j] = s->lower;
@@ -82,14 +82,15 @@ struct RaiseCell {
     keep.gain = gain;
   }
   const Controller::Report& cycle() {
-    auto& r = controller->robot<0>();
+    auto& r = controller->robot_inputs<0>();
     for (int j = 0; j < 7; ++j) r.measured.position[static_cast<std::size_t>(j)] = q[j];
     r.measured.fields = kJointPosition;
     r.measured.valid = true;
     r.measured.stamp_ns = now_ns;
     const auto& report = controller->update(now_ns, io);
-    if (r.command.mode == CommandMode::kPosition)
-      for (int j = 0; j < 7; ++j) q[j] = r.command.position[static_cast<std::size_t>(j)];
+    const auto& command = controller->robot_output<0>().command;
+    if (command.mode == CommandMode::kPosition)
+      for (int j = 0; j < 7; ++j) q[j] = command.position[static_cast<std::size_t>(j)];
     now_ns += kPeriodNs;
     return report;
   }

@@ -21,11 +21,16 @@
 #include "concerto/control/cycle_status.hpp"
 #include "concerto/core/parameter_handoff.hpp"
 #include "concerto/control/provided_inputs.hpp"
+#include "concerto/control/robot_configuration.hpp"
+#include "concerto/control/robot_control_state.hpp"
+#include "concerto/control/robot_inputs.hpp"
+#include "concerto/control/robot_output.hpp"
 #include "concerto/control/safe_stop.hpp"
 #include "concerto/expr/eval_context.hpp"
 #include "concerto/expr/variable_space.hpp"
 #include "concerto/qp/hierarchical_solver.hpp"
 #include "concerto/qp/qp_settings.hpp"
+#include "concerto/sensing/flange_wrench_estimator.hpp"
 #include "concerto/task/qp_assembly.hpp"
 #include "concerto/task/task_row_writer.hpp"
 
@@ -44,8 +49,8 @@ namespace concerto::control {
 //     can (v_max (stamp difference + max_sample_delay) + reading_margin) is a measurement
 //     fault. Any of these latches a fault.
 //  2. kinematics on the measured joint positions, once per robot (EvalContext::set_values);
-//     the wrench into the context: compensated (RobotChannel::wrench_compensation: bias and
-//     payload weight removed) at the TCP, in base (cell) coordinates, with this cycle's frames.
+//     the wrench into the context: compensated (RobotConfiguration::wrench_compensation: bias
+//     and payload weight removed) at the TCP, in base (cell) coordinates, with this cycle's frames.
 //  3. hard rows: joint velocity bounds (position, velocity, acceleration limits; a joint
 //     beyond its hard threshold latches a fault) and each flange's linear speed:
 //     u' J_v qdot <= v_max with u the direction of the last commanded flange velocity, the
@@ -100,7 +105,6 @@ class Controller {
   using Layout = expr::ColumnLayout<Space>;
   using Writer = task::TaskRowWriter<Problem, Layout>;
   using Report = CycleReport<Machine::kRegions, kBlocks>;
-  using Channels = std::tuple<RobotChannel<Robots>...>;
 
   // Parameters that fail their check are not used (the defaults stand in) and nothing is
   // commanded until a valid set arrives through the hand-off.
@@ -124,13 +128,49 @@ class Controller {
   [[nodiscard]] ChainStatus set_tool(const Frame& tool_in_flange) noexcept {
     return ctx_.template set_tool<typename RobotAt<I>::Group>(tool_in_flange);
   }
+  // Robot I's data in its four parts (controlled_robot.hpp), each open to its one writer:
+  // the configuration to the application (not RT: before the first update() or between
+  // runs), the inputs to the port (before update()); the output (the port reads it after
+  // update()) and the controller's own state are const, so nothing outside the controller
+  // writes a command or q_cmd.
   template <int I>
-  [[nodiscard]] RobotChannel<RobotAt<I>>& robot() noexcept {
-    return std::get<static_cast<std::size_t>(I)>(channels_);
+  [[nodiscard]] RobotConfiguration<RobotAt<I>>& robot_configuration() noexcept {
+    return parts<I>().configuration;
   }
   template <int I>
-  [[nodiscard]] const RobotChannel<RobotAt<I>>& robot() const noexcept {
-    return std::get<static_cast<std::size_t>(I)>(channels_);
+  [[nodiscard]] const RobotConfiguration<RobotAt<I>>& robot_configuration() const noexcept {
+    return parts<I>().configuration;
+  }
+  template <int I>
+  [[nodiscard]] RobotInputs<RobotAt<I>>& robot_inputs() noexcept {
+    return parts<I>().inputs;
+  }
+  template <int I>
+  [[nodiscard]] const RobotInputs<RobotAt<I>>& robot_inputs() const noexcept {
+    return parts<I>().inputs;
+  }
+  template <int I>
+  [[nodiscard]] const RobotOutput<RobotAt<I>>& robot_output() const noexcept {
+    return parts<I>().output;
+  }
+  template <int I>
+  [[nodiscard]] const RobotControlState<RobotAt<I>>& robot_control_state() const noexcept {
+    return parts<I>().state;
+  }
+  // Configuration (not RT): robot I reports external joint torques but no wrench (the iiwa
+  // over Sunrise FRI); from now on the controller estimates its raw wrench from them with
+  // these settings (RobotControlState::torque_wrench: a fresh tare over the first samples,
+  // robot at rest), and RobotInputs::wrench is ignored. Settings that fail their check
+  // leave the robot estimating with an unconfigured estimator: nothing is commanded
+  // (kConfigurationInvalid), never a silent fall back to the port's wrench.
+  template <int I>
+  [[nodiscard]] FlangeWrenchConfigStatus set_wrench_from_joint_torques(const FlangeWrenchEstimatorSettings& settings) noexcept {
+    static_assert(RobotAt<I>::kWrench != kNoWrench,
+                  "concerto: a robot without a wrench slot has no wrench to estimate from its joint torques");
+    RobotControlState<RobotAt<I>>& state = parts<I>().state;
+    state.wrench_from_joint_torques = true;
+    state.last_torque_stamp_ns = -1;
+    return state.torque_wrench.configure(settings);
   }
   [[nodiscard]] Machine& machine() noexcept { return machine_; }
   [[nodiscard]] const Machine& machine() const noexcept { return machine_; }
@@ -161,7 +201,7 @@ class Controller {
     report_.qp_status = qp::QpStatus::kInvalidInput;
     report_.solve_ns = 0.0;
     ++report_.cycles;
-    estimate_wrenches();
+    take_wrenches();
     std::uint32_t cycle_faults = validate_inputs(now_ns);
     // dt is the driving clock's period: the context carries it to the skills, profiles and
     // compositions, so that everything planned one cycle ahead plans with this cycle's dt.
@@ -171,7 +211,7 @@ class Controller {
     if (!started_) {
       if (!configuration_valid()) cycle_faults |= kConfigurationInvalid;
       if ((cycle_faults & (kJointStateInvalid | kWrenchInvalid | kMeasurementJump | kConfigurationInvalid)) != 0) {
-        for_each_robot([&]<int I>(auto& r) { r.command.mode = CommandMode::kNone; });
+        for_each_robot([&]<int I>(auto& r) { r.output.command.mode = CommandMode::kNone; });
         report_.status = CycleStatus::kNotStarted;
         report_.faults = cycle_faults;
         return finish(started_at, io, 0);
@@ -234,10 +274,30 @@ class Controller {
   template <std::size_t I>
   using GroupAt = std::tuple_element_t<I, typename GroupsOf<Space>::type>;
 
+  // One robot's four parts, in the controller's storage.
+  template <class R>
+  struct RobotParts {
+    static constexpr int kDof = R::kDof;
+    RobotConfiguration<R> configuration;
+    RobotInputs<R> inputs;
+    RobotOutput<R> output;
+    RobotControlState<R> state;
+  };
+  using AllRobotParts = std::tuple<RobotParts<Robots>...>;
+
+  template <int I>
+  [[nodiscard]] RobotParts<RobotAt<I>>& parts() noexcept {
+    return std::get<static_cast<std::size_t>(I)>(robots_);
+  }
+  template <int I>
+  [[nodiscard]] const RobotParts<RobotAt<I>>& parts() const noexcept {
+    return std::get<static_cast<std::size_t>(I)>(robots_);
+  }
+
   template <class F>
   void for_each_robot(F&& f) noexcept {
     [&]<std::size_t... I>(std::index_sequence<I...>) {
-      (f.template operator()<static_cast<int>(I)>(std::get<I>(channels_)), ...);
+      (f.template operator()<static_cast<int>(I)>(std::get<I>(robots_)), ...);
     }(std::index_sequence_for<Robots...>{});
   }
 
@@ -264,7 +324,11 @@ class Controller {
 
   [[nodiscard]] bool configuration_valid() noexcept {
     bool ok = parameters_valid_ && settings_.check() == qp::QpSettingsCheck::kOk;
-    for_each_robot([&]<int I>(auto& r) { ok = ok && r.limits.check() == task::JointLimitsCheck::kOk; });
+    for_each_robot([&]<int I>(auto& r) {
+      ok = ok && r.configuration.limits.check() == task::JointLimitsCheck::kOk;
+      // An estimator whose settings failed their check (set_wrench_from_joint_torques).
+      ok = ok && (!r.state.wrench_from_joint_torques || r.state.torque_wrench.configured());
+    });
     return ok;
   }
 
@@ -272,18 +336,20 @@ class Controller {
   std::uint32_t validate_inputs(std::int64_t now_ns) noexcept {
     std::uint32_t faults = 0;
     for_each_robot([&]<int I>(auto& r) {
-      if (r.measured.check(now_ns, parameters_.max_sample_age_ns) != SampleStatus::kOk) {
+      const JointState<RobotAt<I>::kDof>& measured = r.inputs.measured;
+      if (measured.check(now_ns, parameters_.max_sample_age_ns) != SampleStatus::kOk) {
         faults |= kJointStateInvalid;
       } else {
-        if (r.has_last_reading && !reading_within_reach(r)) faults |= kMeasurementJump;
-        for (int j = 0; j < RobotAt<I>::kDof; ++j) r.last_reading[j] = r.measured.position[static_cast<std::size_t>(j)];
-        r.last_reading_stamp_ns = r.measured.stamp_ns;
-        r.has_last_reading = true;
+        if (r.state.has_last_reading && !reading_within_reach(r)) faults |= kMeasurementJump;
+        for (int j = 0; j < RobotAt<I>::kDof; ++j) r.state.last_reading[j] = measured.position[static_cast<std::size_t>(j)];
+        r.state.last_reading_stamp_ns = measured.stamp_ns;
+        r.state.has_last_reading = true;
       }
       if constexpr (RobotAt<I>::kWrench != kNoWrench) {
-        if (r.wrench.check(now_ns, parameters_.max_sample_age_ns) != SampleStatus::kOk)
+        const Wrench& wrench = r.state.raw_wrench;
+        if (wrench.check(now_ns, parameters_.max_sample_age_ns) != SampleStatus::kOk)
           faults |= kWrenchInvalid;
-        else if (!(r.wrench.force.norm() <= parameters_.max_force) || !(r.wrench.torque.norm() <= parameters_.max_torque))
+        else if (!(wrench.force.norm() <= parameters_.max_force) || !(wrench.torque.norm() <= parameters_.max_torque))
           faults |= kWrenchLimit;  // an overflowing norm is infinite: above any finite limit
       }
     });
@@ -292,16 +358,16 @@ class Controller {
 
   // The reading moved at most v_max (stamp difference + max_sample_delay) + reading_margin
   // per joint since the last one (a stamp that went back counts as no time).
-  template <class R>
-  [[nodiscard]] bool reading_within_reach(const R& r) const noexcept {
-    const std::int64_t stamp = r.measured.stamp_ns;
-    const std::int64_t last = r.last_reading_stamp_ns;
+  template <class P>
+  [[nodiscard]] bool reading_within_reach(const P& r) const noexcept {
+    const std::int64_t stamp = r.inputs.measured.stamp_ns;
+    const std::int64_t last = r.state.last_reading_stamp_ns;
     const double between_ns =
         stamp > last ? static_cast<double>(static_cast<std::uint64_t>(stamp) - static_cast<std::uint64_t>(last)) : 0.0;
     const double window = 1e-9 * (between_ns + static_cast<double>(parameters_.max_sample_delay_ns));
-    for (int j = 0; j < R::Vector::RowsAtCompileTime; ++j) {
-      const double moved = std::abs(r.measured.position[static_cast<std::size_t>(j)] - r.last_reading[j]);
-      if (!(moved <= r.limits.velocity_max[j] * window + parameters_.reading_margin)) return false;
+    for (int j = 0; j < P::kDof; ++j) {
+      const double moved = std::abs(r.inputs.measured.position[static_cast<std::size_t>(j)] - r.state.last_reading[j]);
+      if (!(moved <= r.configuration.limits.velocity_max[j] * window + parameters_.reading_margin)) return false;
     }
     return true;
   }
@@ -318,42 +384,51 @@ class Controller {
 
   // q_cmd from the robot's own commanded position when its port reports one (else the
   // reading), at rest: no step for the robot when commanding (re)starts.
-  template <class R>
-  static void restart_from_robot(R& r) noexcept {
-    const bool own = r.measured.has(kJointCommandedPosition);
-    for (int j = 0; j < R::Vector::RowsAtCompileTime; ++j) {
+  template <class P>
+  static void restart_from_robot(P& r) noexcept {
+    const auto& measured = r.inputs.measured;
+    const bool own = measured.has(kJointCommandedPosition);
+    for (int j = 0; j < P::kDof; ++j) {
       const auto k = static_cast<std::size_t>(j);
-      r.q_cmd[j] = own ? r.measured.commanded_position[k] : r.measured.position[k];
+      r.state.q_cmd[j] = own ? measured.commanded_position[k] : measured.position[k];
     }
-    r.qdot.setZero();
-    r.flange_velocity.setZero();
+    r.state.qdot.setZero();
+    r.state.flange_velocity.setZero();
   }
 
   // The robot's kinematics on its measured position (EvalContext::set_values), once per cycle.
-  template <int I, class R>
-  void load_kinematics(const R& r) noexcept {
+  template <int I, class P>
+  void load_kinematics(const P& r) noexcept {
     using G = typename RobotAt<I>::Group;
     Eigen::Matrix<double, G::size, 1> q;
-    for (int j = 0; j < G::size; ++j) q[j] = r.measured.position[static_cast<std::size_t>(j)];
+    for (int j = 0; j < G::size; ++j) q[j] = r.inputs.measured.position[static_cast<std::size_t>(j)];
     ctx_.template set_values<G>(q);
     kinematics_loaded_[static_cast<std::size_t>(I)] = true;
   }
 
-  // Robots whose wrench comes from joint torques: each new valid sample through the
-  // estimator, with this cycle's kinematics (computed here, so load_measurements() does
-  // not compute it again). Before the input checks, which see the estimate.
-  void estimate_wrenches() noexcept {
+  // Each robot's raw wrench of this cycle (RobotControlState::raw_wrench), before the input
+  // checks, which see it: the port's, or, for a robot whose wrench comes from its joint
+  // torques, each new valid sample through the estimator with this cycle's kinematics
+  // (computed here, so load_measurements() does not compute it again; between samples the
+  // last estimate stands).
+  void take_wrenches() noexcept {
     kinematics_loaded_.fill(false);
     for_each_robot([&]<int I>(auto& r) {
       if constexpr (RobotAt<I>::kWrench != kNoWrench) {
-        if (!r.wrench_from_joint_torques || !r.measured.valid || r.measured.stamp_ns == r.last_torque_stamp_ns) return;
-        r.last_torque_stamp_ns = r.measured.stamp_ns;
+        RobotControlState<RobotAt<I>>& state = r.state;
+        const JointState<RobotAt<I>::kDof>& measured = r.inputs.measured;
+        if (!state.wrench_from_joint_torques) {
+          state.raw_wrench = r.inputs.wrench;
+          return;
+        }
+        if (!measured.valid || measured.stamp_ns == state.last_torque_stamp_ns) return;
+        state.last_torque_stamp_ns = measured.stamp_ns;
         load_kinematics<I>(r);
         const auto& frames = ctx_.template kinematics<typename RobotAt<I>::Group>();
-        r.wrench = r.torque_wrench
-                       .update(r.measured.external_torque, frames.flange_jacobian(), frames.flange().rotation,
-                               r.measured.stamp_ns)
-                       .wrench;
+        state.raw_wrench = state.torque_wrench
+                               .update(measured.external_torque, frames.flange_jacobian(), frames.flange().rotation,
+                                       measured.stamp_ns)
+                               .wrench;
       }
     });
   }
@@ -366,7 +441,8 @@ class Controller {
         // This cycle's frames: the payload's weight and the bias out, at the TCP in cell
         // coordinates. A raw wrench that is invalid or not finite latched a fault in
         // validate_inputs(); the skills then read zero, never the bad values.
-        const CompensatedWrench compensated = r.wrench_compensation.compute(r.wrench, ctx_.template kinematics<G>());
+        const CompensatedWrench compensated =
+            r.configuration.wrench_compensation.compute(r.state.raw_wrench, ctx_.template kinematics<G>());
         const Wrench& base = compensated.wrench;
         double* in = ctx_.inputs() + RobotAt<I>::kWrench;
         for (int k = 0; k < 3; ++k) {
@@ -381,15 +457,16 @@ class Controller {
     std::uint32_t faults = 0;
     for_each_robot([&]<int I>(auto& r) {
       Eigen::Matrix<double, RobotAt<I>::kDof, 1> q;
-      for (int j = 0; j < RobotAt<I>::kDof; ++j) q[j] = r.measured.position[static_cast<std::size_t>(j)];
-      const task::JointLimitStatus s = task::joint_velocity_bounds(r.limits, q, r.qdot, dt, r.bounds);
+      for (int j = 0; j < RobotAt<I>::kDof; ++j) q[j] = r.inputs.measured.position[static_cast<std::size_t>(j)];
+      auto& bounds = r.state.bounds;
+      const task::JointLimitStatus s = task::joint_velocity_bounds(r.configuration.limits, q, r.state.qdot, dt, bounds);
       if (s == task::JointLimitStatus::kBeyondHardLimit) faults |= kBeyondHardLimit;
       else if (s != task::JointLimitStatus::kOk) faults |= kJointStateInvalid;
-      if (!r.accepts_commands) {  // held: standing still, nothing to recover toward
-        r.bounds.lower.setZero();
-        r.bounds.upper.setZero();
-        r.bounds.recovery_velocity.setZero();
-        r.bounds.outside_count = 0;
+      if (!r.inputs.accepts_commands) {  // held: standing still, nothing to recover toward
+        bounds.lower.setZero();
+        bounds.upper.setZero();
+        bounds.recovery_velocity.setZero();
+        bounds.outside_count = 0;
       }
     });
     return faults;
@@ -398,17 +475,17 @@ class Controller {
   // The QP of this cycle; false when the rows do not fit.
   bool assemble() noexcept {
     int outside = 0;
-    for_each_robot([&]<int I>(auto& r) { outside += r.bounds.outside_count; });
+    for_each_robot([&]<int I>(auto& r) { outside += r.state.bounds.outside_count; });
     if (!problem_.resize(kColumns, kRobots, Machine::kRows + outside)) return false;
     problem_.hard.lb.setConstant(-parameters_.feature_rate_limit);
     problem_.hard.ub.setConstant(parameters_.feature_rate_limit);
     problem_.hard.A.setZero();
     for_each_robot([&]<int I>(auto& r) {
       using G = typename RobotAt<I>::Group;
-      task::set_joint_bounds<G>(layout_, r.bounds, problem_);
+      task::set_joint_bounds<G>(layout_, r.state.bounds, problem_);
       // The flange speed row: u' J_v qdot <= v_max.
       const auto& jac = ctx_.template kinematics<G>().flange_jacobian();
-      const Eigen::Vector3d v = jac.template topRows<3>() * r.qdot;
+      const Eigen::Vector3d v = jac.template topRows<3>() * r.state.qdot;
       const double speed = v.norm();
       if (speed > kDirectionFloor) {
         const Eigen::Vector3d u = v / speed;
@@ -421,7 +498,7 @@ class Controller {
     bool ok = true;
     const int recovery_first = writer.rows_written();
     for_each_robot([&]<int I>(auto& r) {
-      ok = ok && task::write_recovery_rows<typename RobotAt<I>::Group>(writer, r.bounds, 1.0);
+      ok = ok && task::write_recovery_rows<typename RobotAt<I>::Group>(writer, r.state.bounds, 1.0);
     });
     add_block("joint recovery", recovery_first, writer.rows_written());
     ok = ok && machine_.write_rows(ctx_, writer, [&](const char* name, int first, int end) { add_block(name, first, end); });
@@ -445,7 +522,7 @@ class Controller {
     const auto& x = solver_.x();
     for_each_robot([&]<int I>(auto& r) {
       using G = typename RobotAt<I>::Group;
-      r.qdot = x.template segment<G::size>(layout_.template offset<G>());
+      r.state.qdot = x.template segment<G::size>(layout_.template offset<G>());
     });
     integrate_features(x, dt);
     score_blocks(x);
@@ -474,7 +551,7 @@ class Controller {
       if (report_.constraint_count >= kBlocks) return;
       ConstraintReport& c = report_.constraints[static_cast<std::size_t>(report_.constraint_count++)];
       const double v = problem_.hard.A.row(I).dot(x);
-      c.name = r.speed_limit_name;
+      c.name = r.configuration.speed_limit_name;
       c.rows = 1;
       c.residual = std::max(0.0, v - parameters_.flange_speed_limit);
       c.binding = v >= parameters_.flange_speed_limit * (1.0 - 1e-9);
@@ -499,11 +576,12 @@ class Controller {
 
   void fallback(double dt) noexcept {
     for_each_robot([&]<int I>(auto& r) {
-      decelerate_within(r.qdot, r.limits.acceleration_max, r.bounds.lower, r.bounds.upper, dt);
+      decelerate_within(r.state.qdot, r.configuration.limits.acceleration_max, r.state.bounds.lower,
+                        r.state.bounds.upper, dt);
     });
   }
   void safe_stop(double dt) noexcept {
-    for_each_robot([&]<int I>(auto& r) { ramp_to_standstill(r.qdot, r.limits.acceleration_max, dt); });
+    for_each_robot([&]<int I>(auto& r) { ramp_to_standstill(r.state.qdot, r.configuration.limits.acceleration_max, dt); });
   }
 
   // q_cmd += qdot dt, within max_tracking_error of the measurement when it is trusted (not
@@ -519,25 +597,27 @@ class Controller {
     report_.held = 0;
     for_each_robot([&]<int I>(auto& r) {
       using G = typename RobotAt<I>::Group;
-      const bool held = !r.accepts_commands;
+      RobotControlState<RobotAt<I>>& state = r.state;
+      JointCommand<RobotAt<I>::kDof>& command = r.output.command;
+      const bool held = !r.inputs.accepts_commands;
       if (held) {
-        r.qdot.setZero();
+        state.qdot.setZero();
         report_.held |= 1u << I;
       }
       for (int j = 0; j < G::size; ++j) {
-        double q = r.q_cmd[j] + r.qdot[j] * dt;
-        const double measured = r.measured.position[static_cast<std::size_t>(j)];
+        double q = state.q_cmd[j] + state.qdot[j] * dt;
+        const double measured = r.inputs.measured.position[static_cast<std::size_t>(j)];
         if (measurement_trusted) q = std::clamp(q, measured - delta, measured + delta);
-        const double step = r.limits.velocity_max[j] * dt;  // > 0: the limits passed their check
-        q = std::clamp(q, r.q_cmd[j] - step, r.q_cmd[j] + step);
-        r.q_cmd[j] = q;
-        r.command.position[static_cast<std::size_t>(j)] = q;
-        r.command.velocity[static_cast<std::size_t>(j)] = r.qdot[j];
-        r.command.torque[static_cast<std::size_t>(j)] = 0.0;
+        const double step = r.configuration.limits.velocity_max[j] * dt;  // > 0: the limits passed their check
+        q = std::clamp(q, state.q_cmd[j] - step, state.q_cmd[j] + step);
+        state.q_cmd[j] = q;
+        command.position[static_cast<std::size_t>(j)] = q;
+        command.velocity[static_cast<std::size_t>(j)] = state.qdot[j];
+        command.torque[static_cast<std::size_t>(j)] = 0.0;
       }
-      r.flange_velocity = ctx_.template kinematics<G>().flange_jacobian().template topRows<3>() * r.qdot;
-      r.command.mode = CommandMode::kPosition;
-      r.command.stamp_ns = now_ns;
+      state.flange_velocity = ctx_.template kinematics<G>().flange_jacobian().template topRows<3>() * state.qdot;
+      command.mode = CommandMode::kPosition;
+      command.stamp_ns = now_ns;
     });
   }
 
@@ -574,7 +654,7 @@ class Controller {
   Context ctx_;
   Layout layout_;
   Machine machine_;
-  Channels channels_;
+  AllRobotParts robots_;
   Problem problem_;
   Solver solver_;
   qp::QpSettings settings_{};
