@@ -161,8 +161,9 @@ class Controller {
   // over Sunrise FRI); from now on the controller estimates its raw wrench from them with
   // these settings (RobotControlState::torque_wrench: a fresh tare over the first samples,
   // robot at rest), and RobotInputs::wrench is ignored. Settings that fail their check
-  // leave the robot estimating with an unconfigured estimator: nothing is commanded
-  // (kConfigurationInvalid), never a silent fall back to the port's wrench.
+  // leave the robot estimating with an unconfigured estimator, so nothing is commanded
+  // (before start a configuration fault, kConfigurationInvalid; after it the estimator's
+  // invalid wrench, kWrenchInvalid), never a silent fall back to the port's wrench.
   template <int I>
   [[nodiscard]] FlangeWrenchConfigStatus set_wrench_from_joint_torques(const FlangeWrenchEstimatorSettings& settings) noexcept {
     static_assert(RobotAt<I>::kWrench != kNoWrench,

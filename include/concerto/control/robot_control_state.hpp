@@ -38,15 +38,17 @@ struct RobotControlState {
   // measured.external_torque through torque_wrench once per new sample, with the flange
   // Jacobian and rotation of this cycle's kinematics (no second forward pass), before it
   // checks the inputs.
-  // The estimator lives here, not in the configuration, although the application sets it
-  // up: past its settings it is running state (the tare's sum and count, the bias, the
-  // low-pass filter's value) that the cycle advances with every sample, so it is the
-  // controller's to write, like q_cmd. The application configures it only through
-  // Controller::set_wrench_from_joint_torques<I>(settings), which validates the settings,
-  // returns the status and starts a fresh tare (not RT: before start or between runs); it
-  // reads it (tared(), bias()) through the const state. A configuration object written by
-  // the cycle could not be reconfigured or copied between runs without losing or racing
-  // that state.
+  // Why the estimator lives here and not in RobotConfiguration, although the application
+  // sets it up: past its settings it is running state (the tare's sum and count, the bias,
+  // the low-pass filter's value) that the cycle advances with every sample, so it has one
+  // writer, the controller, like q_cmd. The configuration stays what the application writes
+  // and the cycle reads (filled in, copied or rewritten between runs without cutting into a
+  // tare or a filter in progress). The application sets the estimator up only through
+  // Controller::set_wrench_from_joint_torques<I>(settings), which checks the settings,
+  // returns the status and starts a fresh tare (not RT), and reads it (tared(), bias())
+  // through this const state. The wrench compensator, by contrast, stays in the
+  // configuration: its one piece of state, the sensor's bias, changes only when the
+  // application asks for a tare (its lock-free request_tare()), never from cycle to cycle.
   bool wrench_from_joint_torques = false;
   FlangeWrenchEstimator<R::kDof> torque_wrench;
   std::int64_t last_torque_stamp_ns = -1;  // the sample torque_wrench last took
