@@ -202,7 +202,9 @@ CanArmSummary CanArmSimulation::run(double hold_s) noexcept {
   }
   summary_.reached = region.is_active<Stay>();
   summary_.motion_s = 1e-9 * static_cast<double>(now_ns_) - start;
-  for (int k = 0; k < static_cast<int>(hold_s * 1000.0); ++k) step();
+  // hold_s of cycles at the SYNC period (a time: the count follows kPeriodNs).
+  const auto hold_cycles = static_cast<int>(std::llround(hold_s * 1e9 / static_cast<double>(kPeriodNs)));
+  for (int k = 0; k < hold_cycles; ++k) step();
   const Eigen::Matrix<double, 7, 1> target = goal();
   const auto& m = controller_->robot<0>().measured;
   for (int j = 0; j < 7; ++j)

@@ -150,6 +150,7 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   chain_limits(robots::kKukaIiwa14, link.iiwa.lower_limit, link.iiwa.upper_limit);
   chain_limits(robots::kKukaLwr4, link.lwr.lower_limit, link.lwr.upper_limit);
   link.iiwa.max_step = link.lwr.max_step = kMaxStep;
+  link.iiwa.lost_after_ns = link.lwr.lost_after_ns = options.lost_after_ns > 0 ? options.lost_after_ns : 3 * period_ns_;
   link.iiwa.max_torque.fill(100.0);
   link.iiwa.boolean_outputs[cell::kGripperCloseBit] = cell::kGripperCloseOutput;
   link.iiwa.boolean_inputs[cell::kGripperClosedBit] = cell::kGripperClosedInput;
@@ -166,10 +167,10 @@ FriAssembly::FriAssembly(const FriAssemblyOptions& options)
   // its own kinematics of each cycle.
   FlangeWrenchEstimatorSettings estimator;
   estimator.sample_period_s = dt;
-  estimator.tare_samples = 100;
+  estimator.tare_time_s = 0.1;  // 100 samples at 1 ms, at rest before anything is commanded
   estimator.cutoff_hz = 10.0;
   auto& iiwa = controller_->robot<kIiwaArm>();
-  (void)iiwa.torque_wrench.configure(estimator);
+  estimator_status_ = iiwa.torque_wrench.configure(estimator);
   iiwa.wrench_from_joint_torques = true;
 }
 
@@ -178,9 +179,13 @@ FriAssembly::~FriAssembly() {
 }
 
 bool FriAssembly::start(const char*& reason) {
+  if (estimator_status_ != FlangeWrenchConfigStatus::kOk) {
+    reason = to_string(estimator_status_);  // names the estimator's setting (a tare shorter than the period)
+    return false;
+  }
   link_status_ = link_->open();
   if (link_status_ != fri::DualArmLinkStatus::kOk) {
-    reason = fri::to_string(link_status_);
+    reason = link_->config_reason(link_status_);
     return false;
   }
   if (options_.real_controllers()) return true;

@@ -40,6 +40,9 @@ struct FriAssemblyOptions {
   fri::CycleClock clock = fri::CycleClock::kIiwaPackets;
   // ns, the controller's age check (the LWR4's latest sample); 0: three periods.
   std::int64_t max_sample_age_ns = 0;
+  // ns of silence after which either session declares its robot controller lost (and the
+  // link releases its pin: fri::iiwa / lwr4::SessionConfig::lost_after_ns); 0: three periods.
+  std::int64_t lost_after_ns = 0;
   // ns of cycles over the period's compute budget in a row that latch a fault (3 periods at 1 kHz).
   std::int64_t max_overrun_time_ns = 3'000'000;
   // The simulated controllers' periods where they are to differ from period_ms (0: period_ms),
@@ -200,6 +203,7 @@ class FriAssembly {
   fri::SimulatedSunriseReport sunrise_report_;
   fri::lwr4::SimulatedKrcReport krc_report_;
   fri::DualArmLinkStatus link_status_ = fri::DualArmLinkStatus::kOk;
+  FlangeWrenchConfigStatus estimator_status_ = FlangeWrenchConfigStatus::kOk;  // start() refuses a bad one
   std::int64_t period_ns_;  // options_.period_ms: the controller's dt, which the robots' periods must equal
   fri::PeriodCheck period_check_ = fri::PeriodCheck::kNotYetKnown;
   std::array<std::uint32_t, 2> releases_seen_{};

@@ -25,7 +25,14 @@ const char* to_string(DualArmLinkStatus status) noexcept {
   switch (status) {
     case DualArmLinkStatus::kOk: return "ok";
     case DualArmLinkStatus::kBadIiwaConfig: return "the iiwa session's configuration is invalid";
+    case DualArmLinkStatus::kBadLwrConfig: return "the LWR4 session's configuration is invalid";
     case DualArmLinkStatus::kBadPeriod: return "the timer period is not within 100 us .. 1 s";
+    case DualArmLinkStatus::kIiwaLossBelowPeriod:
+      return "iiwa.lost_after_ns is shorter than timer_period_ns (every gap between two messages would be a loss)";
+    case DualArmLinkStatus::kLwrLossBelowPeriod:
+      return "lwr.lost_after_ns is shorter than timer_period_ns (every gap between two messages would be a loss)";
+    case DualArmLinkStatus::kBadFallback:
+      return "fallback_after_ns is negative, or positive and shorter than timer_period_ns (0: iiwa.lost_after_ns)";
     case DualArmLinkStatus::kIiwaSocket: return "the iiwa's UDP endpoint did not open";
     case DualArmLinkStatus::kLwrSocket: return "the LWR4's UDP endpoint did not open";
     case DualArmLinkStatus::kSocketError: return "a socket failed while waiting for the cycle";
@@ -38,9 +45,14 @@ DualArmLink::DualArmLink(const DualArmLinkConfig& config) noexcept
 
 DualArmLinkStatus DualArmLink::open() noexcept {
   if (validate(config_.iiwa) != iiwa::ConfigStatus::kOk) return DualArmLinkStatus::kBadIiwaConfig;
+  if (validate(config_.lwr) != lwr4::ConfigStatus::kOk) return DualArmLinkStatus::kBadLwrConfig;
   if (config_.timer_period_ns < kMinPeriodNs || config_.timer_period_ns > kMaxPeriodNs) {
     return DualArmLinkStatus::kBadPeriod;
   }
+  if (config_.iiwa.lost_after_ns < config_.timer_period_ns) return DualArmLinkStatus::kIiwaLossBelowPeriod;
+  if (config_.lwr.lost_after_ns < config_.timer_period_ns) return DualArmLinkStatus::kLwrLossBelowPeriod;
+  const std::int64_t fallback = config_.fallback_after_ns;
+  if (fallback < 0 || (fallback > 0 && fallback < config_.timer_period_ns)) return DualArmLinkStatus::kBadFallback;
   if (iiwa_udp_.open(config_.iiwa_udp) != UdpStatus::kOk) return DualArmLinkStatus::kIiwaSocket;
   if (lwr_udp_.open(config_.lwr_udp) != UdpStatus::kOk) return DualArmLinkStatus::kLwrSocket;
   const std::int64_t now = monotonic_ns();
@@ -51,8 +63,13 @@ DualArmLinkStatus DualArmLink::open() noexcept {
 }
 
 std::int64_t DualArmLink::fallback_after_ns() const noexcept {
-  if (config_.fallback_after_ns > 0) return config_.fallback_after_ns;
-  return config_.iiwa.lost_after_periods * cycle_period_ns();
+  return config_.fallback_after_ns > 0 ? config_.fallback_after_ns : config_.iiwa.lost_after_ns;
+}
+
+const char* DualArmLink::config_reason(DualArmLinkStatus status) const noexcept {
+  if (status == DualArmLinkStatus::kBadIiwaConfig) return iiwa::to_string(validate(config_.iiwa));
+  if (status == DualArmLinkStatus::kBadLwrConfig) return lwr4::to_string(validate(config_.lwr));
+  return to_string(status);
 }
 
 const char* to_string(PeriodCheck check) noexcept {

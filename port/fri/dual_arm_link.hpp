@@ -6,7 +6,7 @@
 //    a reply; the iiwa's reply leaves after the controller ran (send()), so its command is
 //    the cycle's. The cycle's period, and the controller's dt, is the iiwa's sendPeriod x
 //    receiveMultiplier. Should the iiwa fall silent for fallback_after_ns (by default
-//    iiwa::SessionConfig::lost_after_periods periods), a local timer at that period takes over
+//    iiwa::SessionConfig::lost_after_ns), a local timer at the cycle's period takes over
 //    (cycles flagged timer_driven) until its packets return: the controller keeps running,
 //    sees the iiwa's sample age and latches its fault, and brings the LWR4 to a standstill
 //    through its replies.
@@ -43,8 +43,8 @@
 // The controllers' addresses and ports: with a controller port of 0 (any, as for real
 // controllers, whose source ports are not known beforehand) each endpoint is pinned to the
 // source of its robot's first valid message (accepted by its session) and released after
-// the connection-loss silence (iiwa::SessionConfig::lost_after_periods of the iiwa's periods,
-// lwr4::SessionConfig::lost_after_periods of the LWR4's) or when the iiwa's session is
+// the connection-loss silence (iiwa::SessionConfig::lost_after_ns for the iiwa,
+// lwr4::SessionConfig::lost_after_ns for the LWR4) or when the iiwa's session is
 // IDLE or the LWR4's FRI is OFF, so a restarted controller on a new port is taken again;
 // datagrams from anyone else are counted (foreign_datagrams()) and ignored.
 //
@@ -83,7 +83,7 @@ struct DualArmLinkConfig {
   // the iiwa's first message tells its own.
   std::int64_t timer_period_ns = 1'000'000;
   // kIiwaPackets: how long the iiwa may stay silent before the fallback timer drives the
-  // cycle (ns; 0: iiwa::SessionConfig::lost_after_periods of its periods). Until then the
+  // cycle (ns, at least timer_period_ns; 0: iiwa::SessionConfig::lost_after_ns). Until then the
   // cell waits for its clock; set it to the controller's sample age limit, so the timer
   // starts when the iiwa's silence becomes a fault the controller acts on.
   std::int64_t fallback_after_ns = 0;
@@ -92,8 +92,15 @@ struct DualArmLinkConfig {
 
 enum class DualArmLinkStatus : std::uint8_t {
   kOk,
-  kBadIiwaConfig,  // validate(iiwa::SessionConfig) failed
+  kBadIiwaConfig,  // validate(iiwa::SessionConfig) failed (config_reason() names the setting)
+  kBadLwrConfig,   // validate(lwr4::SessionConfig) failed (likewise)
   kBadPeriod,      // timer_period_ns < 100 us or above 1 s
+  // A time limit shorter than the cell's period (timer_period_ns, which the robot
+  // controllers' periods must equal: check_period()), so that every gap between two
+  // messages would be a lost connection or a fallback cycle:
+  kIiwaLossBelowPeriod,  // iiwa.lost_after_ns < timer_period_ns
+  kLwrLossBelowPeriod,   // lwr.lost_after_ns < timer_period_ns
+  kBadFallback,          // fallback_after_ns negative, or positive and < timer_period_ns
   kIiwaSocket,     // the iiwa's endpoint did not open (see iiwa_endpoint().last_errno())
   kLwrSocket,      // the LWR4's
   kSocketError,    // ppoll or a receive failed while waiting
@@ -152,6 +159,9 @@ class DualArmLink {
 
   // Checks the configuration and binds both endpoints (not in the cycle).
   [[nodiscard]] DualArmLinkStatus open() noexcept;
+  // Why open() refused the configuration, naming the setting: the session's own reason for
+  // kBadIiwaConfig and kBadLwrConfig, to_string(status) otherwise.
+  [[nodiscard]] const char* config_reason(DualArmLinkStatus status) const noexcept;
 
   // Waits for the next cycle, answering the non-driving robot's messages meanwhile.
   [[nodiscard]] DualArmLinkStatus wait_cycle(CycleTick& tick) noexcept;

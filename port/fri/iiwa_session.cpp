@@ -41,7 +41,7 @@ ConfigStatus validate(const SessionConfig& config) noexcept {
     if (!std::isfinite(config.max_torque[k]) || config.max_torque[k] < 0.0) return ConfigStatus::kBadTorque;
   }
   if (!std::isfinite(config.max_step) || !(config.max_step > 0.0)) return ConfigStatus::kBadStep;
-  if (config.lost_after_periods < 1) return ConfigStatus::kBadLossPeriods;
+  if (config.lost_after_ns <= 0) return ConfigStatus::kBadLossTime;
   const auto bad_names = [](const std::array<const char*, kMaxBooleanIos>& names) {
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (names[i] == nullptr) continue;
@@ -62,7 +62,7 @@ const char* to_string(ConfigStatus status) noexcept {
     case ConfigStatus::kBadLimits: return "joint limits not finite or lower above upper";
     case ConfigStatus::kBadStep: return "max_step not finite or not positive";
     case ConfigStatus::kBadTorque: return "max_torque not finite or negative";
-    case ConfigStatus::kBadLossPeriods: return "lost_after_periods below 1";
+    case ConfigStatus::kBadLossTime: return "lost_after_ns not positive";
     case ConfigStatus::kBadIoName: return "an IO name is empty, longer than 64 bytes, or given twice";
   }
   return "unknown";
@@ -398,10 +398,7 @@ void Session::add_mode_fields(MessageCommandData& data) const noexcept {
 
 bool Session::connection_lost(std::int64_t now_ns) const noexcept {
   if (!received_) return true;
-  constexpr std::int64_t kNsPerMs = 1'000'000;
-  const std::int64_t limit_ns =
-      static_cast<std::int64_t>(config_.lost_after_periods) * static_cast<std::int64_t>(send_period_ms_) * kNsPerMs;
-  return now_ns - last_receive_ns_ > limit_ns;
+  return now_ns - last_receive_ns_ > config_.lost_after_ns;
 }
 
 }  // namespace concerto::fri::iiwa

@@ -44,9 +44,11 @@ struct SessionConfig {
   double max_step = 0.002;
   // Nm, |jointTorque| sent in TORQUE mode; a larger torque is clamped and counted.
   JointArray max_torque{};
-  // No monitoring message for this many send periods is a lost connection (the
-  // controller's sendPeriod, 1 ms until the first message says otherwise).
-  int lost_after_periods = 3;
+  // ns without an accepted monitoring message that make a lost connection: a time, whatever
+  // the controller's sendPeriod (3 ms: three periods of the paper's 1 ms cell; set it for a
+  // slower controller: DualArmLink refuses one shorter than the cell's period, at which
+  // every gap between two messages would be a loss).
+  std::int64_t lost_after_ns = 3'000'000;
   // Boolean IOs of the Sunrise project's FRI IO configuration the client exchanges, by
   // name (nullptr: none): outputs are written in every COMMANDING_ACTIVE reply (the only
   // state in which the controller takes IO writes) whose message lists them as boolean
@@ -60,7 +62,7 @@ enum class ConfigStatus : std::uint8_t {
   kBadLimits,  // a limit not finite, or lower_limit > upper_limit
   kBadStep,    // max_step not finite or not > 0
   kBadTorque,  // max_torque not finite or negative
-  kBadLossPeriods,  // lost_after_periods < 1
+  kBadLossTime,  // lost_after_ns not positive
   kBadIoName,       // an IO name empty, longer than kMaxNameLength, or the same name twice
 };
 
@@ -176,7 +178,7 @@ class Session {
     return session_state_ == SessionState::kCommandingActive && robot_ready_;
   }
 
-  // No accepted monitoring message for lost_after_periods send periods (or none yet).
+  // No accepted monitoring message for more than lost_after_ns (or none yet).
   [[nodiscard]] bool connection_lost(std::int64_t now_ns) const noexcept;
 
   [[nodiscard]] bool received() const noexcept { return received_; }

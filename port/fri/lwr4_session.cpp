@@ -5,6 +5,28 @@
 
 namespace concerto::fri::lwr4 {
 
+ConfigStatus validate(const SessionConfig& config) noexcept {
+  for (std::size_t k = 0; k < config.lower_limit.size(); ++k) {
+    if (!std::isfinite(config.lower_limit[k]) || !std::isfinite(config.upper_limit[k]) ||
+        config.lower_limit[k] > config.upper_limit[k]) {
+      return ConfigStatus::kBadLimits;
+    }
+  }
+  if (!std::isfinite(config.max_step) || !(config.max_step > 0.0)) return ConfigStatus::kBadStep;
+  if (config.lost_after_ns <= 0) return ConfigStatus::kBadLossTime;
+  return ConfigStatus::kOk;
+}
+
+const char* to_string(ConfigStatus status) noexcept {
+  switch (status) {
+    case ConfigStatus::kOk: return "ok";
+    case ConfigStatus::kBadLimits: return "joint limits not finite or lower above upper";
+    case ConfigStatus::kBadStep: return "max_step not finite or not positive";
+    case ConfigStatus::kBadLossTime: return "lost_after_ns not positive";
+  }
+  return "unknown";
+}
+
 void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept {
   if (received_) {
     // A little behind is a duplicate or a reordered datagram, unless the KRC was silent for
@@ -36,14 +58,14 @@ void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept
   received_ = true;
   // A period the KRC could send at (1 ms .. 1 s); anything else keeps the last one.
   const double period_s = m.desired_measurement_period;
-  if (period_s >= 1e-3 && period_s <= 1.0) period_ns_ = told_measurement_period_ns_ = std::llround(period_s * 1e9);
+  if (period_s >= 1e-3 && period_s <= 1.0) told_measurement_period_ns_ = std::llround(period_s * 1e9);
   const double command_period_s = m.desired_command_period;
   if (command_period_s >= 1e-3 && command_period_s <= 1.0) told_command_period_ns_ = std::llround(command_period_s * 1e9);
 }
 
 bool Session::connection_lost(std::int64_t now_ns) const noexcept {
   if (!received_) return true;
-  return now_ns - joint_state_.stamp_ns > static_cast<std::int64_t>(config_.lost_after_periods) * period_ns_;
+  return now_ns - joint_state_.stamp_ns > config_.lost_after_ns;
 }
 
 ReplyNote Session::make_reply(const JointCommand<kJoints>& desired, Command& out) noexcept {

@@ -17,10 +17,22 @@ struct SessionConfig {
   std::array<double, kJoints> lower_limit{};  // rad, the joint-limit guard
   std::array<double, kJoints> upper_limit{};  // rad
   double max_step = 0.002;                    // rad per reply; a larger step is clamped and counted
-  // No accepted measurement for this many of the KRC's periods (desiredMsrSampleTime of the
-  // last one) is a lost connection.
-  int lost_after_periods = 3;
+  // ns without an accepted measurement that make a lost connection: a time, whatever the
+  // KRC's desiredMsrSampleTime (3 ms: three periods of the paper's 1 ms cell; set it for a
+  // slower KRC: DualArmLink refuses one shorter than the cell's period).
+  std::int64_t lost_after_ns = 3'000'000;
 };
+
+enum class ConfigStatus : std::uint8_t {
+  kOk,
+  kBadLimits,    // a limit not finite, or lower_limit > upper_limit
+  kBadStep,      // max_step not finite or not > 0
+  kBadLossTime,  // lost_after_ns not positive
+};
+
+// Checked once at configuration; the session assumes a valid configuration.
+[[nodiscard]] ConfigStatus validate(const SessionConfig& config) noexcept;
+[[nodiscard]] const char* to_string(ConfigStatus status) noexcept;
 
 // What the last reply had to change in the controller's command.
 enum class ReplyNote : std::uint8_t {
@@ -68,7 +80,7 @@ class Session {
   [[nodiscard]] bool accepts_commands() const noexcept { return state_ == State::kCommand && power_ == kAllDrivesPowered; }
   [[nodiscard]] Quality quality() const noexcept { return quality_; }
   [[nodiscard]] bool received() const noexcept { return received_; }
-  // No accepted measurement for lost_after_periods of the KRC's periods (or none yet).
+  // No accepted measurement for more than lost_after_ns (or none yet).
   [[nodiscard]] bool connection_lost(std::int64_t now_ns) const noexcept;
   // The KRC's periods as its last measurement told them (ns; desiredMsrSampleTime, at which
   // it sends and is answered, and desiredCmdSampleTime, at which it takes commands), 0
@@ -97,7 +109,6 @@ class Session {
   std::uint32_t faults_ = 0;
   std::uint16_t krl_in_ = 0;
   std::uint16_t krl_out_ = 0;
-  std::int64_t period_ns_ = 1'000'000;  // desiredMsrSampleTime of the last measurement (1 ms until one says)
   std::int64_t told_measurement_period_ns_ = 0;
   std::int64_t told_command_period_ns_ = 0;
 };

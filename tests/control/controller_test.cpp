@@ -656,7 +656,7 @@ TEST(Controller, EstimatesTheWrenchFromJointTorquesWithItsKinematics) {
   auto& r = cell.controller->robot<0>();
   FlangeWrenchEstimatorSettings settings;
   settings.sample_period_s = 0.001;
-  settings.tare_samples = 5;
+  settings.tare_time_s = 0.005;  // 5 samples
   ASSERT_EQ(r.torque_wrench.configure(settings), FlangeWrenchConfigStatus::kOk);
   r.wrench_from_joint_torques = true;
   FlangeWrenchEstimator<7> reference;

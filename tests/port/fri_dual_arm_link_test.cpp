@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -35,6 +36,9 @@ DualArmLinkConfig link_config() {
   c.iiwa.max_torque.fill(10.0);
   c.lwr.lower_limit.fill(-2.9);
   c.lwr.upper_limit.fill(2.9);
+  // Three of the test controllers' 5 ms periods: the waits below stay inside or go beyond
+  // this silence as each test means to.
+  c.iiwa.lost_after_ns = c.lwr.lost_after_ns = 15'000'000;
   c.clock = CycleClock::kIiwaPackets;
   return c;
 }
@@ -149,6 +153,7 @@ TEST(DualArmLinkBacklog, TheMultiplierPhaseHoldsThroughABacklog) {
   // not due) stay far inside the connection-loss silence, which would start a new count.
   DualArmLinkConfig config = link_config();
   config.fallback_after_ns = 5'000'000;
+  config.iiwa.lost_after_ns = 150'000'000;  // three of its 50 ms periods
   auto link = std::make_unique<DualArmLink>(config);
   ASSERT_EQ(link->open(), DualArmLinkStatus::kOk);
   const std::uint16_t port = link->iiwa_endpoint().bound_port();
@@ -342,6 +347,90 @@ TEST(DualArmLinkPin, AStallOfTheLoopKeepsThePin) {
   EXPECT_EQ(link->iiwa_endpoint().foreign_datagrams(), 6u);
   EXPECT_EQ(link->iiwa_endpoint().pins(), 1u);
   EXPECT_EQ(link->iiwa().resynchronizations(), 0u);
+}
+
+// ---- Time limits are times: refused at open() when they make no sense at the cell's period ---
+
+TEST(DualArmLinkConfig, TimeLimitsShorterThanThePeriodAreRefusedNamingTheSetting) {
+  DualArmLinkConfig config = link_config();
+  config.timer_period_ns = 4'000'000;
+  config.iiwa.lost_after_ns = 3'999'999;
+  {
+    DualArmLink link(config);
+    EXPECT_EQ(link.open(), DualArmLinkStatus::kIiwaLossBelowPeriod);
+    EXPECT_NE(std::string(link.config_reason(DualArmLinkStatus::kIiwaLossBelowPeriod)).find("iiwa.lost_after_ns"),
+              std::string::npos);
+  }
+  config.iiwa.lost_after_ns = 4'000'000;  // one period: a loss at the first message missing
+  config.lwr.lost_after_ns = 3'000'000;   // the sessions' default, below a 4 ms period
+  {
+    DualArmLink link(config);
+    EXPECT_EQ(link.open(), DualArmLinkStatus::kLwrLossBelowPeriod);
+    EXPECT_NE(std::string(to_string(DualArmLinkStatus::kLwrLossBelowPeriod)).find("lwr.lost_after_ns"),
+              std::string::npos);
+  }
+  config.lwr.lost_after_ns = 12'000'000;
+  config.fallback_after_ns = 2'000'000;
+  EXPECT_EQ(DualArmLink(config).open(), DualArmLinkStatus::kBadFallback);
+  config.fallback_after_ns = -1;
+  EXPECT_EQ(DualArmLink(config).open(), DualArmLinkStatus::kBadFallback);
+  EXPECT_NE(std::string(to_string(DualArmLinkStatus::kBadFallback)).find("fallback_after_ns"), std::string::npos);
+  // A session's own setting: the session's reason, which names it.
+  config.fallback_after_ns = 0;
+  config.lwr.lost_after_ns = 0;
+  {
+    DualArmLink link(config);
+    EXPECT_EQ(link.open(), DualArmLinkStatus::kBadLwrConfig);
+    EXPECT_STREQ(link.config_reason(DualArmLinkStatus::kBadLwrConfig), "lost_after_ns not positive");
+  }
+  config.lwr.lost_after_ns = 12'000'000;
+  config.iiwa.lost_after_ns = -4'000'000;
+  {
+    DualArmLink link(config);
+    EXPECT_EQ(link.open(), DualArmLinkStatus::kBadIiwaConfig);
+    EXPECT_STREQ(link.config_reason(DualArmLinkStatus::kBadIiwaConfig), "lost_after_ns not positive");
+  }
+  config.iiwa.lost_after_ns = 4'000'000;
+  EXPECT_EQ(DualArmLink(config).open(), DualArmLinkStatus::kOk);
+}
+
+// The iiwa falls silent: the fallback timer (fallback_after_ns 0: iiwa.lost_after_ns) takes
+// over after the configured 12 ms, not after a count of the iiwa's periods, whether the
+// iiwa sends at 1, 2 or 4 ms; then it goes on ticking. (Counted in periods, as
+// 3 periods were, it would have been 3, 6 and 12 ms.) The iiwa's last message clocks a
+// cycle; the next cycle is the timer's, never before 12 ms of silence; after it, by at most
+// one period plus the host's wake-up latency (real time on a shared machine: the bound
+// asserted above the period is a generous 10 ms, the lower bound is exact).
+TEST(DualArmLinkClock, TheFallbackTimerStartsAfterTheConfiguredSilenceAtEveryPeriod) {
+  constexpr std::int64_t kLostAfter = 12'000'000;
+  constexpr std::int64_t kWakeUpLatency = 10'000'000;
+  for (const std::uint32_t period_ms : {1u, 2u, 4u}) {
+    SCOPED_TRACE(testing::Message() << "iiwa sendPeriod " << period_ms << " ms");
+    const std::int64_t period = static_cast<std::int64_t>(period_ms) * 1'000'000;
+    DualArmLinkConfig config = link_config();
+    config.timer_period_ns = period;
+    config.iiwa.lost_after_ns = config.lwr.lost_after_ns = kLostAfter;
+    auto link = std::make_unique<DualArmLink>(config);
+    ASSERT_EQ(link->open(), DualArmLinkStatus::kOk);
+    const std::uint16_t port = link->iiwa_endpoint().bound_port();
+    Peer sunrise;
+    sunrise.send_to(port, iiwa_message(7, SessionState::kMonitoringReady, 1, period_ms));
+    CycleTick heard;
+    cycle(*link, &heard);
+    ASSERT_FALSE(heard.timer_driven);  // the message's own cycle
+    ASSERT_EQ(link->cycle_period_ns(), period);
+    CycleTick fallback;
+    cycle(*link, &fallback);
+    EXPECT_TRUE(fallback.timer_driven);
+    const std::int64_t silence = fallback.now_ns - link->iiwa().joint_state().stamp_ns;
+    EXPECT_GE(silence, kLostAfter);
+    EXPECT_LE(silence, kLostAfter + period + kWakeUpLatency);
+    EXPECT_TRUE(link->iiwa().connection_lost(fallback.now_ns + 1));
+    CycleTick next;
+    cycle(*link, &next);
+    EXPECT_TRUE(next.timer_driven);  // and it goes on ticking while the iiwa is silent
+    EXPECT_EQ(link->counters().timer_cycles, 2u);
+  }
 }
 
 }  // namespace

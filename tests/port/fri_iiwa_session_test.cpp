@@ -638,7 +638,7 @@ TEST(IiwaSession, MalformedDatagramsAreCountedAndChangeNothing) {
 // After the connection-loss silence the controller may have restarted, counting anew: a
 // counter a few behind the last one is a new session, not a reordered datagram.
 TEST(IiwaSession, AfterTheLossSilenceACounterBehindStartsANewSession) {
-  iiwa::Session s(config());  // lost after 3 periods of 1 ms
+  iiwa::Session s(config());  // lost after the default 3 ms
   CommandMessage reply;
   ASSERT_EQ(feed(s, monitoring(40, SessionState::kMonitoringReady), 10 * kMs), iiwa::MessageNote::kReplyDue);
   EXPECT_EQ(feed(s, monitoring(38, SessionState::kMonitoringReady), 12 * kMs), iiwa::MessageNote::kStale);
@@ -661,13 +661,15 @@ TEST(IiwaSession, AfterTheLossSilenceACounterBehindStartsANewSession) {
   EXPECT_EQ(p.resynchronizations(), 0u);
 }
 
-TEST(IiwaSession, ConnectionLossAfterTheConfiguredSendPeriods) {
-  iiwa::Session s(config());  // lost after 3 periods
+TEST(IiwaSession, ConnectionLossAfterTheConfiguredTime) {
+  iiwa::SessionConfig c = config();
+  c.lost_after_ns = 15 * kMs;
+  iiwa::Session s(c);
   EXPECT_TRUE(s.connection_lost(0));  // nothing received yet
   ASSERT_EQ(feed(s, monitoring(1, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 1, 5), 100 * kMs),
             iiwa::MessageNote::kReplyDue);
   EXPECT_FALSE(s.connection_lost(100 * kMs));
-  EXPECT_FALSE(s.connection_lost(115 * kMs));  // 3 periods of 5 ms: not yet
+  EXPECT_FALSE(s.connection_lost(115 * kMs));  // 15 ms: not yet
   EXPECT_TRUE(s.connection_lost(115 * kMs + 1));
   // Stale or malformed datagrams do not count as the controller being there.
   EXPECT_EQ(feed(s, monitoring(1, SessionState::kMonitoringReady), 114 * kMs), iiwa::MessageNote::kStale);
@@ -676,6 +678,41 @@ TEST(IiwaSession, ConnectionLossAfterTheConfiguredSendPeriods) {
   ASSERT_EQ(feed(s, monitoring(2, SessionState::kMonitoringReady, ClientCommandMode::kPosition, 1, 5), 130 * kMs),
             iiwa::MessageNote::kReplyDue);
   EXPECT_FALSE(s.connection_lost(131 * kMs));
+}
+
+// The loss limit is a time, not a count of the controller's send periods: the same 10 ms
+// at a sendPeriod of 1, 2 and 4 ms (and 4 ms x receiveMultiplier 2). A client that checks
+// at each of its periods after the last message declares the loss at the first check past
+// 10 ms: within one period of the configured time, whatever the period. (Counted in
+// periods, 10 ms would have been 10, 20 and 40 ms.)
+TEST(IiwaSession, LossFollowsTheConfiguredTimeAtEveryPeriod) {
+  constexpr std::int64_t kLostAfter = 10 * kMs;
+  struct Clock {
+    std::uint32_t send_period_ms;
+    std::uint32_t multiplier;
+  };
+  for (const Clock clock : {Clock{1, 1}, Clock{2, 1}, Clock{4, 1}, Clock{4, 2}}) {
+    SCOPED_TRACE(testing::Message() << "sendPeriod " << clock.send_period_ms << " ms x " << clock.multiplier);
+    iiwa::SessionConfig c = config();
+    c.lost_after_ns = kLostAfter;
+    iiwa::Session s(c);
+    const std::int64_t period = static_cast<std::int64_t>(clock.send_period_ms) * kMs;
+    std::int64_t last = 0;
+    for (std::uint32_t k = 0; k < 20; ++k) {  // 20 messages on the controller's clock, then silence
+      last = 50 * kMs + static_cast<std::int64_t>(k) * period;
+      (void)feed(s, monitoring(k + 1, SessionState::kMonitoringReady, ClientCommandMode::kPosition, clock.multiplier,
+                               clock.send_period_ms),
+                 last);
+      ASSERT_FALSE(s.connection_lost(last + period)) << "message " << k;  // the next is not late yet
+    }
+    ASSERT_EQ(s.send_period_ms(), clock.send_period_ms);
+    EXPECT_FALSE(s.connection_lost(last + kLostAfter));
+    EXPECT_TRUE(s.connection_lost(last + kLostAfter + 1));
+    std::int64_t declared = last;
+    while (!s.connection_lost(declared)) declared += period;  // the client's checks, one a period
+    EXPECT_GT(declared - last, kLostAfter);
+    EXPECT_LE(declared - last, kLostAfter + period);
+  }
 }
 
 // ---- Seeded random sessions: the invariants hold whatever the controller does --------------
@@ -758,8 +795,13 @@ TEST(IiwaSessionConfig, ValidatesEveryField) {
   c.max_torque[6] = -1.0;
   EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadTorque);
   c = config();
-  c.lost_after_periods = 0;
-  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadLossPeriods);
+  c.lost_after_ns = 0;
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadLossTime);
+  c.lost_after_ns = -1;
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kBadLossTime);
+  EXPECT_STREQ(to_string(iiwa::ConfigStatus::kBadLossTime), "lost_after_ns not positive");
+  c.lost_after_ns = 1;
+  EXPECT_EQ(validate(c), iiwa::ConfigStatus::kOk);
   EXPECT_STREQ(to_string(iiwa::ConfigStatus::kBadStep), "max_step not finite or not positive");
   c = config();
   c.boolean_outputs[0] = "";

@@ -54,6 +54,7 @@ UdpStatus open_loopback(UdpEndpoint& endpoint) {
 struct ClientOptions {
   int nan_every = 0;        // every n-th commanding reply asks for a NaN (0: never)
   int reverse_after = 0;    // after this many commanding replies the target steps back (0: never)
+  std::int64_t lost_after_ns = 15'000'000;  // the session's loss limit: three of the usual 5 ms periods
 };
 
 // What the client saw: its loss events (when it declared the connection lost, and when it
@@ -76,7 +77,7 @@ class Client {
     c.upper_limit.fill(2.9);
     c.max_step = kMaxStep;
     c.max_torque.fill(20.0);
-    c.lost_after_periods = 3;
+    c.lost_after_ns = options.lost_after_ns;
     session_ = std::make_unique<iiwa::Session>(c);
   }
 
@@ -101,7 +102,7 @@ class Client {
       const std::int64_t period_ns = static_cast<std::int64_t>(s.send_period_ms()) * 1'000'000;
       std::int64_t timeout_ns = period_ns;
       if (s.received() && !lost) {
-        const std::int64_t deadline = s.joint_state().stamp_ns + 3 * period_ns;
+        const std::int64_t deadline = s.joint_state().stamp_ns + options_.lost_after_ns;
         timeout_ns = std::min(period_ns, deadline - monotonic_ns());
       }
       const int timeout_ms = static_cast<int>(std::max<std::int64_t>(1, (timeout_ns + 999'999) / 1'000'000));
@@ -240,9 +241,10 @@ void expect_no_violation(const SimulatedSunriseReport& r) {
 }
 
 TEST(IiwaSimulation, ACleanSessionWalksEveryStateAndReachesTheTarget) {
-  Client client(ClientOptions{});
+  ClientOptions options;
+  options.lost_after_ns = 30'000'000;  // three of the 10 ms periods, far above a busy machine's jitter
+  Client client(options);
   SimulatedSunrise sim;
-  // 10 ms: three periods (the loss threshold) are 30 ms, far above a busy machine's jitter.
   connect(client, sim, sim_config(10, {10, 10, 10, 170, 10}));
   std::int64_t walk_end_ns = 0;
   const SimulatedSunriseReport r = run_session(client, sim, &walk_end_ns);

@@ -166,12 +166,14 @@ TEST(FriLwr4Session, LeavingCommandModeRestartsFromTheMirror) {
   EXPECT_NEAR(reply.joint_position[0], 0.99, 1e-6);
 }
 
-// The connection is lost after 3 of the KRC's periods (desiredMsrSampleTime) without an
-// accepted measurement; after that silence a restarted KRC's counter, even a few behind the
-// last one, starts anew.
-TEST(FriLwr4Session, LossAfterThreePeriodsThenAnyCounterStartsAnew) {
+// The connection is lost after lost_after_ns (here 15 ms, at a 5 ms desiredMsrSampleTime)
+// without an accepted measurement; after that silence a restarted KRC's counter, even a few
+// behind the last one, starts anew.
+TEST(FriLwr4Session, LossAfterTheConfiguredTimeThenAnyCounterStartsAnew) {
   constexpr std::int64_t kMs = 1'000'000;
-  Session s(config());
+  SessionConfig c = config();
+  c.lost_after_ns = 15 * kMs;
+  Session s(c);
   EXPECT_TRUE(s.connection_lost(0));  // nothing yet
   Measurement m = measurement(300, State::kMonitor);
   m.desired_measurement_period = 0.005F;
@@ -190,7 +192,64 @@ TEST(FriLwr4Session, LossAfterThreePeriodsThenAnyCounterStartsAnew) {
   m.desired_measurement_period = 7.0F;  // not a period a KRC sends at: the last one kept
   m.header.send_sequence = 299;
   s.on_measurement(m, 121 * kMs);
-  EXPECT_TRUE(s.connection_lost(137 * kMs));
+  EXPECT_EQ(s.measurement_period_ns(), 5 * kMs);
+  EXPECT_FALSE(s.connection_lost(136 * kMs));
+  EXPECT_TRUE(s.connection_lost(136 * kMs + 1));
+}
+
+// The loss limit is a time, not a count of the KRC's periods: the same 10 ms at a
+// desiredMsrSampleTime of 1, 2 and 4 ms. A remote side that checks at each of its periods
+// after the last measurement declares the loss at the first check past 10 ms: within one
+// period of the configured time. (Counted in periods it would have been 10, 20 and 40 ms.)
+TEST(FriLwr4Session, LossFollowsTheConfiguredTimeAtEveryPeriod) {
+  constexpr std::int64_t kMs = 1'000'000;
+  constexpr std::int64_t kLostAfter = 10 * kMs;
+  for (const int period_ms : {1, 2, 4}) {
+    SCOPED_TRACE(testing::Message() << "desiredMsrSampleTime " << period_ms << " ms");
+    SessionConfig c = config();
+    c.lost_after_ns = kLostAfter;
+    Session s(c);
+    const std::int64_t period = period_ms * kMs;
+    std::int64_t last = 0;
+    for (int k = 0; k < 20; ++k) {
+      Measurement m = measurement(static_cast<std::uint16_t>(k + 1), State::kMonitor);
+      m.desired_measurement_period = m.desired_command_period = static_cast<float>(period_ms) * 1e-3F;
+      last = 50 * kMs + k * period;
+      s.on_measurement(m, last);
+      ASSERT_TRUE(s.reply_due());
+      ASSERT_FALSE(s.connection_lost(last + period)) << "measurement " << k;
+    }
+    ASSERT_EQ(s.measurement_period_ns(), period);
+    EXPECT_FALSE(s.connection_lost(last + kLostAfter));
+    EXPECT_TRUE(s.connection_lost(last + kLostAfter + 1));
+    std::int64_t declared = last;
+    while (!s.connection_lost(declared)) declared += period;
+    EXPECT_GT(declared - last, kLostAfter);
+    EXPECT_LE(declared - last, kLostAfter + period);
+  }
+}
+
+TEST(FriLwr4SessionConfig, ValidatesEveryField) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(validate(config()), ConfigStatus::kOk);
+  SessionConfig c = config();
+  c.lower_limit[2] = 2.5;  // above its upper limit
+  EXPECT_EQ(validate(c), ConfigStatus::kBadLimits);
+  c = config();
+  c.upper_limit[6] = kNaN;
+  EXPECT_EQ(validate(c), ConfigStatus::kBadLimits);
+  c = config();
+  c.max_step = 0.0;
+  EXPECT_EQ(validate(c), ConfigStatus::kBadStep);
+  c.max_step = kNaN;
+  EXPECT_EQ(validate(c), ConfigStatus::kBadStep);
+  c = config();
+  c.lost_after_ns = 0;
+  EXPECT_EQ(validate(c), ConfigStatus::kBadLossTime);
+  c.lost_after_ns = -5;
+  EXPECT_EQ(validate(c), ConfigStatus::kBadLossTime);
+  EXPECT_STREQ(to_string(ConfigStatus::kBadLossTime), "lost_after_ns not positive");
+  EXPECT_EQ(validate(SessionConfig{}), ConfigStatus::kOk);  // the defaults are valid
 }
 
 }  // namespace

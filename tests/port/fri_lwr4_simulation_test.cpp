@@ -4,7 +4,7 @@
 // in its own thread, clocked by the KRC's packets, commanding a 0.3 rad step the session
 // must turn into steps of at most 2 mrad. With 10 % loss, bursts of 5 lost, duplicates,
 // reordering, delay, garbled datagrams and a stranger: no contract violation, no jump, every
-// burst declared a lost connection within 3 periods (before the packets return), and
+// burst declared a lost connection 15 ms (3 periods) after the last measurement (before the packets return), and
 // recovery after it. The KRC's own checks are shown to catch broken remote sides, and to be
 // no stricter than a real KRC: a remote side written the way Stanford's FRILibrary behaves
 // shows no violation, only observations; late replies are late, not missing.
@@ -32,7 +32,6 @@ namespace {
 
 constexpr double kMaxStep = 0.002;   // rad per reply: the session's guard and the KRC's limit check
 constexpr double kTargetStep = 0.3;  // rad on joint 0, asked for at once
-constexpr int kLostAfterPeriods = 3;
 
 using JointArray = std::array<double, kJoints>;
 
@@ -67,6 +66,7 @@ JointArray start_mirror() {
 struct ClientOptions {
   int nan_every = 0;      // every n-th command-mode reply asks for a NaN (0: never)
   int reverse_after = 0;  // after this many command-mode replies the target goes back to the start (0: never)
+  std::int64_t lost_after_ns = 15'000'000;  // the loss limit (the session's and the loop's): 3 of the usual 5 ms periods
 };
 
 struct ClientLog {
@@ -79,16 +79,17 @@ struct ClientLog {
 };
 
 // The loop a board runner would run: wait for the next measurement (at most until the loss
-// deadline, 3 periods after the last one accepted), feed the session, answer at once.
+// deadline, lost_after_ns after the last one accepted), feed the session, answer at once.
 class Client {
  public:
-  explicit Client(const ClientOptions& options) : options_(options), session_(session_config()) {}
+  explicit Client(const ClientOptions& options) : options_(options), session_(session_config(options)) {}
 
-  static SessionConfig session_config() {
+  static SessionConfig session_config(const ClientOptions& options) {
     SessionConfig c;
     c.lower_limit.fill(-2.9);
     c.upper_limit.fill(2.9);
     c.max_step = kMaxStep;
+    c.lost_after_ns = options.lost_after_ns;
     return c;
   }
 
@@ -113,7 +114,7 @@ class Client {
     while (!stop.load()) {
       std::int64_t timeout_ns = period_ns;
       if (session_.received() && !lost) {
-        timeout_ns = std::min(period_ns, session_.joint_state().stamp_ns + kLostAfterPeriods * period_ns - monotonic_ns());
+        timeout_ns = std::min(period_ns, session_.joint_state().stamp_ns + options_.lost_after_ns - monotonic_ns());
       }
       const int timeout_ms = static_cast<int>(std::max<std::int64_t>(1, (timeout_ns + 999'999) / 1'000'000));
       std::size_t size = 0;
@@ -134,7 +135,7 @@ class Client {
           }
         }
       }
-      if (!lost && session_.received() && now - session_.joint_state().stamp_ns >= kLostAfterPeriods * period_ns) {
+      if (!lost && session_.received() && now - session_.joint_state().stamp_ns >= options_.lost_after_ns) {
         lost = true;
         log_.lost_at_ns.push_back(now);
         log_.last_heard_ns.push_back(session_.joint_state().stamp_ns);
@@ -249,7 +250,7 @@ TEST(SimulatedKrcModel, TheQualityRampsByOneLevelPerRampStep) {
 // duplicate or an older datagram is not used and not answered; the wrap at 2^16 and a KRC
 // that restarts its counter are followed.
 TEST(FriLwr4Session, IgnoresDuplicateAndReorderedMeasurements) {
-  Session s(Client::session_config());
+  Session s(Client::session_config(ClientOptions{}));
   Measurement m;
   m.state = State::kMonitor;
   m.power = 0x7f;
@@ -281,7 +282,9 @@ TEST(FriLwr4Session, IgnoresDuplicateAndReorderedMeasurements) {
 }
 
 TEST(Lwr4Simulation, ACleanSessionRampsCommandsAndReachesTheTarget) {
-  Client client(ClientOptions{});
+  ClientOptions options;
+  options.lost_after_ns = 30'000'000;  // three of the 10 ms periods
+  Client client(options);
   SimulatedKrc krc;
   // 10 ms: a reply counts missing one period after it was due, and three periods (the loss
   // threshold) are 30 ms, far above a busy machine's jitter; the exact counts below hold.
@@ -372,7 +375,7 @@ TEST(Lwr4Simulation, SurvivesLossBurstsDuplicatesReorderingDelayGarbageAndAStran
   // Every burst of 5 lost (6 periods of silence) was declared a lost connection 3 periods
   // after the last measurement heard, before the packets came back, and the loop recovered.
   const ClientLog& log = client.log();
-  const double period_ms = 5.0;
+  const double lost_after_ms = static_cast<double>(options.lost_after_ns) * 1e-6;
   double worst_ms = 0.0;
   double best_ms = 1e9;
   for (std::uint32_t b = 0; b < std::min<std::uint32_t>(r.bursts, SimulatedKrcReport::kMaxBursts); ++b) {
@@ -397,7 +400,7 @@ TEST(Lwr4Simulation, SurvivesLossBurstsDuplicatesReorderingDelayGarbageAndAStran
   // (printed above: 15.3..16 ms when idle, up to ~25 ms seen under load), so the bound
   // asserted is the one that matters: declared before the packets came back (the
   // detection window above, 6 periods).
-  EXPECT_GE(best_ms, kLostAfterPeriods * period_ms);
+  EXPECT_GE(best_ms, lost_after_ms);
 }
 
 // A remote side that answers without the session: how it departs from concerto's decides

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <utility>
 
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
@@ -72,9 +73,10 @@ Vector7 joint_torques(const ChainKinematics<7>& k, const Vector6& w_flange) {
 
 Vector6 as_vector(const Wrench& w) { return w.vector(); }
 
+// A tare of `tare_samples` samples at the period: tare_time_s = tare_samples x period_s.
 FlangeWrenchEstimatorSettings settings(int tare_samples = 1, double cutoff_hz = 10.0, double period_s = 0.005) {
   FlangeWrenchEstimatorSettings s;
-  s.tare_samples = tare_samples;
+  s.tare_time_s = tare_samples * period_s;
   s.cutoff_hz = cutoff_hz;
   s.sample_period_s = period_s;
   return s;
@@ -88,8 +90,23 @@ TEST(FlangeWrenchEstimator, ConfigurationIsValidated) {
   s.damping = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(e.configure(s), FlangeWrenchConfigStatus::kBadDamping);
   s = {};
-  s.tare_samples = 0;
-  EXPECT_EQ(e.configure(s), FlangeWrenchConfigStatus::kBadTareSamples);
+  for (const double bad : {0.0, -0.1, 0.0049, std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity()}) {
+    s.tare_time_s = bad;  // not finite, or shorter than one 5 ms sample: no sample to average
+    EXPECT_EQ(e.configure(s), FlangeWrenchConfigStatus::kBadTareTime) << bad;
+  }
+  EXPECT_STREQ(to_string(FlangeWrenchConfigStatus::kBadTareTime),
+               "tare_time_s not finite, shorter than one sample_period_s, or more than 2^31 - 1 samples");
+  s.tare_time_s = 1e8;  // 2e10 samples: beyond the count
+  EXPECT_EQ(e.configure(s), FlangeWrenchConfigStatus::kBadTareTime);
+  s.tare_time_s = 0.005;  // one period: one sample
+  ASSERT_EQ(e.configure(s), FlangeWrenchConfigStatus::kOk);
+  EXPECT_EQ(e.tare_sample_count(), 1);
+  s = {};  // the defaults: 0.5 s at 5 ms, the 100 samples of before
+  ASSERT_EQ(e.configure(s), FlangeWrenchConfigStatus::kOk);
+  EXPECT_EQ(e.tare_sample_count(), 100);
+  s.sample_period_s = std::numeric_limits<double>::quiet_NaN();  // the period is checked before the tare that needs it
+  EXPECT_EQ(e.configure(s), FlangeWrenchConfigStatus::kBadPeriod);
   s = {};
   s.cutoff_hz = -1.0;
   EXPECT_EQ(e.configure(s), FlangeWrenchConfigStatus::kBadCutoff);
@@ -232,6 +249,63 @@ TEST(FlangeWrenchEstimator, TheTareRemovesAConstantJointTorqueBias) {
   e.retare();
   EXPECT_FALSE(e.tared());
   EXPECT_EQ(e.update(bias, k.flange_jacobian(), k.flange().rotation, 0).status, FlangeWrenchStatus::kTaring);
+}
+
+// The tare is a time, not a sample count: 0.1 s averaged at a sample period of 1, 2 and 4 ms
+// (100, 50 and 25 samples), and at 3 ms, which does not divide it, the fewest samples that
+// cover it (34: 102 ms; 33 would be 99 ms). Each sample's torques differ, so the bias is the
+// mean of exactly the samples of the tare: the first estimate comes at the first sample after
+// tare_time_s (rounded up to the period), and the bias is the mean of all before it.
+// (Counted in samples, as tare_samples = 100 was, the tare would have spanned 0.1, 0.2,
+// 0.4 and 0.3 s.)
+TEST(FlangeWrenchEstimator, TheTareSpansTheConfiguredTimeAtEverySamplePeriod) {
+  ChainKinematics<7> k = iiwa();
+  Vector7 q;
+  q << 0.3, 0.6, -0.2, -1.2, 0.4, 0.9, 0.1;
+  k.update(q);
+  constexpr double kTareTime = 0.1;  // s
+  for (const double period : {0.001, 0.002, 0.004, 0.003}) {
+    SCOPED_TRACE(testing::Message() << "sample period " << period << " s");
+    FlangeWrenchEstimatorSettings s;
+    s.tare_time_s = kTareTime;
+    s.sample_period_s = period;
+    Estimator e;
+    ASSERT_EQ(e.configure(s), FlangeWrenchConfigStatus::kOk);
+    const auto period_ns = static_cast<std::int64_t>(std::llround(period * 1e9));
+    Vector7 sum = Vector7::Zero();
+    int samples = 0;
+    std::int64_t first_estimate_ns = -1;
+    for (int n = 0; n < 200 && first_estimate_ns < 0; ++n) {
+      Vector7 tau;
+      for (int j = 0; j < 7; ++j) tau[j] = 0.5 + 0.01 * n + 0.1 * j;  // a drift: only the right samples give the mean
+      const FlangeWrenchEstimate r = e.update(tau, k.flange_jacobian(), k.flange().rotation, n * period_ns);
+      if (r.status == FlangeWrenchStatus::kOk) {
+        first_estimate_ns = r.wrench.stamp_ns;
+      } else {
+        ASSERT_EQ(r.status, FlangeWrenchStatus::kTaring);
+        sum += tau;
+        ++samples;
+      }
+    }
+    ASSERT_GE(first_estimate_ns, 0) << "never tared";
+    // The samples at 0, T, ..., (N - 1) T: a span of N T, at least the configured time and
+    // less than one period more.
+    const double span = static_cast<double>(first_estimate_ns) * 1e-9;
+    EXPECT_GE(span, kTareTime - 1e-12);
+    EXPECT_LT(span, kTareTime + period);
+    EXPECT_EQ(samples, e.tare_sample_count());
+    EXPECT_EQ(samples, e.tare_samples_seen());
+    EXPECT_LE((e.bias() - sum / samples).norm(), 1e-12);
+  }
+  // The counts, stated: 0.1 s / T where T divides it, rounded up where it does not.
+  for (const auto& [period, count] : {std::pair{0.001, 100}, std::pair{0.002, 50}, std::pair{0.004, 25}, std::pair{0.003, 34}}) {
+    FlangeWrenchEstimatorSettings s;
+    s.tare_time_s = kTareTime;
+    s.sample_period_s = period;
+    Estimator e;
+    ASSERT_EQ(e.configure(s), FlangeWrenchConfigStatus::kOk);
+    EXPECT_EQ(e.tare_sample_count(), count) << period;
+  }
 }
 
 // The low-pass: a step of W at the first sample after the tare gives, at the k-th sample,

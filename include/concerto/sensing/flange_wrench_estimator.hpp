@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -14,8 +15,9 @@
 namespace concerto {
 
 // Estimation, per sample (all allocation-free, noexcept, O(n) plus one 6 x 6 Cholesky):
-//  1. tau = tau_ext - tau_bias (N m), with tau_bias the mean of the first `tare_samples`
-//     finite samples, taken while the robot is at rest and nothing touches it (sensor
+//  1. tau = tau_ext - tau_bias (N m), with tau_bias the mean of the finite samples of the
+//     first `tare_time_s` (the fewest samples N whose periods cover it, N T >= tare_time_s:
+//     a time, whatever the period), taken while the robot is at rest and nothing touches it (sensor
 //     offsets and the error of the robot's own dynamic model are what the mean removes;
 //     the estimator cannot see a push during the tare, so the caller must ensure rest);
 //  2. W_base = argmin |J' W - tau|^2 + lambda^2 |W|^2 = (J J' + lambda^2 I)^-1 J tau, with
@@ -41,7 +43,9 @@ namespace concerto {
 // columns' linear part, 1 for the angular part, so lambda is "a lever arm in m" for forces.
 struct FlangeWrenchEstimatorSettings {
   double damping = 0.005;          // lambda, see above; > 0 and finite
-  int tare_samples = 100;          // finite samples averaged for the bias, >= 1
+  // s of finite samples averaged for the bias, at least one sample_period_s (0.5 s: the 100
+  // samples of the 5 ms default period; 0.1 s is the 100 samples of a 1 ms cycle).
+  double tare_time_s = 0.5;
   double cutoff_hz = 10.0;         // low-pass cutoff f_c (Hz), > 0 and finite
   double sample_period_s = 0.005;  // T, the period update() is called at (s), > 0 and finite
 };
@@ -49,7 +53,7 @@ struct FlangeWrenchEstimatorSettings {
 enum class FlangeWrenchConfigStatus : std::uint8_t {
   kOk,
   kBadDamping,      // damping not finite or not > 0 (0 would make J J' singular at a singularity)
-  kBadTareSamples,  // tare_samples < 1
+  kBadTareTime,     // tare_time_s not finite, below sample_period_s, or above 2^31 - 1 samples
   kBadCutoff,       // cutoff_hz not finite or not > 0
   kBadPeriod,       // sample_period_s not finite or not > 0
 };
@@ -58,7 +62,8 @@ enum class FlangeWrenchConfigStatus : std::uint8_t {
   switch (s) {
     case FlangeWrenchConfigStatus::kOk: return "ok";
     case FlangeWrenchConfigStatus::kBadDamping: return "damping not finite or not positive";
-    case FlangeWrenchConfigStatus::kBadTareSamples: return "tare_samples below 1";
+    case FlangeWrenchConfigStatus::kBadTareTime:
+      return "tare_time_s not finite, shorter than one sample_period_s, or more than 2^31 - 1 samples";
     case FlangeWrenchConfigStatus::kBadCutoff: return "cutoff_hz not finite or not positive";
     case FlangeWrenchConfigStatus::kBadPeriod: return "sample_period_s not finite or not positive";
   }
@@ -103,9 +108,15 @@ class FlangeWrenchEstimator {
   [[nodiscard]] FlangeWrenchConfigStatus configure(const FlangeWrenchEstimatorSettings& s) noexcept {
     configured_ = false;
     if (!std::isfinite(s.damping) || !(s.damping > 0.0)) return FlangeWrenchConfigStatus::kBadDamping;
-    if (s.tare_samples < 1) return FlangeWrenchConfigStatus::kBadTareSamples;
     if (!std::isfinite(s.cutoff_hz) || !(s.cutoff_hz > 0.0)) return FlangeWrenchConfigStatus::kBadCutoff;
     if (!std::isfinite(s.sample_period_s) || !(s.sample_period_s > 0.0)) return FlangeWrenchConfigStatus::kBadPeriod;
+    // The tare needs the period: checked after it.
+    if (!std::isfinite(s.tare_time_s) || !(s.tare_time_s >= s.sample_period_s)) return FlangeWrenchConfigStatus::kBadTareTime;
+    // N T >= tare_time_s, with a relative 1e-9 for the quotient's rounding (0.1 / 0.001 is
+    // 100.00000000000001 in double: 100 samples, not 101).
+    const double samples = std::ceil(s.tare_time_s / s.sample_period_s * (1.0 - 1e-9));
+    if (samples > static_cast<double>(std::numeric_limits<int>::max())) return FlangeWrenchConfigStatus::kBadTareTime;
+    tare_samples_ = static_cast<int>(samples);
     settings_ = s;
     alpha_ = 1.0 - std::exp(-2.0 * kPi * s.cutoff_hz * s.sample_period_s);
     configured_ = true;
@@ -113,8 +124,8 @@ class FlangeWrenchEstimator {
     return FlangeWrenchConfigStatus::kOk;
   }
 
-  // Forgets the bias and the filter state: the next tare_samples finite samples (robot at
-  // rest) are averaged again.
+  // Forgets the bias and the filter state: the next tare_sample_count() finite samples
+  // (tare_time_s; robot at rest) are averaged again.
   void retare() noexcept {
     bias_sum_.setZero();
     bias_.setZero();
@@ -148,8 +159,8 @@ class FlangeWrenchEstimator {
     }
     if (!tared()) {
       bias_sum_ += tau_ext;
-      if (++tare_count_ == settings_.tare_samples) {
-        bias_ = bias_sum_ / static_cast<double>(settings_.tare_samples);
+      if (++tare_count_ == tare_samples_) {
+        bias_ = bias_sum_ / static_cast<double>(tare_samples_);
         filtered_.setZero();  // at rest: the tared wrench is zero, the filter starts there
       }
       out.status = FlangeWrenchStatus::kTaring;
@@ -193,7 +204,10 @@ class FlangeWrenchEstimator {
   }
 
   [[nodiscard]] bool configured() const noexcept { return configured_; }
-  [[nodiscard]] bool tared() const noexcept { return configured_ && tare_count_ >= settings_.tare_samples; }
+  [[nodiscard]] bool tared() const noexcept { return configured_ && tare_count_ >= tare_samples_; }
+  // The samples the tare averages (tare_time_s over sample_period_s, rounded up), and those
+  // it has taken so far.
+  [[nodiscard]] int tare_sample_count() const noexcept { return tare_samples_; }
   [[nodiscard]] int tare_samples_seen() const noexcept { return tare_count_; }
   // The joint-torque bias removed from every sample (N m), zero until tared.
   [[nodiscard]] const JointVector& bias() const noexcept { return bias_; }
@@ -207,6 +221,7 @@ class FlangeWrenchEstimator {
   FlangeWrenchEstimatorSettings settings_;
   bool configured_ = false;
   double alpha_ = 1.0;
+  int tare_samples_ = 1;  // from tare_time_s and sample_period_s at configure()
   int tare_count_ = 0;
   JointVector bias_sum_ = JointVector::Zero();
   JointVector bias_ = JointVector::Zero();

@@ -82,6 +82,7 @@ int main() {
   sc.upper_limit.fill(2.9);
   sc.max_step = kMaxStep;
   sc.max_torque.fill(20.0);
+  sc.lost_after_ns = 15'000'000;  // three of the controller's 5 ms periods (a time, ns)
   auto session = std::make_unique<iiwa::Session>(sc);
   if (validate(sc) != iiwa::ConfigStatus::kOk) return 1;
 
