@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "fri/session_config_check.hpp"
+
 namespace concerto::fri::iiwa {
 namespace {
 
@@ -33,15 +35,12 @@ bool robot_ready(const MonitoringMessage& m) noexcept {
 }  // namespace
 
 ConfigStatus validate(const SessionConfig& config) noexcept {
+  if (!valid_joint_limits(config.lower_limit, config.upper_limit)) return ConfigStatus::kBadLimits;
   for (std::size_t k = 0; k < kIiwaJointCount; ++k) {
-    if (!std::isfinite(config.lower_limit[k]) || !std::isfinite(config.upper_limit[k]) ||
-        config.lower_limit[k] > config.upper_limit[k]) {
-      return ConfigStatus::kBadLimits;
-    }
     if (!std::isfinite(config.max_torque[k]) || config.max_torque[k] < 0.0) return ConfigStatus::kBadTorque;
   }
-  if (!std::isfinite(config.max_step) || !(config.max_step > 0.0)) return ConfigStatus::kBadStep;
-  if (config.lost_after_ns <= 0) return ConfigStatus::kBadLossTime;
+  if (!valid_step(config.max_step)) return ConfigStatus::kBadStep;
+  if (!valid_loss_time(config.lost_after_ns)) return ConfigStatus::kBadLossTime;
   const auto bad_names = [](const std::array<const char*, kMaxBooleanIos>& names) {
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (names[i] == nullptr) continue;
@@ -59,10 +58,10 @@ ConfigStatus validate(const SessionConfig& config) noexcept {
 const char* to_string(ConfigStatus status) noexcept {
   switch (status) {
     case ConfigStatus::kOk: return "ok";
-    case ConfigStatus::kBadLimits: return "joint limits not finite or lower above upper";
-    case ConfigStatus::kBadStep: return "max_step not finite or not positive";
+    case ConfigStatus::kBadLimits: return kBadLimitsReason;
+    case ConfigStatus::kBadStep: return kBadStepReason;
     case ConfigStatus::kBadTorque: return "max_torque not finite or negative";
-    case ConfigStatus::kBadLossTime: return "lost_after_ns not positive";
+    case ConfigStatus::kBadLossTime: return kBadLossTimeReason;
     case ConfigStatus::kBadIoName: return "an IO name is empty, longer than 64 bytes, or given twice";
   }
   return "unknown";

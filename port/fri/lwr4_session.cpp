@@ -1,28 +1,25 @@
 #include "fri/lwr4_session.hpp"
 
+#include "fri/session_config_check.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace concerto::fri::lwr4 {
 
 ConfigStatus validate(const SessionConfig& config) noexcept {
-  for (std::size_t k = 0; k < config.lower_limit.size(); ++k) {
-    if (!std::isfinite(config.lower_limit[k]) || !std::isfinite(config.upper_limit[k]) ||
-        config.lower_limit[k] > config.upper_limit[k]) {
-      return ConfigStatus::kBadLimits;
-    }
-  }
-  if (!std::isfinite(config.max_step) || !(config.max_step > 0.0)) return ConfigStatus::kBadStep;
-  if (config.lost_after_ns <= 0) return ConfigStatus::kBadLossTime;
+  if (!valid_joint_limits(config.lower_limit, config.upper_limit)) return ConfigStatus::kBadLimits;
+  if (!valid_step(config.max_step)) return ConfigStatus::kBadStep;
+  if (!valid_loss_time(config.lost_after_ns)) return ConfigStatus::kBadLossTime;
   return ConfigStatus::kOk;
 }
 
 const char* to_string(ConfigStatus status) noexcept {
   switch (status) {
     case ConfigStatus::kOk: return "ok";
-    case ConfigStatus::kBadLimits: return "joint limits not finite or lower above upper";
-    case ConfigStatus::kBadStep: return "max_step not finite or not positive";
-    case ConfigStatus::kBadLossTime: return "lost_after_ns not positive";
+    case ConfigStatus::kBadLimits: return kBadLimitsReason;
+    case ConfigStatus::kBadStep: return kBadStepReason;
+    case ConfigStatus::kBadLossTime: return kBadLossTimeReason;
   }
   return "unknown";
 }
