@@ -60,6 +60,20 @@ TEST(DualArmLink, RejectsBadConfigurationsWithAReason) {
   EXPECT_EQ(fri::DualArmLink(config).open(), fri::DualArmLinkStatus::kOk);
 }
 
+// A time limit that makes no sense at the cell's period is refused at start, before any
+// controller is started, the reason naming the setting: a connection-loss limit of 3 ms
+// (the sessions' own default, three periods at 1 ms) against --period-ms 4.
+TEST(FriAssembly, RefusesALossLimitShorterThanThePeriodNamingIt) {
+  FriAssemblyOptions options;
+  options.period_ms = 4;
+  options.lost_after_ns = 3'000'000;
+  FriAssembly run(options);
+  const char* reason = "";
+  EXPECT_FALSE(run.start(reason));
+  EXPECT_EQ(run.link_status(), fri::DualArmLinkStatus::kIiwaLossBelowPeriod);
+  EXPECT_NE(std::string(reason).find("iiwa.lost_after_ns"), std::string::npos) << reason;
+}
+
 // The iiwa's approach and its pre-pick through the first push, over FRI: the timing of the
 // in-process simulation, the push absorbed by the admittance through the estimated wrench,
 // every reply within both controllers' contracts, no allocation in the cycle.
