@@ -20,10 +20,10 @@ AssemblySimulation::AssemblySimulation(const AssemblyOptions& options)
       dt_(static_cast<double>(options.period_ns) / 1e9),
       arms_{Arm{AssemblyArm(robots::kKukaIiwa14, cell::iiwa_base(), cell::iiwa_home(), 1.4, cell::iiwa_task()),
                 WrenchSensor(options.seed * 2 + 1, (Vector6() << 0.8, -0.5, 1.1, 0.02, -0.03, 0.01).finished(), 0.5, 0.02),
-                WrenchTare(static_cast<int>(std::lround(kTareTime / dt_)))},
+                WrenchTare(kTareTime, dt_)},
             Arm{AssemblyArm(robots::kKukaLwr4, cell::lwr_base(), cell::lwr_home(), 1.9, cell::lwr_task()),
                 WrenchSensor(options.seed * 2 + 2, (Vector6() << -0.6, 0.9, -0.7, -0.01, 0.02, 0.03).finished(), 0.5, 0.02),
-                WrenchTare(static_cast<int>(std::lround(kTareTime / dt_)))}},
+                WrenchTare(kTareTime, dt_)}},
       push_(pre_pick_pushes()),
       recorder_(push_, dt_) {
   control::ControllerParameters parameters;

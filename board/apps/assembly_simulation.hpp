@@ -53,7 +53,7 @@ class AssemblySimulation {
   struct Arm {
     AssemblyArm world;
     WrenchSensor sensor;
-    WrenchTare tare{100};  // 100 ms of resting readings (the count set for the period)
+    WrenchTare tare;  // 100 ms of resting readings (kTareTime, at the simulation's step)
   };
 
   template <int kArm>

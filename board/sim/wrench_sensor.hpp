@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "concerto/core/samples_covering.hpp"
+
 namespace concerto::board {
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
@@ -31,12 +33,14 @@ class WrenchSensor {
   std::normal_distribution<double> torque_noise_;
 };
 
-// The bias estimate: the mean of the first `samples` readings (robot at rest, nothing
+// The bias estimate: the mean of the readings of the first tare_time_s (the fewest samples
+// at sample_period_s that cover it: a time, whatever the period; robot at rest, nothing
 // touching it), subtracted from every reading after. Until then the reading is reported
-// as not yet usable.
+// as not yet usable. Both in s, finite, tare_time_s >= sample_period_s > 0.
 class WrenchTare {
  public:
-  explicit WrenchTare(int samples) noexcept : samples_(samples) {}
+  WrenchTare(double tare_time_s, double sample_period_s) noexcept
+      : samples_(static_cast<int>(samples_covering(tare_time_s, sample_period_s))) {}
 
   // The tared reading; `ready` false while the bias is still being estimated.
   [[nodiscard]] Vector6 apply(const Vector6& reading, bool& ready) noexcept {

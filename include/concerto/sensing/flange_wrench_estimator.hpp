@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "concerto/core/samples_covering.hpp"
 #include "concerto/port/wrench.hpp"
 
 namespace concerto {
@@ -112,9 +113,7 @@ class FlangeWrenchEstimator {
     if (!std::isfinite(s.sample_period_s) || !(s.sample_period_s > 0.0)) return FlangeWrenchConfigStatus::kBadPeriod;
     // The tare needs the period: checked after it.
     if (!std::isfinite(s.tare_time_s) || !(s.tare_time_s >= s.sample_period_s)) return FlangeWrenchConfigStatus::kBadTareTime;
-    // N T >= tare_time_s, with a relative 1e-9 for the quotient's rounding (0.1 / 0.001 is
-    // 100.00000000000001 in double: 100 samples, not 101).
-    const double samples = std::ceil(s.tare_time_s / s.sample_period_s * (1.0 - 1e-9));
+    const double samples = samples_covering(s.tare_time_s, s.sample_period_s);  // N T >= tare_time_s
     if (samples > static_cast<double>(std::numeric_limits<int>::max())) return FlangeWrenchConfigStatus::kBadTareTime;
     tare_samples_ = static_cast<int>(samples);
     settings_ = s;
