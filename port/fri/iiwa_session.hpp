@@ -62,7 +62,7 @@ enum class ConfigStatus : std::uint8_t {
   kBadLimits,  // a limit not finite, or lower_limit > upper_limit
   kBadStep,    // max_step not finite or not > 0
   kBadTorque,  // max_torque not finite or negative
-  kBadLossTime,  // lost_after_ns not positive
+  kBadLossTime,     // lost_after_ns not positive
   kBadIoName,       // an IO name empty, longer than kMaxNameLength, or the same name twice
 };
 

@@ -18,9 +18,10 @@ namespace concerto {
 // Estimation, per sample (all allocation-free, noexcept, O(n) plus one 6 x 6 Cholesky):
 //  1. tau = tau_ext - tau_bias (N m), with tau_bias the mean of the finite samples of the
 //     first `tare_time_s` (the fewest samples N whose periods cover it, N T >= tare_time_s:
-//     a time, whatever the period), taken while the robot is at rest and nothing touches it (sensor
-//     offsets and the error of the robot's own dynamic model are what the mean removes;
-//     the estimator cannot see a push during the tare, so the caller must ensure rest);
+//     a time, whatever the period), taken while the robot is at rest and nothing touches
+//     it (sensor offsets and the error of the robot's own dynamic model are what the mean
+//     removes; the estimator cannot see a push during the tare, so the caller must ensure
+//     rest);
 //  2. W_base = argmin |J' W - tau|^2 + lambda^2 |W|^2 = (J J' + lambda^2 I)^-1 J tau, with
 //     J the 6 x n flange Jacobian [v; w] (v of the flange origin, both in base coordinates),
 //     so W_base = [F; tau] is the wrench at the flange origin in base coordinates;
@@ -112,7 +113,9 @@ class FlangeWrenchEstimator {
     if (!std::isfinite(s.cutoff_hz) || !(s.cutoff_hz > 0.0)) return FlangeWrenchConfigStatus::kBadCutoff;
     if (!std::isfinite(s.sample_period_s) || !(s.sample_period_s > 0.0)) return FlangeWrenchConfigStatus::kBadPeriod;
     // The tare needs the period: checked after it.
-    if (!std::isfinite(s.tare_time_s) || !(s.tare_time_s >= s.sample_period_s)) return FlangeWrenchConfigStatus::kBadTareTime;
+    if (!std::isfinite(s.tare_time_s) || !(s.tare_time_s >= s.sample_period_s)) {
+      return FlangeWrenchConfigStatus::kBadTareTime;
+    }
     const double samples = samples_covering(s.tare_time_s, s.sample_period_s);  // N T >= tare_time_s
     if (samples > static_cast<double>(std::numeric_limits<int>::max())) return FlangeWrenchConfigStatus::kBadTareTime;
     tare_samples_ = static_cast<int>(samples);
