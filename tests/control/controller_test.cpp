@@ -661,7 +661,7 @@ TEST(Controller, EstimatesTheWrenchFromJointTorquesWithItsKinematics) {
   const auto& state = cell.controller->robot_control_state<0>();
   FlangeWrenchEstimatorSettings settings;
   settings.sample_period_s = 0.001;
-  settings.tare_samples = 5;
+  settings.tare_time_s = 0.005;  // 5 samples
   ASSERT_EQ(cell.controller->set_wrench_from_joint_torques<0>(settings), FlangeWrenchConfigStatus::kOk);
   ASSERT_TRUE(state.wrench_from_joint_torques);
   FlangeWrenchEstimator<7> reference;
@@ -720,7 +720,8 @@ TEST(Controller, InvalidTorqueWrenchSettingsCommandNothing) {
     EXPECT_EQ(cell.controller->robot_output<0>().command.mode, CommandMode::kNone) << k;
   }
   settings.damping = 0.005;
-  settings.tare_samples = 3;
+  settings.sample_period_s = 0.001;
+  settings.tare_time_s = 0.003;  // 3 samples
   ASSERT_EQ(cell.controller->set_wrench_from_joint_torques<0>(settings), FlangeWrenchConfigStatus::kOk);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(cell.step().status, control::CycleStatus::kNotStarted) << "taring, " << k;
   EXPECT_EQ(cell.step().status, control::CycleStatus::kOk) << "valid settings: commanded once tared";
