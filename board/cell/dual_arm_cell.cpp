@@ -25,9 +25,14 @@ void set_limits(const SerialChain<kSegments>& chain, task::JointLimits<7>& limit
   limits.acceleration_max.setConstant(10.0);  // rad/s^2
 }
 
+// The cell's tasks are flange poses (ArmTask): each Cartesian skill moves the flange, not
+// the TCP its tool sets, and reads the wrench about the flange (WrenchReference::kFlange).
+constexpr skill::ControlPoint kArmControlPoint = skill::ControlPoint::kFlange;
+
 template <class G, class Chi>
 void configure_motion(Motion<G, Chi>& m, const Eigen::Vector3d& target, double speed) {
   m.parameters.target = flange_at(target);
+  m.parameters.control_point = kArmControlPoint;
   m.parameters.limits = {speed, kMotionAcceleration, 0.5, 1.0};
   m.parameters.level = kSkillLevel;
   m.weights = kProgressingSkillWeights;
@@ -57,6 +62,7 @@ void configure_arm(Region& region, const ArmTask& task) {
   guarded.parameters.expected_distance = 0.05;  // m: the tip starts 5 cm above the entry
   guarded.parameters.max_distance = 0.08;
   guarded.parameters.level = kSkillLevel;
+  guarded.parameters.control_point = kArmControlPoint;
   guarded.weights = kProgressingSkillWeights;
   auto& insert = region.template skill<Insert>();
   insert.parameters.axis = -Eigen::Vector3d::UnitZ();
@@ -64,6 +70,7 @@ void configure_arm(Region& region, const ArmTask& task) {
   insert.parameters.desired_force = 10.0;  // N
   insert.parameters.nominal_speed = 0.01;  // m/s
   insert.parameters.level = kSkillLevel;
+  insert.parameters.control_point = kArmControlPoint;
   insert.weights = kProgressingSkillWeights;
 }
 
@@ -106,6 +113,7 @@ void configure(Controller& controller) {
   pre_pick.second.parameters.linear_gain = 0.0025;  // (m/s)/N: 25 N gives 6.25 cm/s
   pre_pick.second.parameters.angular_gain = 0.05;   // (rad/s)/(N m)
   pre_pick.second.parameters.level = kSkillLevel;
+  pre_pick.second.parameters.control_point = kArmControlPoint;  // the flange yields to the flange wrench
   pre_pick.second.weights = kProgressingSkillWeights;
   pre_pick.activation = expr::norm(expr::input<expr::Vector3, kIiwaWrench>());
   pre_pick.alpha = kPushAlpha;

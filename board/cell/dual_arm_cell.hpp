@@ -68,14 +68,19 @@ inline constexpr double kToolLength = 0.12;
 inline constexpr double kToolRadius = 0.05;
 inline constexpr double kForearmRadius = 0.07;
 // Both arms' TCP (ChainModel::set_tool): the tool tip, kToolLength along flange z, the
-// flange's axes. The skills' targets stay flange poses (ArmTask).
+// flange's axes; the collision capsules reach it (expr::tool<G>()). The skills' targets stay
+// flange poses (ArmTask): every Cartesian skill of the cell has its control point configured
+// to the flange (skill::ControlPoint::kFlange, configure()), as the paper specifies them.
 inline Frame tool_in_flange() noexcept {
   Frame tool;
   tool.origin = Eigen::Vector3d(0.0, 0.0, kToolLength);
   return tool;
 }
 
-// Flange positions of each arm's task (the tool keeps its start orientation throughout).
+// Flange positions of each arm's task (the tool keeps its start orientation throughout):
+// the cell's motions, guarded approaches, insertions and admittance act on the flange
+// (ControlPoint::kFlange), consistent with its wrench read about the flange origin
+// (WrenchReference::kFlange), so the golden trace holds with the tool set.
 struct ArmTask {
   Eigen::Vector3d approach;     // end of the approach: a staging pose near the shared area
   Eigen::Vector3d grasp;        // the flange at the rotor, fingers around it
@@ -145,7 +150,8 @@ template <class G>
 struct RetreatFromHere {
   template <class Skill, class Ctx, class Io>
   static void on_entry(Skill& motion, Ctx& ctx, Io&) noexcept {
-    motion.parameters.target = ctx.template kinematics<G>().flange();
+    // The pose of the point the motion moves (the flange, configure()).
+    motion.parameters.target = skill::control_pose(ctx.template kinematics<G>(), motion.parameters.control_point);
     motion.parameters.target.origin.z() += kRetreatHeight;
   }
 };

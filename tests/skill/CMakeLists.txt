@@ -18,3 +18,5 @@ concerto_add_test(concerto_skill_coupled_motions_test coupled_motions_test.cpp)
 # in a controller cycle.
 concerto_add_test(concerto_skill_keep_height_test keep_height_test.cpp)
 target_compile_definitions(concerto_skill_keep_height_test PRIVATE CONCERTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The skills' control point with a tool set: the TCP by default, the flange when configured.
+concerto_add_test(concerto_skill_control_point_test control_point_test.cpp)

@@ -1,6 +1,5 @@
-// GuardedMotion (Type II): the flange moves along a direction until the measured force
-// against the motion exceeds a threshold (a contact event); its progress is never observed,
-// only estimated from the time travelled.
+// GuardedMotion (Type II): the control point (TCP or flange) moves along a direction until
+// the force against the motion exceeds a threshold (contact); progress estimated from time.
 #pragma once
 
 #include <algorithm>
@@ -8,6 +7,7 @@
 #include <utility>
 
 #include "concerto/expr.hpp"
+#include "concerto/skill/control_point.hpp"
 #include "concerto/skill/skill_type.hpp"
 #include "concerto/task/monitor.hpp"
 #include "concerto/task/position_constraint.hpp"
@@ -22,29 +22,34 @@ struct GuardedMotionParameters {
   double max_distance = 0.1;        // m: the target stops advancing here if no contact comes
   double task_gain = 4.0;           // K, 1/s
   int level = 1;
+  // The point that travels and stops: the TCP (the flange while no tool is set), or the flange.
+  ControlPoint control_point = ControlPoint::kTcp;
 };
 
 struct ContactEvent {};
 
-// Task rows (6, weight w_t): the flange on a target sliding from its pose at activation
-// along the direction at the speed, PositionConstraint with gain K (the target's rate fed
-// forward):  P(t) = (R0, p0 + clamp(t - t0, 0, t_stop) speed n),
+// Task rows (6, weight w_t): the control point c (parameters.control_point, read on
+// activation) on a target sliding from its pose at activation along the direction at the
+// speed, PositionConstraint with gain K (the target's rate fed forward):
+//   P(t) = (R0, p0 + clamp(t - t0, 0, t_stop) speed n),
 // so the motion is position-controlled, as a position-controlled KUKA finds a surface. The contact monitor watches
 // -n' F_meas (the environment's force against the motion, from input slot kWrenchSlot,
-// base coordinates) above the threshold; on contact the target becomes the flange's pose.
+// base coordinates) above the threshold; on contact the target becomes c's pose. The force
+// is the same about any point: only the motion depends on c.
 // Progress estimate: s = min(1, speed (t - t0) / expected_distance), set to 1 on contact.
 template <class G, int kWrenchSlot>
 class GuardedMotion {
-  static_assert(G::kIsRobot, "concerto: GuardedMotion moves the flange of a JointGroup");
+  static_assert(G::kIsRobot, "concerto: GuardedMotion moves a point of a JointGroup (its TCP or flange)");
 
  public:
   static constexpr SkillType kType = SkillType::kII;
 
  private:
-  [[nodiscard]] static auto make_task(const Frame& start, double t0, double t_stop, const Eigen::Vector3d& velocity) noexcept {
+  [[nodiscard]] static auto make_task(ControlPoint point, const Frame& start, double t0, double t_stop,
+                                      const Eigen::Vector3d& velocity) noexcept {
     const auto travelled = expr::clamp(expr::time() - expr::constant(t0), expr::constant(0.0), expr::constant(t_stop));
     return task::position_constraint(
-        expr::flange<G>(),
+        control_frame<G>(point),
         expr::make_frame(expr::constant_rotation(start.rotation), expr::constant(start.origin) + travelled * expr::constant(velocity)),
         1.0);
   }
@@ -52,7 +57,8 @@ class GuardedMotion {
     return task::monitor<ContactEvent>(expr::dot(expr::constant(Eigen::Vector3d(-direction)), expr::input<expr::Vector3, kWrenchSlot>()),
                                        task::MonitorCondition::kAbove, threshold);
   }
-  using Task = decltype(make_task(std::declval<Frame>(), 0.0, 0.0, std::declval<Eigen::Vector3d>()));
+  using Task =
+      decltype(make_task(ControlPoint::kTcp, std::declval<Frame>(), 0.0, 0.0, std::declval<Eigen::Vector3d>()));
   using ContactMonitor = decltype(make_monitor(std::declval<Eigen::Vector3d>(), 0.0));
 
  public:
@@ -64,12 +70,13 @@ class GuardedMotion {
 
   template <class Context>
   void activate(Context& ctx) noexcept {
-    start_ = ctx.template kinematics<G>().flange();
+    point_ = parameters.control_point;
+    start_ = control_pose(ctx.template kinematics<G>(), point_);
     t0_ = ctx.time();
     direction_ = parameters.direction.normalized();
     const double speed = std::max(parameters.speed, 0.0);
     const double t_stop = speed > 0.0 ? parameters.max_distance / speed : 0.0;
-    task_ = make_task(start_, t0_, t_stop, speed * direction_);
+    task_ = make_task(point_, start_, t0_, t_stop, speed * direction_);
     task_.gain = parameters.task_gain;
     monitor_ = make_monitor(direction_, parameters.force_threshold);
     monitor_.activate();
@@ -92,9 +99,9 @@ class GuardedMotion {
     contact_fired_ = monitor_.update(ctx);
     if (contact_fired_ && !contact_) {
       contact_ = true;
-      // Stop where the flange is, not where the target got to (any lag behind the target
-      // would otherwise be pressed into the surface).
-      task_ = make_task(ctx.template kinematics<G>().flange(), 0.0, 0.0, Eigen::Vector3d::Zero());
+      // Stop where the control point is, not where the target got to (any lag behind the
+      // target would otherwise be pressed into the surface).
+      task_ = make_task(point_, control_pose(ctx.template kinematics<G>(), point_), 0.0, 0.0, Eigen::Vector3d::Zero());
       task_.gain = parameters.task_gain;
     }
     const double previous = estimate_;
@@ -112,12 +119,15 @@ class GuardedMotion {
   // True in the cycle whose step() saw the contact force cross the threshold.
   [[nodiscard]] bool contact_event() const noexcept { return contact_fired_; }
   [[nodiscard]] double contact_force() const noexcept { return monitor_.value(); }  // -n' F_meas, N
+  // The point that travels since the last activation.
+  [[nodiscard]] ControlPoint control_point() const noexcept { return point_; }
 
  private:
+  ControlPoint point_ = ControlPoint::kTcp;
   Frame start_{};
   double t0_ = 0.0;
   Eigen::Vector3d direction_ = -Eigen::Vector3d::UnitZ();
-  Task task_ = make_task(Frame{}, 0.0, 0.0, Eigen::Vector3d::Zero());
+  Task task_ = make_task(ControlPoint::kTcp, Frame{}, 0.0, 0.0, Eigen::Vector3d::Zero());
   ContactMonitor monitor_ = make_monitor(-Eigen::Vector3d::UnitZ(), 0.0);
   bool contact_ = false;
   bool contact_fired_ = false;
