@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -14,7 +15,9 @@
 
 #include <Eigen/Core>
 
+#include "concerto/control/configuration_check.hpp"
 #include "concerto/control/configuration_rules.hpp"
+#include "concerto/control/control_point_rule.hpp"
 #include "concerto/control/controlled_robot.hpp"
 #include "concerto/control/controller_parameters.hpp"
 #include "concerto/control/cycle_report.hpp"
@@ -37,7 +40,9 @@ namespace concerto::control {
 //
 // One update(now, io):
 //  0. configuration: until the parameters, the QP settings and every robot's joint limits
-//     pass their checks, nothing is commanded (kNotStarted, kConfigurationInvalid).
+//     pass their checks, and every skill's control point is the point its robot's wrench is
+//     about, nothing is commanded (kNotStarted, kConfigurationInvalid; check_configuration()
+//     says which).
 //  1. inputs: every joint state (and the wrench of a robot whose skills read one) checked
 //     for validity, finiteness and age; a force above max_force or a torque above
 //     max_torque is a spike; a reading that moved further since the last one than its joint
@@ -141,6 +146,22 @@ class Controller {
   // The last cycle's QP (e.g. to write it in the solver's text format) and its solution.
   [[nodiscard]] const Problem& problem() const noexcept { return problem_; }
   [[nodiscard]] const Solver& solver() const noexcept { return solver_; }
+  // Configuration (not RT): what keeps the controller from starting, kOk when nothing does.
+  // Every cycle before the start checks it; once started, the configuration is not re-read.
+  [[nodiscard]] ConfigurationCheck check_configuration() const noexcept {
+    if (!parameters_valid_) return ConfigurationCheck::kInvalidParameters;
+    if (settings_.check() != qp::QpSettingsCheck::kOk) return ConfigurationCheck::kInvalidQpSettings;
+    bool limits_ok = true;
+    std::array<WrenchReference, kRobots> about{};
+    for_each_robot([&]<int I>(const auto& r) {
+      limits_ok = limits_ok && r.limits.check() == task::JointLimitsCheck::kOk;
+      about[static_cast<std::size_t>(I)] = r.wrench_compensation.settings().about;
+    });
+    if (!limits_ok) return ConfigurationCheck::kInvalidJointLimits;
+    if (!machine_control_points_agree<Robots...>(machine_, about))
+      return ConfigurationCheck::kControlPointDiffersFromWrenchReference;
+    return ConfigurationCheck::kOk;
+  }
   // The next solve starts cold (no working set kept): for the latency tool's worst case.
   void reset_warm_start() noexcept { solver_.reset(); }
   // Parameters: published by a non-RT thread, taken at the start of a cycle.
@@ -240,6 +261,12 @@ class Controller {
       (f.template operator()<static_cast<int>(I)>(std::get<I>(channels_)), ...);
     }(std::index_sequence_for<Robots...>{});
   }
+  template <class F>
+  void for_each_robot(F&& f) const noexcept {
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+      (f.template operator()<static_cast<int>(I)>(std::get<I>(channels_)), ...);
+    }(std::index_sequence_for<Robots...>{});
+  }
 
   // Every group of the space gets its columns in storage order: robots' joints and
   // feature variables alike.
@@ -262,11 +289,7 @@ class Controller {
     parameters_valid_ = true;
   }
 
-  [[nodiscard]] bool configuration_valid() noexcept {
-    bool ok = parameters_valid_ && settings_.check() == qp::QpSettingsCheck::kOk;
-    for_each_robot([&]<int I>(auto& r) { ok = ok && r.limits.check() == task::JointLimitsCheck::kOk; });
-    return ok;
-  }
+  [[nodiscard]] bool configuration_valid() const noexcept { return check_configuration() == ConfigurationCheck::kOk; }
 
   // Input validation: a fault bit per kind of bad input (none when all are usable).
   std::uint32_t validate_inputs(std::int64_t now_ns) noexcept {

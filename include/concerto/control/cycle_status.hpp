@@ -27,7 +27,9 @@ enum FaultBit : std::uint32_t {
   kOverrunLimit = 1u << 6,       // latched: too many cycles in a row over the compute budget
   kCapacity = 1u << 7,           // latched: the rows did not fit the QP (a configuration error)
   kMeasurementJump = 1u << 8,    // latched: a joint's reading moved further than the joint can between two samples
-  kConfigurationInvalid = 1u << 9,  // not started: the parameters, the QP settings or a robot's joint limits fail their check
+  kConfigurationInvalid = 1u << 9,  // not started: the parameters, the QP settings or a robot's joint limits fail their
+                                    // check, or a skill's control point is not its robot's wrench reference
+                                    // (Controller::check_configuration() says which)
 };
 inline constexpr std::uint32_t kLatchedFaults = kJointStateInvalid | kWrenchInvalid | kWrenchLimit | kBeyondHardLimit |
                                                 kFallbackLimit | kOverrunLimit | kCapacity | kMeasurementJump;

@@ -118,6 +118,14 @@ class Machine<Regions<R...>, Couplings<C...>, Always<A...>> {
     return result;
   }
 
+  // Calls f(skill) on every skill the machine can run (SkillTypes' order: the always-active
+  // ones, then each region's states'), active or not: for configuration checks.
+  template <class F>
+  void for_each_skill(F&& f) const noexcept {
+    std::apply([&](const auto&... a) { (f(a), ...); }, always_);
+    std::apply([&](const auto&... r) { (r.for_each_skill(f), ...); }, regions_);
+  }
+
   // Activates the always-active skills and enters every region's initial state.
   template <class Context, class Io>
   void start(Context& ctx, Io& io) noexcept {

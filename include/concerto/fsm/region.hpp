@@ -110,6 +110,13 @@ class Region<Initial, StateList<S...>, TransitionTable<T...>> {
     return visit(f, std::index_sequence_for<S...>{});
   }
 
+  // Calls f(skill) on every state's skill, active or not, in state order: for checks of the
+  // configuration over all states before the machine starts (control/control_point_rule.hpp).
+  template <class F>
+  void for_each_skill(F&& f) const noexcept {
+    std::apply([&](const auto&... skill) { (f(skill), ...); }, skills_);
+  }
+
   // After the solve: the active skill's step, and the time in state.
   template <class Context>
   void step(const Context& ctx, double dt) noexcept {
