@@ -29,12 +29,12 @@ namespace {
 using Arm = expr::JointGroup<0, 7>;
 using Chi = expr::FeatureGroup<1, 1>;
 using Space = expr::VariableSpace<Arm, Chi>;
-constexpr int kWrenchSlot = 0;  // context inputs [0, 6): the flange wrench, base coordinates
+constexpr int kWrenchSlot = 0;  // context inputs [0, 6): the wrench at the TCP, base coordinates
 using Context = expr::EvalContext<Space, 6, 4>;
 using Vector7 = Eigen::Matrix<double, 7, 1>;
 
 // ---- numbers of the scenario (m, s, N, rad) --------------------------------------------------
-constexpr double kToolLength = 0.12;      // tool tip below the flange, along flange z
+constexpr double kToolLength = 0.12;      // tool tip (the TCP) along flange z
 constexpr double kToolRadius = 0.05;      // tool capsule, wrist to tool tip
 constexpr double kForearmRadius = 0.07;   // forearm capsule, elbow to wrist
 constexpr double kObstacleRadius = 0.05;  // the static sphere
@@ -43,7 +43,7 @@ constexpr double kSpeed = 0.1;            // m/s along the path
 constexpr double kAcceleration = 0.5;     // m/s^2
 constexpr double kPushDeadband = 3.0;     // N: zeta_0 of the weight scaling
 constexpr double kPushAlpha = 0.2;        // 1/N: w(15 N) = tanh(2.4) = 0.984
-constexpr double kPushForce = 15.0;       // N, along flange x, at the plateau
+constexpr double kPushForce = 15.0;       // N, along flange x at the tool tip, at the plateau
 constexpr int kPushRampStart = 800;       // cycle: ramp up over 100 ms ...
 constexpr int kPushPlateauStart = 900;    // ... plateau 400 ms ...
 constexpr int kPushPlateauEnd = 1300;     // ... ramp down over 100 ms
@@ -55,12 +55,20 @@ Vector7 home() noexcept {
   q << 0.3, 0.6, -0.2, -1.2, 0.4, 0.8, 0.1;
   return q;
 }
-// The path: from the flange at home to kMotionOffset away (base coordinates), turning by
-// kTurn about base z. The obstacle above the forearm's path: kObstacleLift above the middle
+// The tool (ChainModel::set_tool): the TCP at the tool tip, kToolLength along flange z,
+// flange axes. The skills act on it (their default control point) and read the wrench
+// about it (the compensation's default reference).
+Frame tool_in_flange() noexcept {
+  Frame tool;
+  tool.origin = Eigen::Vector3d(0.0, 0.0, kToolLength);
+  return tool;
+}
+// The path: the TCP from its pose at home to kMotionOffset away (base coordinates), turning
+// by kTurn about base z. The obstacle above the forearm's path: kObstacleLift above the middle
 // of the forearm's axis at home, moved by half the path, so that the forearm following the
 // path rigidly would pass kObstacleLift - kForearmRadius - kObstacleRadius = 0.02 m < kMargin
 // from it. The tool is far from it: the arm keeps its gap by moving its elbow in the null
-// space of the flange task, without leaving the task space.
+// space of the TCP's task, without leaving the task space.
 const Eigen::Vector3d kMotionOffset(0.0, -0.25, 0.0);
 constexpr double kTurn = 0.3;           // rad
 constexpr double kObstacleLift = 0.14;  // m, along base z
@@ -80,7 +88,7 @@ using Region = fsm::Region<Move,
                            fsm::TransitionTable<fsm::Transition<fsm::AnyState, fsm::Fault, Safe>,
                                                 fsm::Transition<Move, fsm::Done, Stay>>>;
 
-inline auto tool_tip() noexcept { return expr::apply(expr::flange<Arm>(), Eigen::Vector3d(0.0, 0.0, kToolLength)); }
+inline auto tool_tip() noexcept { return expr::origin(expr::tool<Arm>()); }
 inline auto make_avoidance(const Eigen::Vector3d& centre) noexcept {
   const auto wrist = expr::origin(expr::link_frame<Arm>(5));
   const auto elbow = expr::origin(expr::link_frame<Arm>(3));
@@ -126,8 +134,8 @@ Eigen::Matrix3d rotation_about_z(double angle) noexcept {
   return r;
 }
 
-// The scripted push: force along flange x, a trapezoid in time (smooth enough for the
-// weights not to jump: the tanh weight follows the ramp).
+// The scripted push: force along flange x at the tool tip, a trapezoid in time (smooth
+// enough for the weights not to jump: the tanh weight follows the ramp).
 double push_force(int cycle) noexcept {
   if (cycle < kPushRampStart || cycle >= kPushEnd) return 0.0;
   if (cycle < kPushPlateauStart) return kPushForce * (cycle - kPushRampStart) / double(kPushPlateauStart - kPushRampStart);
@@ -142,16 +150,19 @@ Region& region() noexcept { return controller->machine().region<0>(); }
 bool configure_application() noexcept {
   // The start pose and the obstacle from the kinematics at home (a scratch context).
   Context probe;
-  if (probe.set_chain<Arm>(robots::kKukaIiwa14) != ChainStatus::kOk) return false;
+  if (probe.set_chain<Arm>(robots::kKukaIiwa14) != ChainStatus::kOk ||
+      probe.set_tool<Arm>(tool_in_flange()) != ChainStatus::kOk)
+    return false;
   probe.set_values<Arm>(home());
-  const Frame start = probe.kinematics<Arm>().flange();
+  const Frame start = probe.kinematics<Arm>().tool();  // the TCP at home
   const Eigen::Vector3d elbow = expr::origin(expr::link_frame<Arm>(3)).eval(probe).value;
   const Eigen::Vector3d wrist = expr::origin(expr::link_frame<Arm>(5)).eval(probe).value;
   const Eigen::Vector3d centre = 0.5 * (elbow + wrist) + 0.5 * kMotionOffset + kObstacleLift * Eigen::Vector3d::UnitZ();
 
   controller = new (controller_storage) Controller(control::ControllerParameters{}, Machine(make_avoidance(centre)));
   Controller& c = *controller;
-  if (c.set_chain<0>(robots::kKukaIiwa14) != ChainStatus::kOk) return false;
+  if (c.set_chain<0>(robots::kKukaIiwa14) != ChainStatus::kOk || c.set_tool<0>(tool_in_flange()) != ChainStatus::kOk)
+    return false;
   auto& r = c.robot<0>();
   for (int j = 0; j < 7; ++j) {
     const ChainSegment* s = robots::kKukaIiwa14.joint(j);
@@ -204,8 +215,8 @@ int report_application() noexcept {
     for (int j = 0; j < 7; ++j) std::printf(" %.17g", s.samples[k][j]);
     std::printf("\n");
   }
-  const Frame& flange = controller->context().kinematics<Arm>().flange();
-  const double final_error = (flange.origin - s.target.origin).norm();
+  const Frame& tcp = controller->context().kinematics<Arm>().tool();
+  const double final_error = (tcp.origin - s.target.origin).norm();
   const double chi_plateau = s.chi_at_plateau_end - s.chi_at_plateau_start;
   std::printf("min_distance %.17g\n", s.min_distance);
   std::printf("max_weight %.17g\n", s.max_weight);
@@ -235,7 +246,7 @@ int report_application() noexcept {
   check(chi_plateau < 0.08, "progress stalls under the push");
   // 0.25 m at 0.1 m/s, 0.5 m/s^2: 2.7 s of profile, plus the stall of about 0.5 s.
   check(s.done_cycle > 2700 && s.done_cycle < 3900, "the motion ends after its profile and the stall");
-  check(final_error < 1e-3, "the flange reaches its target");
+  check(final_error < 1e-3, "the TCP reaches its target");
   std::printf("%s (%d failed)\n", failures == 0 ? "scenario PASSED" : "scenario FAILED", failures);
   return failures;
 }
@@ -255,7 +266,8 @@ extern "C" bool concerto_firmware_cycle() noexcept {
   r.measured.valid = true;
   r.measured.stamp_ns = now_ns;
   r.wrench = Wrench{};
-  r.wrench.force.x() = push_force(s.cycle);
+  r.wrench.force.x() = push_force(s.cycle);  // flange axes, about the flange origin: the sensor's
+  r.wrench.torque.y() = kToolLength * push_force(s.cycle);  // (0, 0, L) x (F, 0, 0): the push at the tip
   r.wrench.valid = true;
   r.wrench.stamp_ns = now_ns;
 
