@@ -41,11 +41,11 @@ struct Finished { static constexpr const char* kName = "finished"; };
 struct SafeStop { static constexpr const char* kName = "safe stop"; };
 
 constexpr double kRetreatHeight = 0.05;  // m straight up from wherever the press ended
-// The retreat starts from the pose the press ended in.
+// The retreat starts from the pose the press ended in: the TCP's, the point the motion moves.
 struct RetreatFromHere {
   template <class Skill, class Ctx, class Io>
   static void on_entry(Skill& motion, Ctx& ctx, Io&) noexcept {
-    motion.parameters.target = ctx.template kinematics<Iiwa>().flange();
+    motion.parameters.target = ctx.template kinematics<Iiwa>().tool();
     motion.parameters.target.origin.z() += kRetreatHeight;
   }
 };
@@ -100,12 +100,13 @@ void configure(Controller& controller) {
   // The sensor at the flange, no payload past it; the wrench about the TCP (the default).
   (void)robot.wrench_compensation.configure(WrenchCompensationSettings{});
 
-  Context probe;  // the start pose, from the model
+  Context probe;  // the start pose, from the model: the skills move the TCP (their default)
   (void)probe.set_chain<Iiwa>(robots::kKukaIiwa14);
+  (void)probe.set_tool<Iiwa>(tool_in_flange());
   probe.set_values<Iiwa>(start_configuration());
   auto& region = controller.machine().region<0>();
   Motion& approach = region.skill<Approach>();
-  approach.parameters.target = probe.kinematics<Iiwa>().flange();
+  approach.parameters.target = probe.kinematics<Iiwa>().tool();
   approach.parameters.target.origin.z() -= 0.04;  // the TCP 1 cm above the surface
   approach.weights = {10.0, 1.0};
   region.skill<Retreat>().weights = {10.0, 1.0};

@@ -108,7 +108,7 @@ const Eigen::Vector3d kGravity(0.0, 0.0, -9.81);                           // m/
 // start records it.
 const Eigen::Vector3d kSensorBiasForce(1.2, -0.8, 0.5);   // N
 const Eigen::Vector3d kSensorBiasTorque(0.03, 0.02, -0.01);  // N m
-constexpr double kApproachDrop = 0.15;  // m the approach lowers the flange: the TCP 2.6 cm above the surface
+constexpr double kApproachDrop = 0.15;  // m the approach lowers the TCP: 2.6 cm above the surface
 
 // The pressing (ForceInsertion along -z): it presses into a surface that does not give, so
 // the force row n'v = k_f (F_d - F) and the progress row n'v = v_nom (weights w_f = w_t
@@ -151,14 +151,16 @@ bool configure(Controller& controller, const io::UrdfChainResult& arm) {
   if (robot.wrench_compensation.configure(wrench) != WrenchCompensationConfigStatus::kOk) return false;
   robot.wrench_compensation.request_tare();  // the first cycle's sample: the arm is still and free
 
-  // Each state's parameters. Targets are flange poses, here from the model: the approach
-  // ends kApproachDrop below the tool-down pose.
+  // Each state's parameters. The skills act on the TCP (their default control point, as the
+  // wrench is about it), so targets are TCP poses, here from the model: the approach ends
+  // kApproachDrop below the tool-down pose.
   Context probe;
   (void)probe.set_chain<Arm>(*arm.chain);
+  (void)probe.set_tool<Arm>(tool_in_flange());
   probe.set_values<Arm>(tool_down_configuration());
   auto& region = controller.machine().region<0>();
   WeightScaledApproach& approach = region.skill<Approach>();
-  approach.first.parameters.target = probe.kinematics<Arm>().flange();
+  approach.first.parameters.target = probe.kinematics<Arm>().tool();
   approach.first.parameters.target.origin.z() -= kApproachDrop;
   approach.first.parameters.limits = {0.1, 0.5, 0.5, 1.0};  // m/s, m/s^2, rad/s, rad/s^2
   approach.first.weights = {10.0, 1.0};
