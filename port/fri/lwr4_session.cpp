@@ -1,9 +1,28 @@
 #include "fri/lwr4_session.hpp"
 
+#include "fri/session_config_check.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace concerto::fri::lwr4 {
+
+ConfigStatus validate(const SessionConfig& config) noexcept {
+  if (!valid_joint_limits(config.lower_limit, config.upper_limit)) return ConfigStatus::kBadLimits;
+  if (!valid_step(config.max_step)) return ConfigStatus::kBadStep;
+  if (!valid_loss_time(config.lost_after_ns)) return ConfigStatus::kBadLossTime;
+  return ConfigStatus::kOk;
+}
+
+const char* to_string(ConfigStatus status) noexcept {
+  switch (status) {
+    case ConfigStatus::kOk: return "ok";
+    case ConfigStatus::kBadLimits: return kBadLimitsReason;
+    case ConfigStatus::kBadStep: return kBadStepReason;
+    case ConfigStatus::kBadLossTime: return kBadLossTimeReason;
+  }
+  return "unknown";
+}
 
 void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept {
   if (received_) {
@@ -36,14 +55,14 @@ void Session::on_measurement(const Measurement& m, std::int64_t now_ns) noexcept
   received_ = true;
   // A period the KRC could send at (1 ms .. 1 s); anything else keeps the last one.
   const double period_s = m.desired_measurement_period;
-  if (period_s >= 1e-3 && period_s <= 1.0) period_ns_ = told_measurement_period_ns_ = std::llround(period_s * 1e9);
+  if (period_s >= 1e-3 && period_s <= 1.0) told_measurement_period_ns_ = std::llround(period_s * 1e9);
   const double command_period_s = m.desired_command_period;
   if (command_period_s >= 1e-3 && command_period_s <= 1.0) told_command_period_ns_ = std::llround(command_period_s * 1e9);
 }
 
 bool Session::connection_lost(std::int64_t now_ns) const noexcept {
   if (!received_) return true;
-  return now_ns - joint_state_.stamp_ns > static_cast<std::int64_t>(config_.lost_after_periods) * period_ns_;
+  return now_ns - joint_state_.stamp_ns > config_.lost_after_ns;
 }
 
 ReplyNote Session::make_reply(const JointCommand<kJoints>& desired, Command& out) noexcept {
