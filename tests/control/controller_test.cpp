@@ -713,6 +713,7 @@ TEST(Controller, InvalidTorqueWrenchSettingsCommandNothing) {
   FlangeWrenchEstimatorSettings settings;
   settings.damping = 0.0;
   ASSERT_EQ(cell.controller->set_wrench_from_joint_torques<0>(settings), FlangeWrenchConfigStatus::kBadDamping);
+  EXPECT_EQ(cell.controller->check_configuration(), control::ConfigurationCheck::kInvalidTorqueWrenchSettings);
   for (int k = 0; k < 20; ++k) {
     const auto& report = cell.step();
     EXPECT_EQ(report.status, control::CycleStatus::kNotStarted) << k;
@@ -724,6 +725,7 @@ TEST(Controller, InvalidTorqueWrenchSettingsCommandNothing) {
   settings.tare_time_s = 0.003;  // 3 samples
   ASSERT_EQ(cell.controller->set_wrench_from_joint_torques<0>(settings), FlangeWrenchConfigStatus::kOk);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(cell.step().status, control::CycleStatus::kNotStarted) << "taring, " << k;
+  EXPECT_EQ(cell.controller->check_configuration(), control::ConfigurationCheck::kOk);
   EXPECT_EQ(cell.step().status, control::CycleStatus::kOk) << "valid settings: commanded once tared";
   EXPECT_EQ(cell.controller->robot_output<0>().command.mode, CommandMode::kPosition);
 }
