@@ -56,42 +56,66 @@ struct SkillGroupIsInSpace {
 
 namespace detail {
 
-// Check<A, B>::value for every pair A before B of the list.
+// AllOf<Check...>::value instantiates every Check (a rule above) from its own initializer:
+// the only template between the controller's static_assert and a broken rule, so that the
+// rule is the first error within a few lines (GCC prints one line per template between).
+template <class... Check>
+struct AllOf {
+  static constexpr bool value = (Check::value && ... && true);
+};
+
+template <class... L>
+struct JoinChecks;
+template <>
+struct JoinChecks<> {
+  using type = AllOf<>;
+};
+template <class... A>
+struct JoinChecks<AllOf<A...>> {
+  using type = AllOf<A...>;
+};
+template <class... A, class... B, class... Rest>
+struct JoinChecks<AllOf<A...>, AllOf<B...>, Rest...> {
+  using type = typename JoinChecks<AllOf<A..., B...>, Rest...>::type;
+};
+
+// AllOf<Check<A, B>...> for every pair A before B of the list.
 template <template <class, class> class Check, class... R>
 struct EveryPair {
-  static constexpr bool value = true;
+  using type = AllOf<>;
 };
 template <template <class, class> class Check, class First, class... Rest>
 struct EveryPair<Check, First, Rest...> {
-  static constexpr bool value = (Check<First, Rest>::value && ... && true) && EveryPair<Check, Rest...>::value;
+  using type = typename JoinChecks<AllOf<Check<First, Rest>...>, typename EveryPair<Check, Rest...>::type>::type;
 };
 
 template <class Skill, class Groups, class Space>
-struct SkillGroupsAreInSpace;
+struct SkillGroupChecks;
 template <class Skill, class... G, class Space>
-struct SkillGroupsAreInSpace<Skill, expr::GroupList<G...>, Space> {
-  static constexpr bool value = (SkillGroupIsInSpace<Skill, G, Space>::value && ... && true);
+struct SkillGroupChecks<Skill, expr::GroupList<G...>, Space> {
+  using type = AllOf<SkillGroupIsInSpace<Skill, G, Space>...>;
 };
 template <class SkillTuple, class Space>
-struct AllSkillGroupsAreInSpace;
+struct MachineGroupChecks;
 template <class... Skill, class Space>
-struct AllSkillGroupsAreInSpace<std::tuple<Skill...>, Space> {
-  static constexpr bool value = (SkillGroupsAreInSpace<Skill, expr::GroupsRead<Skill>, Space>::value && ... && true);
+struct MachineGroupChecks<std::tuple<Skill...>, Space> {
+  using type = typename JoinChecks<typename SkillGroupChecks<Skill, expr::GroupsRead<Skill>, Space>::type...>::type;
 };
 
 }  // namespace detail
 
-// The rules over a controller's robots and machine. Compile time only.
+// The rules over a controller's robots and machine, each ::value true where it holds (naming
+// them instantiates nothing; ::value checks every robot, pair or skill and group). Compile
+// time only.
 template <class Space, class... Robots>
-inline constexpr bool robots_in_space = (RobotGroupIsInSpace<Robots, Space>::value && ... && true);
+using RobotsInSpace = detail::AllOf<RobotGroupIsInSpace<Robots, Space>...>;
 template <class... Robots>
-inline constexpr bool robots_on_distinct_groups = detail::EveryPair<RobotsDriveDistinctGroups, Robots...>::value;
+using RobotsOnDistinctGroups = typename detail::EveryPair<RobotsDriveDistinctGroups, Robots...>::type;
 template <int kInputs, class... Robots>
-inline constexpr bool wrench_slots_fit = (WrenchSlotFitsInputs<kInputs, Robots>::value && ... && true);
+using WrenchSlotsFit = detail::AllOf<WrenchSlotFitsInputs<kInputs, Robots>...>;
 template <class... Robots>
-inline constexpr bool wrench_slots_disjoint = detail::EveryPair<WrenchSlotsAreDisjoint, Robots...>::value;
+using WrenchSlotsDisjoint = typename detail::EveryPair<WrenchSlotsAreDisjoint, Robots...>::type;
 template <class Machine, class Space>
-inline constexpr bool machine_groups_in_space =
-    detail::AllSkillGroupsAreInSpace<typename Machine::SkillTypes, Space>::value;
+using MachineGroupsInSpace = typename detail::MachineGroupChecks<typename Machine::SkillTypes, Space>::type;
 
 }  // namespace concerto::control

@@ -24,8 +24,10 @@
 #include "concerto/control/safe_stop.hpp"
 #include "concerto/expr/eval_context.hpp"
 #include "concerto/expr/variable_space.hpp"
+#include "concerto/fsm/machine.hpp"
 #include "concerto/qp/hierarchical_solver.hpp"
 #include "concerto/qp/qp_settings.hpp"
+#include "concerto/skill/skill_protocol.hpp"
 #include "concerto/task/qp_assembly.hpp"
 #include "concerto/task/task_row_writer.hpp"
 
@@ -69,6 +71,9 @@ namespace concerto::control {
 // object (allocate it once at configuration, e.g. static or make_unique).
 template <class Machine, class Context, int kTaskRows, int kLevels, class... Robots>
 class Controller {
+  // The skill protocol first, read from the machine's template arguments: a skill missing a
+  // member is reported before the machine (kRowsNeeded below) instantiates anything.
+  static_assert(skill::ProtocolOfEach<typename fsm::MachineSkills<Machine>::type>::value);
   using Space = typename Context::SpaceType;
 
  public:
@@ -85,11 +90,11 @@ class Controller {
                 "concerto: the QP capacity is too small for the state machine (the sum over regions of each "
                 "region's largest state, plus couplings and always-active skills, plus one recovery row per joint)");
   // configuration_rules.hpp: each fails with the rule, naming the robots or the skill and group.
-  static_assert(robots_in_space<Space, Robots...>);
-  static_assert(robots_on_distinct_groups<Robots...>);
-  static_assert(wrench_slots_fit<Context::kInputs, Robots...>);
-  static_assert(wrench_slots_disjoint<Robots...>);
-  static_assert(machine_groups_in_space<Machine, Space>);
+  static_assert(RobotsInSpace<Space, Robots...>::value);
+  static_assert(RobotsOnDistinctGroups<Robots...>::value);
+  static_assert(WrenchSlotsFit<Context::kInputs, Robots...>::value);
+  static_assert(WrenchSlotsDisjoint<Robots...>::value);
+  static_assert(MachineGroupsInSpace<Machine, Space>::value);
   // A skill reading a sensor no robot provides would read zeros unchecked (a guarded motion
   // pressing on): provided_inputs.hpp fails with the rule, naming skill, slot and robots.
   static_assert(machine_reads_provided_inputs<Machine, Robots...>);

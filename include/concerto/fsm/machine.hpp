@@ -26,6 +26,30 @@ struct Always {};
 template <class RegionList, class CouplingList = Couplings<>, class AlwaysList = Always<>>
 class Machine;
 
+namespace detail {
+
+template <class Region>
+struct RegionSkills;
+template <class Initial, class... Tag, class... Skill, class... Entry, class Table>
+struct RegionSkills<Region<Initial, StateList<State<Tag, Skill, Entry>...>, Table>> {
+  using type = skill::SkillList<Skill...>;
+};
+
+}  // namespace detail
+
+// Every skill of machine M (the always-active ones, then each region's states'), each after
+// the skills it is composed of, read from M's template arguments without instantiating M, a
+// region, a state or a composition: the list skill::ProtocolOfEach checks first, so that a
+// skill missing a member of the protocol is reported before anything that uses it.
+template <class M>
+struct MachineSkills {
+  using type = skill::SkillList<>;  // not an fsm::Machine: its own instantiation checks it
+};
+template <class... R, class... C, class... A>
+struct MachineSkills<Machine<Regions<R...>, Couplings<C...>, Always<A...>>> {
+  using type = skill::ComponentsFirst<skill::SkillList<A...>, typename detail::RegionSkills<R>::type...>;
+};
+
 // kRows, the QP capacity it needs, is computed at compile time: each region's largest
 // state, plus every coupling's rows, plus the always-active skills' (DESIGN.md section 3);
 // the controller checks it against its QP by static_assert.
@@ -36,9 +60,10 @@ class Machine;
 // only the changed region's share of the solver's working set.
 template <class... R, class... C, class... A>
 class Machine<Regions<R...>, Couplings<C...>, Always<A...>> {
+  // First, before a region, a state or a composition is instantiated.
+  static_assert(skill::ProtocolOfEach<typename MachineSkills<Machine>::type>::value);
   static_assert(sizeof...(R) > 0, "concerto: a state machine has at least one region");
   static_assert(sizeof...(R) < 64, "concerto: at most 63 regions");
-  static_assert((skill::SkillProtocol<A>::value && ...));  // the always-active skills, as a state's
 
  public:
   using Self = Machine<Regions<R...>, Couplings<C...>, Always<A...>>;

@@ -4,8 +4,6 @@
 
 #include <concepts>
 
-#include "concerto/skill/skill_protocol.hpp"
-
 namespace concerto::fsm {
 
 // A tag is an empty type with `static constexpr const char* kName`: the state's identity in
@@ -26,11 +24,12 @@ struct NoEntry {
 // from the present situation (a retreat 10 cm above wherever the insertion ended) and
 // commands the application's devices through Io (close a gripper). activate() then starts
 // the skill from the current pose.
-// SkillType is checked against the whole skill protocol by skill::SkillProtocol (not by a
-// constraint on the parameter, so that the first error names the missing member).
+// SkillType is checked against the whole skill protocol by the machine that holds the state,
+// before it instantiates its regions (fsm::MachineSkills, skill::ProtocolOfEach): not by a
+// constraint on the parameter, so that the first error names the missing member, and not
+// here, two templates deeper, each of which GCC prints ahead of the error.
 template <StateTag Tag, class SkillType, class Entry = NoEntry>
 struct State {
-  static_assert(skill::SkillProtocol<SkillType>::value);
   using tag = Tag;
   using skill_type = SkillType;
   using entry = Entry;

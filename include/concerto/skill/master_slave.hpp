@@ -33,6 +33,12 @@ struct MasterSlave : SkillPair<Master, Slave> {
   }
 };
 
+// Its skills are checked against the protocol before it is instantiated (skill_protocol.hpp).
+template <class Master, class Slave>
+struct ComposedOf<MasterSlave<Master, Slave>> {
+  using type = SkillList<Master, Slave>;
+};
+
 template <class Master, class Slave>
 [[nodiscard]] MasterSlave<Master, Slave> master_slave(const Master& master, const Slave& slave, double gain) noexcept {
   return {{master, slave}, gain};

@@ -24,6 +24,12 @@ struct Parallel : SkillPair<First, Second> {
   }
 };
 
+// Its skills are checked against the protocol before it is instantiated (skill_protocol.hpp).
+template <class First, class Second>
+struct ComposedOf<Parallel<First, Second>> {
+  using type = SkillList<First, Second>;
+};
+
 template <class First, class Second>
 [[nodiscard]] Parallel<First, Second> parallel(const First& first, const Second& second) noexcept {
   return {{first, second}};

@@ -50,6 +50,12 @@ struct Peers : SkillPair<First, Second> {
   }
 };
 
+// Its skills are checked against the protocol before it is instantiated (skill_protocol.hpp).
+template <class First, class Second>
+struct ComposedOf<Peers<First, Second>> {
+  using type = SkillList<First, Second>;
+};
+
 template <class First, class Second>
 [[nodiscard]] Peers<First, Second> peers(const First& first, const Second& second, double gain) noexcept {
   return {{first, second}, gain};

@@ -1,5 +1,5 @@
 // The compile-time check of the whole skill protocol, instantiated where a skill enters a
-// state, a composition or a machine: one static_assert per member, naming the skill type.
+// state, a composition, a machine or a controller: one static_assert per member, naming the skill type.
 #pragma once
 
 #include "concerto/skill/skill_concept.hpp"
@@ -47,6 +47,70 @@ struct SkillProtocol {
                 "concerto: a Type I skill has template <class Context, class Writer> bool "
                 "write_progress_tracking(const Context&, Writer&, double target, double target_rate, double gain, "
                 "double weight), the row a composition or a coupling puts in place of its progress rows");
+  static constexpr bool value = true;
+};
+
+template <class... S>
+struct SkillList {};
+
+// The skills a composition is made of (its first and second skill), named from its template
+// arguments alone, so that they are checked before the composition is instantiated: each
+// composition pattern specializes it next to its definition. Empty for a skill of its own.
+template <class S>
+struct ComposedOf {
+  using type = SkillList<>;
+};
+
+namespace detail {
+
+template <class... L>
+struct JoinSkills;
+template <>
+struct JoinSkills<> {
+  using type = SkillList<>;
+};
+template <class... A>
+struct JoinSkills<SkillList<A...>> {
+  using type = SkillList<A...>;
+};
+template <class... A, class... B, class... Rest>
+struct JoinSkills<SkillList<A...>, SkillList<B...>, Rest...> {
+  using type = typename JoinSkills<SkillList<A..., B...>, Rest...>::type;
+};
+
+template <class S>
+struct ComponentsFirstOf;
+template <class List>
+struct ComponentsFirstOfList;
+template <class... S>
+struct ComponentsFirstOfList<SkillList<S...>> {
+  using type = typename JoinSkills<typename ComponentsFirstOf<S>::type...>::type;
+};
+template <class S>
+struct ComponentsFirstOf {
+  using type = typename JoinSkills<typename ComponentsFirstOfList<typename ComposedOf<S>::type>::type,
+                                   SkillList<S>>::type;
+};
+
+}  // namespace detail
+
+// The skills of the lists L... (SkillLists), each preceded by the skills it is composed of,
+// recursively: a master-slave's master and slave come before the composition itself.
+template <class... L>
+using ComponentsFirst =
+    typename detail::ComponentsFirstOfList<typename detail::JoinSkills<L...>::type>::type;
+
+// ProtocolOfEach<SkillList<S...>>::value is true; instantiating it checks SkillProtocol<S>
+// for each S in order. Instantiated from the outermost template a user names (a machine, a
+// controller) with ComponentsFirst's list, a missing member is the first error with only
+// this template between the user's line and SkillProtocol<S> naming the skill: no
+// composition, state or region is instantiated before (GCC prints every template between,
+// one line each, ahead of the error). Compile time only.
+template <class List>
+struct ProtocolOfEach;
+template <class... S>
+struct ProtocolOfEach<SkillList<S...>> {
+  static_assert((SkillProtocol<S>::value && ... && true));
   static constexpr bool value = true;
 };
 

@@ -61,6 +61,12 @@ struct WeightScaling : SkillPair<Primary, Reactive> {
   [[nodiscard]] double progress_scale() const noexcept { return scale_progress ? 1.0 - w : 1.0; }
 };
 
+// Its skills are checked against the protocol before it is instantiated (skill_protocol.hpp).
+template <class Primary, class Reactive, class Activation>
+struct ComposedOf<WeightScaling<Primary, Reactive, Activation>> {
+  using type = SkillList<Primary, Reactive>;
+};
+
 template <class Primary, class Reactive, expr::Expression Activation>
 [[nodiscard]] WeightScaling<Primary, Reactive, Activation> weight_scaling(const Primary& primary,
                                                                           const Reactive& reactive,
