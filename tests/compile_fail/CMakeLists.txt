@@ -95,7 +95,11 @@ concerto_compile_check(compile_fail.node_without_operands node_without_operands_
 
 # The skill protocol (include/concerto/skill/README.md): a skill missing any member does not
 # compile, the member's rule first (within the diagnostic's first 10 lines with GCC 12 and
-# clang 14) and the skill named through SkillProtocol's argument.
+# clang 14) and the skill named through SkillProtocol's argument. The machine and the
+# controller check every skill, a composition's skills before the composition, ahead of
+# anything else they instantiate (skill::ProtocolOfEach): a skill in a state, a master-slave's
+# slave, a peer, a skill two compositions deep and a skill named only through a controller
+# are all reported from the same few lines.
 function(concerto_protocol_check member rule)
   string(REPLACE "_" ";" words "${member}")
   set(skill "SkillWithout")
@@ -106,22 +110,31 @@ function(concerto_protocol_check member rule)
     string(APPEND skill "${first}${rest}")
   endforeach()
   concerto_compile_check(compile_fail.skill_without_${member} skill_without_${member}_fail.cpp fail
-                         "concerto: ${rule}" "SkillProtocol<(concerto::compile_check::)?${skill}>" ${ARGN}
-                         MAX_BYTES 20000)
+                         "concerto: ${rule}" "SkillProtocol<(concerto::compile_check::)?${skill}>"
+                         MAX_LINE 10 MAX_BYTES 20000)
 endfunction()
-concerto_protocol_check(type "a skill declares static constexpr skill::SkillType kType" MAX_LINE 10)
-concerto_protocol_check(rows "a skill declares static constexpr int kRows" MAX_LINE 10)
-concerto_protocol_check(operands "a skill declares what it evaluates, using Operands" MAX_LINE 11)
-concerto_protocol_check(weights "a skill has a member skill::SkillWeights weights" MAX_LINE 10)
-concerto_protocol_check(task_rows "a skill has template .* bool write_task_rows" MAX_LINE 10)
-concerto_protocol_check(progress_rows "a skill has template .* bool write_progress_rows" MAX_LINE 10)
-concerto_protocol_check(activate "a skill has template <class Context> void activate" MAX_LINE 10)
-concerto_protocol_check(step "a skill has template <class Context> void step" MAX_LINE 10)
-concerto_protocol_check(progress "a skill has double progress.. const" MAX_LINE 10)
-concerto_protocol_check(progress_rate "a skill has double progress_rate.. const" MAX_LINE 10)
-concerto_protocol_check(nominal_progress_rate "a skill has double nominal_progress_rate.. const" MAX_LINE 10)
-# A Type I slave of a master-slave composition in a state: three more template levels.
-concerto_protocol_check(progress_tracking "a Type I skill has template .* bool write_progress_tracking" MAX_LINE 13)
+concerto_protocol_check(type "a skill declares static constexpr skill::SkillType kType")
+concerto_protocol_check(rows "a skill declares static constexpr int kRows")
+concerto_protocol_check(operands "a skill declares what it evaluates, using Operands")
+concerto_protocol_check(weights "a skill has a member skill::SkillWeights weights")
+concerto_protocol_check(task_rows "a skill has template .* bool write_task_rows")
+concerto_protocol_check(progress_rows "a skill has template .* bool write_progress_rows")
+concerto_protocol_check(activate "a skill has template <class Context> void activate")
+concerto_protocol_check(step "a skill has template <class Context> void step")
+concerto_protocol_check(progress "a skill has double progress.. const")
+concerto_protocol_check(progress_rate "a skill has double progress_rate.. const")
+concerto_protocol_check(nominal_progress_rate "a skill has double nominal_progress_rate.. const")
+# A Type I slave of a master-slave composition in a state.
+concerto_protocol_check(progress_tracking "a Type I skill has template .* bool write_progress_tracking")
+concerto_compile_check(compile_fail.skill_in_peers_without_progress_tracking skill_in_peers_without_progress_tracking_fail.cpp fail
+  "concerto: a Type I skill has template .* bool write_progress_tracking"
+  "SkillProtocol<(concerto::compile_check::)?PeerWithoutProgressTracking>" MAX_LINE 10 MAX_BYTES 20000)
+concerto_compile_check(compile_fail.skill_in_nested_composition_without_step skill_in_nested_composition_without_step_fail.cpp fail
+  "concerto: a skill has template <class Context> void step"
+  "SkillProtocol<(concerto::compile_check::)?SlaveWithoutStep>" MAX_LINE 10 MAX_BYTES 20000)
+concerto_compile_check(compile_fail.skill_in_controller_without_weights skill_in_controller_without_weights_fail.cpp fail
+  "concerto: a skill has a member skill::SkillWeights weights"
+  "SkillProtocol<(concerto::compile_check::)?SkillWithoutWeights>" MAX_LINE 10 MAX_BYTES 20000)
 concerto_compile_check(compile_fail.complete_skill_twin complete_skill_pass.cpp pass)
 
 # A controller's configuration (control/configuration_rules.hpp): robots on distinct joint

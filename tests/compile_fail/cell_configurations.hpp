@@ -24,6 +24,13 @@ using CellMachine = fsm::Machine<fsm::Regions<
                 fsm::TransitionTable<>>,
     fsm::Region<Holding, fsm::StateList<fsm::State<Holding, skill::Hold<G>>>, fsm::TransitionTable<>>>>;
 
+// A given skill in the iiwa's region, then a hold; the LWR4 holds.
+template <class Skill>
+using SkillCellMachine = fsm::Machine<fsm::Regions<
+    fsm::Region<Moving, fsm::StateList<fsm::State<Moving, Skill>, fsm::State<Holding, skill::Hold<Iiwa>>>,
+                fsm::TransitionTable<>>,
+    fsm::Region<Holding, fsm::StateList<fsm::State<Holding, skill::Hold<Lwr>>>, fsm::TransitionTable<>>>>;
+
 template <class Machine, class... Robots>
 using CellController = control::Controller<Machine, CellContext, 40, 1, Robots...>;
 

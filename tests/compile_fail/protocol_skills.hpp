@@ -1,9 +1,12 @@
 // A user's Type I skill assembled from one piece per member of the skill protocol, for the
 // compile checks that a skill missing any one member names it: each *_fail.cpp derives a
-// skill from every piece but one (skill/README.md lists the members).
+// skill from every piece but one (skill/README.md lists the members), used in a state, in a
+// composition or in a controller's machine.
 #pragma once
 
 #include "concerto/skill/master_slave.hpp"
+#include "concerto/skill/parallel.hpp"
+#include "concerto/skill/peers.hpp"
 #include "concerto/skill/skill_type.hpp"
 #include "input_skills.hpp"
 
@@ -43,7 +46,8 @@ namespace concerto::compile_check {
 
 namespace piece = protocol_piece;
 
-// Every member: a skill (the twins use it in a state and as a master-slave's slave).
+// Every member: a skill (the twins use it in a state, as a master-slave's slave, a peer, in
+// a nested composition and in a controller's machine).
 struct CompleteSkill : piece::Type, piece::Rows, piece::OperandsOfNone, piece::Weights, piece::TaskRows,
                        piece::ProgressRows, piece::Activate, piece::Step, piece::Progress, piece::ProgressRate,
                        piece::NominalProgressRate, piece::ProgressTracking {};
