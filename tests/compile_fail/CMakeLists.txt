@@ -80,15 +80,16 @@ concerto_compile_check(compile_fail.fsm_capacity_sufficient fsm_capacity_suffici
 # A skill reads only inputs a robot of the controller provides (a force sensor cannot be
 # silently absent), found from its expressions' input leaves through the declared Operands,
 # so a user's own skill and a composition's activation are covered too. The diagnostic names
-# the skill, the slot and the robots through SkillInputIsProvided's arguments.
+# the skill, the slot and the robots through SkillInputIsProvided's arguments, within the
+# diagnostic's first 10 lines.
 set(concerto_wrench_rule "concerto: a skill reads an input slot that no robot of the controller provides")
 concerto_compile_check(compile_fail.wrench_slot_missing wrench_slot_missing_fail.cpp fail "${concerto_wrench_rule}"
-  "SkillInputIsProvided<concerto::skill::GuardedMotion<concerto::expr::JointGroup<0, 7>, 0>, concerto::expr::InputSlot<0, 3>, concerto::control::Robot<concerto::expr::JointGroup<0, 7>, -1> ?>")
+  "SkillInputIsProvided<concerto::skill::GuardedMotion<concerto::expr::JointGroup<0, 7>, 0>, concerto::expr::InputSlot<0, 3>, concerto::control::Robot<concerto::expr::JointGroup<0, 7>, -1> ?>" MAX_LINE 10 MAX_BYTES 20000)
 concerto_compile_check(compile_fail.wrench_slot_missing_twin wrench_slot_provided_pass.cpp pass)
 concerto_compile_check(compile_fail.wrench_slot_user_skill wrench_slot_user_skill_fail.cpp fail "${concerto_wrench_rule}"
-  "SkillInputIsProvided<concerto::compile_check::PressWithSensor, concerto::expr::InputSlot<8, 6>, concerto::control::Robot<concerto::expr::JointGroup<0, 7>, 0> ?>")
+  "SkillInputIsProvided<concerto::compile_check::PressWithSensor, concerto::expr::InputSlot<8, 6>, concerto::control::Robot<concerto::expr::JointGroup<0, 7>, 0> ?>" MAX_LINE 10 MAX_BYTES 20000)
 concerto_compile_check(compile_fail.wrench_slot_activation wrench_slot_activation_fail.cpp fail "${concerto_wrench_rule}"
-  "concerto::expr::InputSlot<6, 3>")
+  "concerto::expr::InputSlot<6, 3>" MAX_LINE 10 MAX_BYTES 20000)
 concerto_compile_check(compile_fail.wrench_slot_user_skill_twin wrench_slot_user_skill_pass.cpp pass)
 concerto_compile_check(compile_fail.node_without_operands node_without_operands_fail.cpp fail
                        "concerto: a skill, a constraint, a monitor and an expression node declare what they evaluate")

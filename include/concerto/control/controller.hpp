@@ -97,7 +97,7 @@ class Controller {
   static_assert(MachineGroupsInSpace<Machine, Space>::value);
   // A skill reading a sensor no robot provides would read zeros unchecked (a guarded motion
   // pressing on): provided_inputs.hpp fails with the rule, naming skill, slot and robots.
-  static_assert(machine_reads_provided_inputs<Machine, Robots...>);
+  static_assert(MachineReadsProvidedInputs<Machine, Robots...>::value);
   static constexpr int kBlocks = Machine::kRegions + 2 + kRobots;  // regions, always, recovery, speed limits
 
   using Problem = qp::HierarchicalProblem<kColumns, kRobots, kTaskRows>;

@@ -32,26 +32,25 @@ struct SkillInputIsProvided {
 namespace detail {
 
 template <class Skill, class Slots, class... Robots>
-struct SkillInputsAreProvided;
+struct SkillInputChecks;
 template <class Skill, class... S, class... Robots>
-struct SkillInputsAreProvided<Skill, expr::InputSlots<S...>, Robots...> {
-  static constexpr bool value = (SkillInputIsProvided<Skill, S, Robots...>::value && ...);
+struct SkillInputChecks<Skill, expr::InputSlots<S...>, Robots...> {
+  using type = AllOf<SkillInputIsProvided<Skill, S, Robots...>...>;
 };
 
 template <class SkillTuple, class... Robots>
-struct AllInputsAreProvided;
+struct MachineInputChecks;
 template <class... Skill, class... Robots>
-struct AllInputsAreProvided<std::tuple<Skill...>, Robots...> {
-  static constexpr bool value =
-      (SkillInputsAreProvided<Skill, expr::InputsRead<Skill>, Robots...>::value && ...);
+struct MachineInputChecks<std::tuple<Skill...>, Robots...> {
+  using type = typename JoinChecks<typename SkillInputChecks<Skill, expr::InputsRead<Skill>, Robots...>::type...>::type;
 };
 
 }  // namespace detail
 
-// True; instantiating it fails, with the rule as the first error, when a skill of the
+// ::value is true; instantiating it fails, with the rule as the first error (one template
+// between the controller and the rule, configuration_rules.hpp's AllOf), when a skill of the
 // machine reads an input slot that none of the robots provides. Compile time only.
 template <class Machine, class... Robots>
-inline constexpr bool machine_reads_provided_inputs =
-    detail::AllInputsAreProvided<typename Machine::SkillTypes, Robots...>::value;
+using MachineReadsProvidedInputs = typename detail::MachineInputChecks<typename Machine::SkillTypes, Robots...>::type;
 
 }  // namespace concerto::control
