@@ -2,6 +2,7 @@
 # real-time (file formats, diagnostics).
 add_library(concerto STATIC
   chain_file.cpp
+  hierarchical_qp_file.cpp
   qp_file.cpp
   text_file.cpp
 )

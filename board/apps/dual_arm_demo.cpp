@@ -18,7 +18,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -66,7 +65,10 @@ constexpr const char* kUsage =
     "  --no-disturbance  no pushes on the iiwa during its pre-pick\n"
     "  --seed N          seed of the sensor noise (default 1)\n"
     "  --out DIR         where the traces and plots go (default out/demo); one concerto-demo at a time\n"
-    "  --dump-qp N       write the QP levels of cycle N in the solver's text format into DIR\n"
+    "  --dump-qp LIST    for each cycle of LIST (cycles N and ranges A-B separated by commas, at most 128\n"
+    "                    cycles: 199,200,4000-4019) write into DIR its QP levels in the solver's text format\n"
+    "                    (qp_cycle<N>_level<L>.txt), its whole prioritized problem (qp_cycle<N>_stack.txt)\n"
+    "                    and the cycle in eTaSL's slack formulation (qp_cycle<N>_etasl.txt)\n"
     "  --port fri        the same assembly in real time over KUKA FRI: the iiwa behind a simulated\n"
     "                    Sunrise controller, the LWR4 behind a simulated KRC, both on loopback UDP;\n"
     "                    the cycle clocked by the iiwa's packets, the LWR4's latest sample age-checked\n"
@@ -110,7 +112,7 @@ struct Arguments {
   const char* bind_address = "0.0.0.0";
   concerto::board::RealtimeRequest realtime;
   fs::path out = "out/demo";
-  std::optional<std::uint64_t> dump_qp;
+  std::vector<std::uint64_t> dump_qp;  // --dump-qp's cycles, increasing (none: no dump)
 };
 
 // A number of seconds: the whole text a decimal number (no sign, no spaces), finite (not
@@ -196,12 +198,13 @@ int parse(int argc, char** argv, Arguments& a) {
     } else if (arg == "--out" && has_value) {
       a.out = argv[++i];
     } else if (arg == "--dump-qp" && has_value) {
-      std::uint64_t cycle = 0;
-      if (!parse_integer(argv[++i], cycle)) {
-        std::cerr << "concerto-demo: --dump-qp needs a cycle number >= 0, got '" << argv[i] << "'\n";
+      const concerto::board::CycleListStatus list = concerto::board::parse_cycle_list(argv[++i], a.dump_qp);
+      if (list != concerto::board::CycleListStatus::kOk) {
+        std::cerr << "concerto-demo: --dump-qp needs cycle numbers >= 0 and ranges A-B separated by commas, at most "
+                  << concerto::board::kMaxDumpCycles << " cycles, got '" << argv[i]
+                  << "': " << concerto::board::to_string(list) << "\n";
         return 2;
       }
-      a.dump_qp = cycle;
     } else {
       std::cerr << "concerto-demo: unknown or incomplete option '" << arg << "'\n" << kUsage;
       return 2;
@@ -737,25 +740,33 @@ AssemblySummary run_assembly(Run& run, StagedFile& trace, std::uint64_t& rows, C
   return run.summary();
 }
 
-// The requested QP dump: written, or why it never came (a loss: it was asked for).
-void write_qp_dump(const CycleQpDump& dump, std::uint64_t cycles_run, const fs::path& out,
-                   std::vector<std::string>& losses) {
-  const std::string option = "--dump-qp " + std::to_string(dump.cycle()) + ": ";
-  switch (dump.outcome()) {
+// One cycle of the dump: its files written, or why they never came.
+void write_qp_dump_cycle(const CycleQpDump& dump, std::size_t k, std::uint64_t cycles_run, const fs::path& out,
+                         std::vector<std::string>& losses) {
+  const CycleQpDump::Capture& capture = dump.capture(k);
+  const std::string option = "--dump-qp " + std::to_string(capture.cycle) + ": ";
+  switch (capture.outcome) {
     case CycleQpDump::Outcome::kPending:
       losses.push_back(option + "the run ended after " + std::to_string(cycles_run) + " cycles" +
                        (cycles_run > 0 ? " (0 to " + std::to_string(cycles_run - 1) + ")" : std::string()) +
                        ", so that cycle never ran and no QP was written");
       return;
     case CycleQpDump::Outcome::kNoQp:
-      losses.push_back(option + "cycle " + std::to_string(dump.cycle()) + " solved no QP (the controller's status: " +
-                       concerto::control::to_string(dump.cycle_status()) +
+      losses.push_back(option + "cycle " + std::to_string(capture.cycle) + " solved no QP (the controller's status: " +
+                       concerto::control::to_string(capture.cycle_status) +
                        "; it starts once both wrench sensors are tared, after 100 ms), so none was written");
       return;
     case CycleQpDump::Outcome::kCaptured:
-      for (std::string& loss : dump.write(out)) losses.push_back(std::move(loss));
+      for (std::string& loss : dump.write(k, out)) losses.push_back(std::move(loss));
       return;
   }
+}
+
+// The requested QP dump: each cycle's files written, or why they never came (a loss: they
+// were asked for).
+void write_qp_dump(const CycleQpDump& dump, std::uint64_t cycles_run, const fs::path& out,
+                   std::vector<std::string>& losses) {
+  for (std::size_t k = 0; k < dump.size(); ++k) write_qp_dump_cycle(dump, k, cycles_run, out, losses);
 }
 
 int run_cell(const Arguments& args) {
@@ -779,7 +790,8 @@ int run_cell(const Arguments& args) {
     std::fprintf(stderr, "concerto-demo: nothing run, trace.csv cannot be written: %s\n", trace.describe().c_str());
     return kExitOutputLost;
   }
-  std::unique_ptr<CycleQpDump> dump = args.dump_qp ? std::make_unique<CycleQpDump>(*args.dump_qp) : nullptr;
+  // Every requested cycle's storage before the run: the loop only copies into it.
+  std::unique_ptr<CycleQpDump> dump = args.dump_qp.empty() ? nullptr : std::make_unique<CycleQpDump>(args.dump_qp);
 
   AssemblySummary s;
   RunEnd end = RunEnd::kFinished;

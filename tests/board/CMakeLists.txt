@@ -54,3 +54,8 @@ if(TARGET concerto-demo)
   target_compile_definitions(concerto_demo_cli_test PRIVATE CONCERTO_DEMO_PATH="$<TARGET_FILE:concerto-demo>")
   add_dependencies(concerto_demo_cli_test concerto-demo)
 endif()
+
+# --dump-qp's capture of listed cycles (no allocation in the loop) and eTaSL's slack
+# formulation of the cell's cycles: sizes, H, slack columns, its optimum's x the native one's.
+concerto_add_test(concerto_board_qp_dump_test qp_dump_test.cpp)
+target_link_libraries(concerto_board_qp_dump_test PRIVATE concerto_board_assembly concerto_allocation_counter)

@@ -26,6 +26,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "concerto/io/hierarchical_qp_file.hpp"
 #include "concerto/io/qp_file.hpp"
 #include "support/allocation_counter.hpp"
 
@@ -209,6 +210,60 @@ TEST_F(DemoCli, ARequestedQpDumpThatNeverCameIsAFailure) {
     EXPECT_TRUE(qp.ok()) << qp.error;
     EXPECT_FALSE(fs::exists(out_ / (std::string(name) + ".partial")));
   }
+}
+
+// --dump-qp LIST: cycles and ranges, refused before anything runs when the list is not one
+// (an empty item, a reversed range, not a number) or names more than 128 cycles.
+TEST_F(DemoCli, RefusesADumpListThatIsNotOneOrTooLong) {
+  for (const char* bad : {"0-128", "200,0-127", "5,,6", "6,", "7-3", "a", "3-", "-3", "1.5", ""}) {
+    SCOPED_TRACE(bad);
+    const DemoRun r = run({"--duration", "0.3", "--dump-qp", bad});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("--dump-qp"));
+    EXPECT_THAT(r.err, HasSubstr(std::string("'") + bad + "'"));
+    EXPECT_FALSE(fs::exists(out_)) << "nothing is written for a refused run";
+  }
+  const DemoRun too_many = run({"--duration", "0.3", "--dump-qp", "0-128"});
+  EXPECT_THAT(too_many.err, HasSubstr("more than 128 distinct cycles"));
+}
+
+// --dump-qp LIST for cycles the run solved: per cycle its levels, its stack and its eTaSL QP,
+// each read back by its reader; the stack file is the problem the levels came from (copied
+// into a HierarchicalProblem, its sizes are the levels' own); a listed cycle past the run is
+// still a loss, the others written.
+TEST_F(DemoCli, DumpsEveryListedCycleAndSaysWhichNeverCame) {
+  const DemoRun r = run({"--duration", "0.3", "--dump-qp", "250-252,200,251,5000"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--dump-qp 5000: the run ended after 300 cycles"));
+  EXPECT_THAT(r.err, Not(HasSubstr("--dump-qp 200")));
+  for (const int cycle : {200, 250, 251, 252}) {
+    const std::string stem = "qp_cycle" + std::to_string(cycle);
+    SCOPED_TRACE(stem);
+    for (const std::string suffix : {"_level1.txt", "_level2.txt", "_etasl.txt"}) {
+      const io::QpFileResult qp = io::read_qp_file(out_ / (stem + suffix));
+      EXPECT_TRUE(qp.ok()) << qp.error;
+      EXPECT_THAT(r.out, HasSubstr(stem + suffix));
+    }
+    const io::HierarchicalQpFileResult stack = io::read_hierarchical_qp_file(out_ / (stem + "_stack.txt"));
+    ASSERT_TRUE(stack.ok()) << stack.error;
+    EXPECT_THAT(r.out, HasSubstr(stem + "_stack.txt"));
+    const io::QpFileResult level2 = io::read_qp_file(out_ / (stem + "_level2.txt"));
+    const io::QpFileResult etasl = io::read_qp_file(out_ / (stem + "_etasl.txt"));
+    ASSERT_TRUE(level2.ok() && etasl.ok());
+    const io::HierarchicalQpData& d = *stack.data;
+    const int n = d.variables();
+    int below_first = 0;
+    for (const int level : d.level) below_first += level >= 2 ? 1 : 0;
+    // The levels' x is the stack's (its bounds the stack's); the eTaSL QP has a row per hard
+    // and task row, and a slack per row below level 1.
+    EXPECT_EQ(level2.data->lb.head(n), d.lb);
+    EXPECT_EQ(level2.data->ub.head(n), d.ub);
+    EXPECT_EQ(etasl.data->rows(), d.hard_rows() + d.task_rows());
+    EXPECT_EQ(etasl.data->variables(), n + below_first);
+    EXPECT_GT(below_first, 0);
+    EXPECT_GT(d.regularization, 0.0);
+  }
+  EXPECT_FALSE(fs::exists(out_ / "qp_cycle201_stack.txt")) << "only the listed cycles";
 }
 
 // Writes that fail (EFBIG past RLIMIT_FSIZE, as ENOSPC on a full disk): no trace claimed,

@@ -44,3 +44,7 @@ if(TARGET concerto_urdf AND TARGET concerto-urdf)
   target_link_libraries(urdf_header_test PRIVATE concerto::urdf)
   target_compile_definitions(urdf_header_test PRIVATE CONCERTO_URDF_TEST_DIR="${urdf_dir}")
 endif()
+
+# The prioritized-QP text format (--dump-qp's qp_cycle<N>_stack.txt): layout, exact round
+# trips, malformed input refused at its line and column.
+concerto_add_test(hierarchical_qp_file_test hierarchical_qp_file_test.cpp)

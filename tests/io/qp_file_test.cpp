@@ -19,6 +19,7 @@
 
 #include "support/allocation_counter.hpp"
 #include "support/hostile_input.hpp"
+#include "support/same_bits.hpp"
 #include "support/shared_data.hpp"
 
 namespace concerto::io {
@@ -28,11 +29,7 @@ using ::testing::HasSubstr;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Same doubles bit for bit (tells -0 from 0; no NaN is expected here).
-bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0);
-}
+using test::same_bits;
 
 void expect_same_data(const QpData& a, const QpData& b) {
   EXPECT_TRUE(same_bits(a.P, b.P));
