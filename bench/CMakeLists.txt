@@ -51,3 +51,12 @@ target_link_libraries(canopen_master_bench PRIVATE benchmark::benchmark concerto
 # 1 kHz on a real-time thread, and with every sampled solve cold (the bound the warm start hides).
 add_executable(concerto-latency cycle_latency.cpp)
 target_link_libraries(concerto-latency PRIVATE concerto_board_assembly concerto_board_rt concerto_warnings)
+
+# The solver on the QPs the cell's controller really solves (issue 17): the level QPs, the
+# eTaSL-form sequence and the whole stacks of bench/data/control_qp (scripts/control_qp_data
+# writes them), cold and warm, per file and group; heap allocations counted (the tests'
+# counter, compiled in: its replacements of operator new must be in the executable).
+add_executable(control_qp_bench control_qp_bench.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
+target_include_directories(control_qp_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(control_qp_bench PRIVATE CONCERTO_CONTROL_QP_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/control_qp")
+target_link_libraries(control_qp_bench PRIVATE concerto concerto_warnings)
