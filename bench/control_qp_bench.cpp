@@ -281,7 +281,7 @@ void print_json(const std::vector<GroupResult>& results, const std::string& cpu)
 
 constexpr const char* kUsage =
     "usage: control_qp_bench [--json] [--cpu NAME] [DIR]\n"
-    "Times concerto's QP solver on the control QPs of DIR (default: the build's copy of\n"
+    "Times concerto's QP solver on the control QPs of DIR (default: the source tree's\n"
     "bench/data/control_qp, from scripts/control_qp_data; its MANIFEST.txt lists the files):\n"
     "  a_level1, a_level2   each picked cycle's level QP (levels/, DualActiveSetSolver<64, 128>);\n"
     "                       warm: the previous cycle's same level solved first (untimed)\n"
@@ -319,6 +319,17 @@ int main(int argc, char** argv) {
     }
   }
   if (cpu.empty()) cpu = cpu_model();
+  // Positive control of the allocation count: one allocation in a scope counts as one.
+  {
+    const concerto::test::CountingScope scope;
+    const auto probe = std::make_unique<int>(1);
+    concerto::test::escape(probe.get());
+    if (scope.allocations() != 1) {
+      std::fprintf(stderr, "control_qp_bench: the allocation counter is not counting (%llu for one allocation)\n",
+                   static_cast<unsigned long long>(scope.allocations()));
+      return 1;
+    }
+  }
   std::string error;
   const std::vector<Entry> entries = read_manifest(dir, error);
   if (!error.empty()) {
