@@ -4,6 +4,7 @@
 
 #include "concerto/kinematics/joint_axis.hpp"
 #include "error_text.hpp"
+#include "number_fields.hpp"
 #include "text_file.hpp"
 
 #include <algorithm>
@@ -46,15 +47,7 @@ std::size_t split_fields(std::string_view line, RowFields& fields) {
   return count;
 }
 
-// The whole field must be a number; from_chars takes no '+', so one is skipped here.
-std::optional<double> parse_number(std::string_view field) {
-  if (field.size() > 1 && field[0] == '+' && field[1] != '-') field.remove_prefix(1);
-  double value = 0.0;
-  const char* end = field.data() + field.size();
-  const auto [ptr, ec] = std::from_chars(field.data(), end, value);
-  if (ec != std::errc{} || ptr != end) return std::nullopt;
-  return value;
-}
+using fields::parse_number;  // the whole field a number, an optional leading '+'
 
 std::optional<JointType> parse_type(std::string_view field, bool& continuous) {
   continuous = field == "continuous";

@@ -142,8 +142,8 @@ class CycleQpDump {
 
   enum class Outcome : std::uint8_t {
     kPending,   // the cycle asked for has not run (yet)
-    kCaptured,  // it ran and solved its QP: levels() levels held, and its problem
-    kNoQp,      // it ran but solved no QP (cycle_status() says why: not started, or a safe stop)
+    kCaptured,  // it ran and solved its QP: Capture::levels levels held, and its problem
+    kNoQp,      // it ran but solved no QP (Capture::cycle_status says why: not started, or a safe stop)
   };
 
   // One cycle asked for, and what came of it.
@@ -157,7 +157,6 @@ class CycleQpDump {
   // `cycles` distinct, increasing, at most kMaxDumpCycles (parse_cycle_list's); more are
   // ignored. not RT: the storage of every cycle's levels and problem.
   explicit CycleQpDump(const std::vector<std::uint64_t>& cycles);
-  explicit CycleQpDump(std::uint64_t cycle) : CycleQpDump(std::vector<std::uint64_t>{cycle}) {}
 
   // After each cycle of the controller, `cycle` the index of the one that just ran (from
   // 0): that cycle's levels and problem copied when it is one asked for. No allocation, no I/O.
