@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "concerto/qp/qp_problem.hpp"
+#include "concerto/qp/qp_result.hpp"
 #include "concerto/qp/qp_settings.hpp"
 #include "concerto/qp/qp_status.hpp"
 #include "concerto/qp/small_vector_kernels.hpp"
@@ -56,13 +57,14 @@ class DualActiveSetSolver {
   using Problem = QpProblem<kMaxVariables, kMaxRows>;
   using VariableVector = typename Problem::VariableVector;
   using RowVector = typename Problem::RowVector;
+  using Result = QpResult<kMaxVariables, kMaxRows>;
   static constexpr int kMaxConstraints = kMaxVariables + kMaxRows;
   static constexpr int kMaxWorkingSet = kMaxVariables + kMaxSoftRows;
 
   // H and A (or the sizes) may have changed: factorizes again and warm starts from the
   // previous working set, matched by variable index and row id.
   [[nodiscard]] QpStatus solve(const Problem& problem, const QpSettings& settings) noexcept {
-    iterations_ = 0;
+    reset_counters();
     if (settings.check() != QpSettingsCheck::kOk) {
       factored_ = false;  // H and A may have changed: the next solve_changed_vectors() factorizes
       return fail(QpStatus::kInvalidSettings, problem);
@@ -104,7 +106,7 @@ class DualActiveSetSolver {
   // the A of the last solve(), as the factors are.
   [[nodiscard]] QpStatus solve_changed_vectors(const Problem& problem, const QpSettings& settings) noexcept {
     if (!factored_ || problem.variables() != n_ || problem.rows() != m_) return solve(problem, settings);
-    iterations_ = 0;
+    reset_counters();
     if (settings.check() != QpSettingsCheck::kOk) return fail(QpStatus::kInvalidSettings, problem);
     pivot_tolerance_ = settings.pivot_tolerance;
     if (!valid_sizes_and_vectors(problem)) return fail(QpStatus::kInvalidInput, problem);
@@ -136,21 +138,23 @@ class DualActiveSetSolver {
     side_.fill(Side::kInactive);
   }
 
-  [[nodiscard]] QpStatus status() const noexcept { return status_; }
+  [[nodiscard]] QpStatus status() const noexcept { return result_.status; }
   // n entries (the problem's f.size()) after every solve: the solution after kOptimal, the
   // last iterate after kInfeasible, kIterationLimit or kInaccurate (not a command), zero
   // when the solve stopped before iterating (invalid input or settings, a failed
   // factorization).
-  [[nodiscard]] const VariableVector& x() const noexcept { return x_; }
+  [[nodiscard]] const VariableVector& x() const noexcept { return result_.x; }
   // 0.5 x'Hx + f'x of the problem as given (without any proximal term).
-  [[nodiscard]] double objective() const noexcept { return objective_; }
+  [[nodiscard]] double objective() const noexcept { return result_.objective; }
   // Working-set changes of the last solve, summed over proximal iterations.
-  [[nodiscard]] int iterations() const noexcept { return iterations_; }
+  [[nodiscard]] int iterations() const noexcept { return result_.iterations; }
   // Multipliers with H x + f + A' y + z = 0: z_j > 0 where x_j is held at its upper bound,
   // < 0 at its lower bound, 0 where it is free; y likewise for the rows.
-  [[nodiscard]] const VariableVector& bound_multipliers() const noexcept { return bound_multipliers_; }
-  [[nodiscard]] const RowVector& row_multipliers() const noexcept { return row_multipliers_; }
+  [[nodiscard]] const VariableVector& bound_multipliers() const noexcept { return result_.bound_multipliers; }
+  [[nodiscard]] const RowVector& row_multipliers() const noexcept { return result_.row_multipliers; }
   [[nodiscard]] int working_set_size() const noexcept { return active_count_; }
+  // All of the last solve's values, with its counters (qp_result.hpp).
+  [[nodiscard]] const Result& result() const noexcept { return result_; }
 
  private:
   enum class Side : std::uint8_t { kInactive, kLower, kUpper, kEquality };
@@ -175,6 +179,13 @@ class DualActiveSetSolver {
 
   // ---- set-up ------------------------------------------------------------------------------
 
+  void reset_counters() noexcept {
+    result_.iterations = 0;
+    result_.working_set_changes = 0;
+    result_.factorizations = 0;
+    result_.proximal_iterations = 0;
+  }
+
   // The address of entry (i, j) of a row-major matrix, also one past a row's end (an empty
   // run), where Eigen's checked operator() would assert.
   template <typename Matrix>
@@ -185,11 +196,11 @@ class DualActiveSetSolver {
   // A solve that ends before the iteration: x and the multipliers zero with the problem's
   // sizes (its n = f.size() and m = lA.size(), whatever else is wrong with it).
   QpStatus fail(QpStatus s, const Problem& p) noexcept {
-    status_ = s;
-    objective_ = 0.0;
-    x_.setZero(p.variables());
-    bound_multipliers_.setZero(p.variables());
-    row_multipliers_.setZero(p.rows());
+    result_.status = s;
+    result_.objective = 0.0;
+    result_.x.setZero(p.variables());
+    result_.bound_multipliers.setZero(p.variables());
+    result_.row_multipliers.setZero(p.rows());
     return s;
   }
 
@@ -224,6 +235,7 @@ class DualActiveSetSolver {
   // a dot product chained on the one before it. False on a pivot that is not positive
   // relative to the largest diagonal entry.
   bool factorize(const typename Problem::HessianMatrix& h, double eps) noexcept {
+    ++result_.factorizations;
     const int n = n_;
     r_.setZero(n, n);
     double scale = 1.0;
@@ -410,33 +422,34 @@ class DualActiveSetSolver {
   QpStatus run(const Problem& p, const QpSettings& settings) noexcept {
     if (!proximal_) {
       compute_row_bounds(p, p.f, settings);
-      status_ = iterate(settings, settings.max_iterations);
+      result_.status = iterate(settings, settings.max_iterations);
       recover_primal();
     } else {
       // Proximal point: min 0.5 x'Hx + f'x + eps/2 |x - x_k|^2, from x_0 = 0.
       x_prox_.setZero(n_);
-      status_ = QpStatus::kIterationLimit;
+      result_.status = QpStatus::kIterationLimit;
       double previous_change = kInfinity;
       for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
+        ++result_.proximal_iterations;
         const VariableVector f_eff = p.f - proximal_eps_ * x_prox_;
         compute_row_bounds(p, f_eff, settings);
-        const QpStatus inner = iterate(settings, settings.max_iterations - iterations_);
+        const QpStatus inner = iterate(settings, settings.max_iterations - result_.iterations);
         recover_primal();
         if (inner != QpStatus::kOptimal) {
-          status_ = inner;
+          result_.status = inner;
           break;
         }
-        const double change = (x_ - x_prox_).cwiseAbs().maxCoeff();
-        x_prox_ = x_;
+        const double change = (result_.x - x_prox_).cwiseAbs().maxCoeff();
+        x_prox_ = result_.x;
         // x_k+1 solves the QP up to a stationarity residual of exactly eps (x_k+1 - x_k).
         // Along a flat direction rounding leaves a gradient of a few hundred eps of the
         // data, which the proximal term turns into a steady drift of gradient / eps per
         // iteration: stop once that residual is at the rounding level of the gradient
         // (|f| + scale |x|), as well as when x stops moving.
-        const double gradient_scale = std::max({1.0, p.f.cwiseAbs().maxCoeff(), proximal_scale_ * x_.cwiseAbs().maxCoeff()});
-        if (change <= settings.proximal_tolerance * std::max(1.0, x_.cwiseAbs().maxCoeff()) ||
+        const double gradient_scale = std::max({1.0, p.f.cwiseAbs().maxCoeff(), proximal_scale_ * result_.x.cwiseAbs().maxCoeff()});
+        if (change <= settings.proximal_tolerance * std::max(1.0, result_.x.cwiseAbs().maxCoeff()) ||
             proximal_eps_ * change <= kStationarityFloor * gradient_scale) {
-          status_ = QpStatus::kOptimal;
+          result_.status = QpStatus::kOptimal;
           break;
         }
         // Where the objective's curvature along the path to the optimum is far below eps
@@ -447,7 +460,7 @@ class DualActiveSetSolver {
         if (change > 0.5 * previous_change && proximal_eps_ > 10.0 * kMinProximalWeight * proximal_scale_) {
           proximal_eps_ *= 0.1;
           if (!factorize(p.H, proximal_eps_)) {
-            status_ = QpStatus::kNumericalFailure;
+            result_.status = QpStatus::kNumericalFailure;
             break;
           }
           compute_normals(p);
@@ -456,15 +469,15 @@ class DualActiveSetSolver {
         previous_change = change;
       }
     }
-    if (status_ == QpStatus::kOptimal && !x_.allFinite()) status_ = QpStatus::kNumericalFailure;
+    if (result_.status == QpStatus::kOptimal && !result_.x.allFinite()) result_.status = QpStatus::kNumericalFailure;
     // x'Hx = |R x|^2 - eps |x|^2 = |u - v|^2 - eps |x|^2 from the factors (R'R = H + eps I,
     // eps = 0 without the proximal term): O(n), and H is not read again. The soft rows'
     // penalties sum_i 0.5 rho_i s_i^2 are their slack coordinates' share of |u|^2.
-    const double proximal_term = proximal_ ? proximal_eps_ * x_.squaredNorm() : 0.0;
-    objective_ = 0.5 * (w_.squaredNorm() - proximal_term + slack_coordinates_squared()) + p.f.dot(x_);
+    const double proximal_term = proximal_ ? proximal_eps_ * result_.x.squaredNorm() : 0.0;
+    result_.objective = 0.5 * (w_.squaredNorm() - proximal_term + slack_coordinates_squared()) + p.f.dot(result_.x);
     recover_multipliers();
-    if (status_ == QpStatus::kOptimal) status_ = verify(p, settings);
-    return status_;
+    if (result_.status == QpStatus::kOptimal) result_.status = verify(p, settings);
+    return result_.status;
   }
 
   // ---- the answer in the problem's units --------------------------------------------------
@@ -499,7 +512,7 @@ class DualActiveSetSolver {
   // x changes only in tier 3, so an answer that met its tolerances is the one it was.
   QpStatus verify(const Problem& p, const QpSettings& settings) noexcept {
     const double smallest_accepted = primal_tolerance_ * min_inverse_norm_;
-    if (std::abs(objective_) < kInfinity && (floor_ <= smallest_accepted || !beyond_smallest_) &&
+    if (std::abs(result_.objective) < kInfinity && (floor_ <= smallest_accepted || !beyond_smallest_) &&
         held_rows_guarded())
       return QpStatus::kOptimal;
     return verify_in_units(p, settings);
@@ -510,8 +523,8 @@ class DualActiveSetSolver {
   [[gnu::cold, gnu::noinline]] QpStatus verify_in_units(const Problem& p, const QpSettings& settings) noexcept {
     // |x'Hx| = |w|^2 and |f'x| may overflow where their sum does not: evaluated again as
     // x'(Hx / 2 + f) before the answer is refused.
-    if (!(std::abs(objective_) < kInfinity)) objective_ = objective_from_data(p);
-    if (!(std::abs(objective_) < kInfinity)) return QpStatus::kInaccurate;
+    if (!(std::abs(result_.objective) < kInfinity)) result_.objective = objective_from_data(p);
+    if (!(std::abs(result_.objective) < kInfinity)) return QpStatus::kInaccurate;
     // The scan's floor for a row outside the working set, the held rows' rounding for one in it.
     const double rounding = std::max(floor_, held_rounding());
     bool met = true;
@@ -520,15 +533,15 @@ class DualActiveSetSolver {
     if (met) return QpStatus::kOptimal;
     if (!refined_within_tolerance(p)) {
       strict_ = true;
-      const QpStatus strict = iterate(settings, settings.max_iterations - iterations_);
+      const QpStatus strict = iterate(settings, settings.max_iterations - result_.iterations);
       strict_ = false;
       if (strict != QpStatus::kOptimal) return QpStatus::kInaccurate;
       recover_primal();
-      if (!x_.allFinite() || !refined_within_tolerance(p)) return QpStatus::kInaccurate;
+      if (!result_.x.allFinite() || !refined_within_tolerance(p)) return QpStatus::kInaccurate;
     }
     recover_multipliers();
-    objective_ = objective_from_data(p);
-    return std::abs(objective_) < kInfinity ? QpStatus::kOptimal : QpStatus::kInaccurate;
+    result_.objective = objective_from_data(p);
+    return std::abs(result_.objective) < kInfinity ? QpStatus::kOptimal : QpStatus::kInaccurate;
   }
 
   // 0.5 x'Hx + f'x (plus the soft rows' penalties) from H and f, as sum_j x_j ((Hx)_j / 2 +
@@ -536,7 +549,7 @@ class DualActiveSetSolver {
   // symmetric part of H counts in x'Hx.
   [[gnu::cold]] double objective_from_data(const Problem& p) const noexcept {
     double sum = 0.0;
-    for (int j = 0; j < n_; ++j) sum += x_[j] * (0.5 * p.H.row(j).dot(x_) + p.f[j]);
+    for (int j = 0; j < n_; ++j) sum += result_.x[j] * (0.5 * p.H.row(j).dot(result_.x) + p.f[j]);
     return sum + 0.5 * slack_coordinates_squared();
   }
 
@@ -590,10 +603,10 @@ class DualActiveSetSolver {
       if (c >= n_ && p.soft_weight[c - n_] > 0.0) {
         work_[k] = row_value(c, w_) - lambda_[k] * soft_share_[c] - (lower ? lo_[c] : hi_[c]);
       } else if (c < n_) {
-        work_[k] = (x_[c] - (lower ? p.lb[c] : p.ub[c])) * inverse_norms_[c];
+        work_[k] = (result_.x[c] - (lower ? p.lb[c] : p.ub[c])) * inverse_norms_[c];
       } else {
         const int i = c - n_;
-        work_[k] = (p.A.row(i).dot(x_) - (lower ? p.lA[i] : p.uA[i])) * inverse_norms_[c];
+        work_[k] = (p.A.row(i).dot(result_.x) - (lower ? p.lA[i] : p.uA[i])) * inverse_norms_[c];
       }
     }
     for (int k = 0; k < r; ++k) work_[k] -= kernels::dot(address(l_, k, 0), work_.data(), k);
@@ -607,14 +620,14 @@ class DualActiveSetSolver {
       kernels::axpy(-work_[k], address(normals_, c, b), step_.data() + b, span_end_[c] - b);
     }
     w_ += step_;
-    for (int i = 0; i < n_; ++i) x_[i] += kernels::dot(address(r_inverse_, i, i), step_.data() + i, span_end_[i] - i);
+    for (int i = 0; i < n_; ++i) result_.x[i] += kernels::dot(address(r_inverse_, i, i), step_.data() + i, span_end_[i] - i);
   }
 
   // x_j := its bound for every bound in the working set.
   [[gnu::cold]] void set_held_bounds(const Problem& p) noexcept {
     for (int k = 0; k < active_count_; ++k) {
       const int c = active_[k];
-      if (c < n_) x_[c] = side_[c] == Side::kUpper ? p.ub[c] : p.lb[c];  // kLower and kEquality: lb
+      if (c < n_) result_.x[c] = side_[c] == Side::kUpper ? p.ub[c] : p.lb[c];  // kLower and kEquality: lb
     }
   }
 
@@ -634,7 +647,7 @@ class DualActiveSetSolver {
     return lo > -kInfinity || hi < kInfinity;
   }
 
-  // Constraint c at x_ in the problem's units: its violation at most primal_tolerance_
+  // Constraint c at x in the problem's units: its violation at most primal_tolerance_
   // max(1, |finite lo|, |finite hi|), plus n eps sum_j |a_ij x_j| for a row (the rounding
   // of a'x in double, which no x of doubles beats where its terms dwarf its bounds). A row
   // of the working set is held at its bound: its distance from that bound counts, on both
@@ -646,14 +659,14 @@ class DualActiveSetSolver {
     double hi = 0.0;
     double rounding = 0.0;
     if (c < n_) {
-      value = x_[c];
+      value = result_.x[c];
       lo = p.lb[c];
       hi = p.ub[c];
     } else {
       const int i = c - n_;
       double terms = 0.0;
       for (int j = 0; j < n_; ++j) {
-        const double t = p.A(i, j) * x_[j];
+        const double t = p.A(i, j) * result_.x[j];
         value += t;
         terms += std::abs(t);
       }
@@ -680,7 +693,7 @@ class DualActiveSetSolver {
         compute_u();
         return QpStatus::kIterationLimit;
       }
-      ++iterations_;
+      ++result_.iterations;
       if (dependent_entry_) {
         if (!null_step(settings)) {
           drop_dependent_entry();
@@ -895,6 +908,7 @@ class DualActiveSetSolver {
   // removes the first to reach zero, and the removal's rank-one update turns that L row and
   // pivot into the ones of the remaining set, so the row's products are never computed twice.
   void enter(int i) noexcept {
+    ++result_.working_set_changes;
     const int r = active_count_;
     if (!append_active(i)) {
       for (int k = 0; k < r; ++k) l_(r, k) = new_row_[k];
@@ -973,6 +987,7 @@ class DualActiveSetSolver {
 
   // Removes working-set entry k: rows below it take the rank-one update by D_k L_:k.
   void remove_active(int k) noexcept {
+    ++result_.working_set_changes;
     const int r = active_count_;
     side_[active_[k]] = Side::kInactive;
     double alpha = d_[k];
@@ -1066,22 +1081,22 @@ class DualActiveSetSolver {
   // x = R^-1 (u - v).
   void recover_primal() noexcept {
     const VariableVector& w = w_;
-    x_.resize(n_);
+    result_.x.resize(n_);
     // Row i of R^-1 has bound i's normal's nonzeros.
-    for (int i = 0; i < n_; ++i) x_[i] = kernels::dot(address(r_inverse_, i, i), w.data() + i, span_end_[i] - i);
+    for (int i = 0; i < n_; ++i) result_.x[i] = kernels::dot(address(r_inverse_, i, i), w.data() + i, span_end_[i] - i);
   }
   // z_j = lambda / |m_j| for bounds, y_i likewise for rows.
   // Also keeps sum_k |lambda_k| in lambda_sum_ for held_rounding(), in the same pass.
   void recover_multipliers() noexcept {
-    bound_multipliers_.setZero(n_);
-    row_multipliers_.setZero(m_);
+    result_.bound_multipliers.setZero(n_);
+    result_.row_multipliers.setZero(m_);
     double sum = 0.0;
     for (int k = 0; k < active_count_; ++k) {
       const int c = active_[k];
       sum += std::abs(lambda_[k]);
       const double value = lambda_[k] * inverse_norms_[c];
-      if (c < n_) bound_multipliers_[c] = value;
-      else row_multipliers_[c - n_] = value;
+      if (c < n_) result_.bound_multipliers[c] = value;
+      else result_.row_multipliers[c - n_] = value;
     }
     lambda_sum_ = sum;
   }
@@ -1104,9 +1119,6 @@ class DualActiveSetSolver {
   double proximal_scale_ = 1.0;  // the scale of H eps is relative to
   bool factored_ = false;
   double pivot_tolerance_ = 1e-12;  // settings.pivot_tolerance, raised by the cycling guard within a solve
-  QpStatus status_ = QpStatus::kInvalidInput;
-  int iterations_ = 0;
-  double objective_ = 0.0;
 
   // Factorizations of H and the least-distance rows.
   SquareMatrix r_;          // H (+ eps I) = R'R
@@ -1153,13 +1165,13 @@ class DualActiveSetSolver {
   int saved_count_ = 0;
   std::array<std::uint32_t, (kMaxRows > 0 ? kMaxRows : 1)> previous_row_id_{};
 
-  // Results.
+  // Iterates.
   VariableVector w_;  // u - v
-  VariableVector x_;
   VariableVector x_prox_;
   VariableVector step_;  // refine_primal()'s step in the least-distance space
-  VariableVector bound_multipliers_;
-  RowVector row_multipliers_;
+
+  // Results: status, x, objective, multipliers and the solve's counters.
+  Result result_;
 };
 
 }  // namespace concerto::qp
