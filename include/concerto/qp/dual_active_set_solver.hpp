@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "concerto/qp/detail/dual_active_set_workspace.hpp"
 #include "concerto/qp/qp_problem.hpp"
 #include "concerto/qp/qp_result.hpp"
 #include "concerto/qp/qp_settings.hpp"
@@ -66,35 +67,35 @@ class DualActiveSetSolver {
   [[nodiscard]] QpStatus solve(const Problem& problem, const QpSettings& settings) noexcept {
     reset_counters();
     if (settings.check() != QpSettingsCheck::kOk) {
-      factored_ = false;  // H and A may have changed: the next solve_changed_vectors() factorizes
+      ws_.factored = false;  // H and A may have changed: the next solve_changed_vectors() factorizes
       return fail(QpStatus::kInvalidSettings, problem);
     }
-    pivot_tolerance_ = settings.pivot_tolerance;
+    ws_.pivot_tolerance = settings.pivot_tolerance;
     if (!valid(problem)) {
-      factored_ = false;
+      ws_.factored = false;
       return fail(QpStatus::kInvalidInput, problem);
     }
     save_working_set();
-    factored_ = false;
-    n_ = problem.variables();
-    m_ = problem.rows();
-    proximal_ = false;
+    ws_.factored = false;
+    ws_.n = problem.variables();
+    ws_.m = problem.rows();
+    ws_.proximal = false;
     if (!factorize(problem.H, 0.0)) {
-      proximal_ = true;  // positive semidefinite (or indefinite: then the proximal solve fails)
+      ws_.proximal = true;  // positive semidefinite (or indefinite: then the proximal solve fails)
       // eps relative to the scale of H: an absolute eps far below H's large entries makes the
       // least-distance rows nearly dependent (a working set with condition 1/eps), and the
       // rows the solution holds lose their digits.
       // A soft row adds the curvature rho_i a_i a_i' through its slack: it counts too.
       double scale = 1.0;
-      for (int j = 0; j < n_; ++j) scale = std::max(scale, std::abs(problem.H(j, j)));
-      for (int i = 0; i < m_; ++i)
+      for (int j = 0; j < ws_.n; ++j) scale = std::max(scale, std::abs(problem.H(j, j)));
+      for (int i = 0; i < ws_.m; ++i)
         if (problem.soft_weight[i] > 0.0) scale = std::max(scale, problem.soft_weight[i] * problem.A.row(i).squaredNorm());
-      proximal_scale_ = scale;
-      proximal_eps_ = settings.proximal_weight * scale;
-      if (!factorize(problem.H, proximal_eps_)) return fail(QpStatus::kNumericalFailure, problem);
+      ws_.proximal_scale = scale;
+      ws_.proximal_eps = settings.proximal_weight * scale;
+      if (!factorize(problem.H, ws_.proximal_eps)) return fail(QpStatus::kNumericalFailure, problem);
     }
     compute_normals(problem);
-    factored_ = true;
+    ws_.factored = true;
     restore_working_set(problem);
     return run(problem, settings);
   }
@@ -105,16 +106,16 @@ class DualActiveSetSolver {
   // only where the answer is checked in the problem's units (see verify()): it must be
   // the A of the last solve(), as the factors are.
   [[nodiscard]] QpStatus solve_changed_vectors(const Problem& problem, const QpSettings& settings) noexcept {
-    if (!factored_ || problem.variables() != n_ || problem.rows() != m_) return solve(problem, settings);
+    if (!ws_.factored || problem.variables() != ws_.n || problem.rows() != ws_.m) return solve(problem, settings);
     reset_counters();
     if (settings.check() != QpSettingsCheck::kOk) return fail(QpStatus::kInvalidSettings, problem);
-    pivot_tolerance_ = settings.pivot_tolerance;
+    ws_.pivot_tolerance = settings.pivot_tolerance;
     if (!valid_sizes_and_vectors(problem)) return fail(QpStatus::kInvalidInput, problem);
     // A working-set row whose active bound became infinite or changed side leaves.
-    for (int k = active_count_ - 1; k >= 0; --k) {
-      const int c = active_[k];
-      const Side wanted = side_for(c, problem, side_[c]);
-      if (wanted != side_[c]) remove_active(k);
+    for (int k = ws_.active_count - 1; k >= 0; --k) {
+      const int c = ws_.active[k];
+      const Side wanted = side_for(c, problem, ws_.side[c]);
+      if (wanted != ws_.side[c]) remove_active(k);
     }
     return run(problem, settings);
   }
@@ -122,20 +123,20 @@ class DualActiveSetSolver {
   // Empty the working set but keep the factorizations of H and A: the next
   // solve_changed_vectors() starts from no active row (a cold start on unchanged matrices).
   void clear_working_set() noexcept {
-    active_count_ = 0;
-    saved_count_ = 0;
-    forward_count_ = 0;
-    dependent_entry_ = false;
-    side_.fill(Side::kInactive);
+    ws_.active_count = 0;
+    ws_.saved_count = 0;
+    ws_.forward_count = 0;
+    ws_.dependent_entry = false;
+    ws_.side.fill(Side::kInactive);
   }
 
   // Forget the working set and the factorizations: the next solve starts cold.
   void reset() noexcept {
-    active_count_ = 0;
-    saved_count_ = 0;
-    factored_ = false;
-    dependent_entry_ = false;
-    side_.fill(Side::kInactive);
+    ws_.active_count = 0;
+    ws_.saved_count = 0;
+    ws_.factored = false;
+    ws_.dependent_entry = false;
+    ws_.side.fill(Side::kInactive);
   }
 
   [[nodiscard]] QpStatus status() const noexcept { return result_.status; }
@@ -152,30 +153,14 @@ class DualActiveSetSolver {
   // < 0 at its lower bound, 0 where it is free; y likewise for the rows.
   [[nodiscard]] const VariableVector& bound_multipliers() const noexcept { return result_.bound_multipliers; }
   [[nodiscard]] const RowVector& row_multipliers() const noexcept { return result_.row_multipliers; }
-  [[nodiscard]] int working_set_size() const noexcept { return active_count_; }
+  [[nodiscard]] int working_set_size() const noexcept { return ws_.active_count; }
   // All of the last solve's values, with its counters (qp_result.hpp).
   [[nodiscard]] const Result& result() const noexcept { return result_; }
 
  private:
-  enum class Side : std::uint8_t { kInactive, kLower, kUpper, kEquality };
-
-  using NormalMatrix =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxConstraints, kMaxVariables>;
-  using SquareMatrix =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxVariables, kMaxVariables>;
-  using ConstraintVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxConstraints, 1>;
-  // The working set's unit lower triangular L (row-major) and vectors over its entries, at
-  // full capacity; only the leading |W| entries are used.
-  // One entry more than a full working set: a dependent row entering it.
-  static constexpr int kMaxEntries = kMaxWorkingSet + 1;
-  using WorkingMatrix = Eigen::Matrix<double, kMaxEntries, kMaxEntries, Eigen::RowMajor>;
-  using WorkingVector = Eigen::Matrix<double, kMaxEntries, 1>;
-
-  struct SavedEntry {  // a working-set entry kept across solves of changed H and A
-    bool is_bound = false;
-    std::uint32_t key = 0;  // variable index for a bound, row id for a row
-    Side side = Side::kInactive;
-  };
+  using Workspace = detail::DualActiveSetWorkspace<kMaxVariables, kMaxRows, kMaxSoftRows>;
+  using Side = detail::Side;
+  using SavedEntry = detail::SavedEntry;
 
   // ---- set-up ------------------------------------------------------------------------------
 
@@ -236,39 +221,39 @@ class DualActiveSetSolver {
   // relative to the largest diagonal entry.
   bool factorize(const typename Problem::HessianMatrix& h, double eps) noexcept {
     ++result_.factorizations;
-    const int n = n_;
-    r_.setZero(n, n);
+    const int n = ws_.n;
+    ws_.r.setZero(n, n);
     double scale = 1.0;
     for (int j = 0; j < n; ++j) scale = std::max(scale, std::abs(h(j, j)));
     const double pivot_floor = 1e-14 * scale;
     for (int i = 0; i < n; ++i) {
-      r_(i, i) = h(i, i) + eps;
-      for (int k = i + 1; k < n; ++k) r_(i, k) = 0.5 * (h(i, k) + h(k, i));  // symmetric part
+      ws_.r(i, i) = h(i, i) + eps;
+      for (int k = i + 1; k < n; ++k) ws_.r(i, k) = 0.5 * (h(i, k) + h(k, i));  // symmetric part
     }
     for (int j = 0; j < n; ++j) {
-      const double d = r_(j, j);
+      const double d = ws_.r(j, j);
       if (!(d > pivot_floor)) return false;
       // Row j of R is final once its pivot is taken: keep where its nonzeros end (a diagonal
       // or block-diagonal H leaves R and R^-1 as sparse).
       int end = n;
-      while (end > j + 1 && r_(j, end - 1) == 0.0) --end;
-      r_row_end_[j] = end;
+      while (end > j + 1 && ws_.r(j, end - 1) == 0.0) --end;
+      ws_.r_row_end[j] = end;
       const double rjj = std::sqrt(d);
-      r_(j, j) = rjj;
+      ws_.r(j, j) = rjj;
       const double inverse = 1.0 / rjj;
-      for (int k = j + 1; k < end; ++k) r_(j, k) *= inverse;
+      for (int k = j + 1; k < end; ++k) ws_.r(j, k) *= inverse;
       // Trailing rows: W(i, i:) -= R(j, i) R(j, i:).
       for (int i = j + 1; i < end; ++i)
-        if (r_(j, i) != 0.0) kernels::axpy(-r_(j, i), address(r_, j, i), address(r_, i, i), end - i);
+        if (ws_.r(j, i) != 0.0) kernels::axpy(-ws_.r(j, i), address(ws_.r, j, i), address(ws_.r, i, i), end - i);
     }
     // Row i of R^-1 = (e_i - sum_k>i R(i, k) row k of R^-1) / R(i, i), from the last row up.
-    r_inverse_.setZero(n, n);
+    ws_.r_inverse.setZero(n, n);
     for (int i = n - 1; i >= 0; --i) {
-      r_inverse_(i, i) = 1.0;
-      for (int k = i + 1; k < r_row_end_[i]; ++k)
-        if (r_(i, k) != 0.0) kernels::axpy(-r_(i, k), address(r_inverse_, k, k), address(r_inverse_, i, k), n - k);
-      const double inverse = 1.0 / r_(i, i);
-      for (int k = i; k < n; ++k) r_inverse_(i, k) *= inverse;
+      ws_.r_inverse(i, i) = 1.0;
+      for (int k = i + 1; k < ws_.r_row_end[i]; ++k)
+        if (ws_.r(i, k) != 0.0) kernels::axpy(-ws_.r(i, k), address(ws_.r_inverse, k, k), address(ws_.r_inverse, i, k), n - k);
+      const double inverse = 1.0 / ws_.r(i, i);
+      for (int k = i; k < n; ++k) ws_.r_inverse(i, k) *= inverse;
     }
     return true;
   }
@@ -278,48 +263,48 @@ class DualActiveSetSolver {
   // rows of R^-1). Each row's nonzero span [begin, end) is kept: a diagonal H makes a bound's
   // normal e_j, a row of one robot in a block-diagonal H stays within that robot's columns.
   void compute_normals(const Problem& p) noexcept {
-    const int n = n_;
-    const int c = n + m_;
-    normals_.setZero(c, n);
-    norms_.resize(c);
-    inverse_norms_.resize(c);
+    const int n = ws_.n;
+    const int c = n + ws_.m;
+    ws_.normals.setZero(c, n);
+    ws_.norms.resize(c);
+    ws_.inverse_norms.resize(c);
     for (int j = 0; j < n; ++j)
-      for (int k = j; k < n; ++k) normals_(j, k) = r_inverse_(j, k);
+      for (int k = j; k < n; ++k) ws_.normals(j, k) = ws_.r_inverse(j, k);
     // Four rows at a time: each row of R^-1 is loaded once per four rows of A.
     int i = 0;
-    for (; i + 4 <= m_; i += 4)
+    for (; i + 4 <= ws_.m; i += 4)
       for (int l = 0; l < n; ++l)
-        kernels::axpy_four(p.A(i, l), p.A(i + 1, l), p.A(i + 2, l), p.A(i + 3, l), address(r_inverse_, l, l),
-                           address(normals_, n + i, l), address(normals_, n + i + 1, l),
-                           address(normals_, n + i + 2, l), address(normals_, n + i + 3, l), n - l);
-    for (; i < m_; ++i)
-      for (int l = 0; l < n; ++l) kernels::axpy(p.A(i, l), address(r_inverse_, l, l), address(normals_, n + i, l), n - l);
+        kernels::axpy_four(p.A(i, l), p.A(i + 1, l), p.A(i + 2, l), p.A(i + 3, l), address(ws_.r_inverse, l, l),
+                           address(ws_.normals, n + i, l), address(ws_.normals, n + i + 1, l),
+                           address(ws_.normals, n + i + 2, l), address(ws_.normals, n + i + 3, l), n - l);
+    for (; i < ws_.m; ++i)
+      for (int l = 0; l < n; ++l) kernels::axpy(p.A(i, l), address(ws_.r_inverse, l, l), address(ws_.normals, n + i, l), n - l);
     // A soft row (weight rho) is the hard row a_i'x - s_i of a slack s_i with curvature rho;
     // its least-distance normal has one more coordinate, -1 / sqrt(rho), of its own. That
     // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
     // another row, so the slack never appears as a variable (DAQP's soft constraints).
-    dimension_ = n;
+    ws_.dimension = n;
     double largest_norm = 0.0;
     for (i = 0; i < c; ++i) {
       const double rho = i < n ? 0.0 : p.soft_weight[i - n];
-      dimension_ += rho > 0.0 ? 1 : 0;
+      ws_.dimension += rho > 0.0 ? 1 : 0;
       const double own = rho > 0.0 ? 1.0 / rho : 0.0;  // the slack coordinate's square
-      const double norm = std::sqrt(normals_.row(i).squaredNorm() + own);
-      norms_[i] = norm;
+      const double norm = std::sqrt(ws_.normals.row(i).squaredNorm() + own);
+      ws_.norms[i] = norm;
       largest_norm = std::max(largest_norm, norm);
-      inverse_norms_[i] = norm > 0.0 ? 1.0 / norm : 0.0;
-      soft_share_[i] = norm > 0.0 ? own / (norm * norm) : 0.0;
-      if (norm > 0.0) normals_.row(i) *= inverse_norms_[i];
+      ws_.inverse_norms[i] = norm > 0.0 ? 1.0 / norm : 0.0;
+      ws_.soft_share[i] = norm > 0.0 ? own / (norm * norm) : 0.0;
+      if (norm > 0.0) ws_.normals.row(i) *= ws_.inverse_norms[i];
       int begin = 0;
       int end = n;
-      while (begin < n && normals_(i, begin) == 0.0) ++begin;
-      while (end > begin && normals_(i, end - 1) == 0.0) --end;
-      span_begin_[i] = begin;
-      span_end_[i] = end;
+      while (begin < n && ws_.normals(i, begin) == 0.0) ++begin;
+      while (end > begin && ws_.normals(i, end - 1) == 0.0) --end;
+      ws_.span_begin[i] = begin;
+      ws_.span_end[i] = end;
     }
     // 1 / max_i |m_i| <= 1 / |m_i| of every nonzero row (a soft row's norm counts its slack
     // coordinate too: a larger norm, a smaller bound; zero rows do not change the maximum).
-    min_inverse_norm_ = 1.0 / largest_norm;
+    ws_.min_inverse_norm = 1.0 / largest_norm;
   }
 
   // ---- bounds of the least-distance rows -----------------------------------------------------
@@ -328,34 +313,34 @@ class DualActiveSetSolver {
   // bounds lo_i / |m_i|, hi_i / |m_i| and its accepted violation. The row holds
   // m_i'(u - v) in [lo_i, hi_i] / |m_i|.
   void compute_row_bounds(const Problem& p, const VariableVector& f_eff, const QpSettings& settings) noexcept {
-    const int n = n_;
+    const int n = ws_.n;
     // v = R^-T f = sum_k f_k (row k of R^-1)': independent updates, where a substitution
     // with R' would chain every entry on the one before.
-    v_.setZero(n);
-    for (int k = 0; k < n; ++k) kernels::axpy(f_eff[k], address(r_inverse_, k, k), v_.data() + k, span_end_[k] - k);
-    v_norm_ = v_.norm();
-    if (!(v_norm_ < kInfinity)) v_norm_ = norm_beyond_overflow(v_);
-    const int c = n + m_;
-    lo_.resize(c);
-    hi_.resize(c);
+    ws_.v.setZero(n);
+    for (int k = 0; k < n; ++k) kernels::axpy(f_eff[k], address(ws_.r_inverse, k, k), ws_.v.data() + k, ws_.span_end[k] - k);
+    ws_.v_norm = ws_.v.norm();
+    if (!(ws_.v_norm < kInfinity)) ws_.v_norm = norm_beyond_overflow(ws_.v);
+    const int c = n + ws_.m;
+    ws_.lo.resize(c);
+    ws_.hi.resize(c);
     for (int j = 0; j < n; ++j) set_row_bounds(j, p.lb[j], p.ub[j]);
-    for (int i = 0; i < m_; ++i) set_row_bounds(n + i, p.lA[i], p.uA[i]);
-    primal_tolerance_ = settings.primal_tolerance;
-    forward_count_ = 0;  // the working set's right-hand side changed
+    for (int i = 0; i < ws_.m; ++i) set_row_bounds(n + i, p.lA[i], p.uA[i]);
+    ws_.primal_tolerance = settings.primal_tolerance;
+    ws_.forward_count = 0;  // the working set's right-hand side changed
   }
   // Row i's bounds scaled to its unit normal. In the least-distance space the row holds
   // m_i'u in [lo_i, hi_i] + m_i'v; the offset m_i'v is added only where a row is held (its
   // bound in b_W), and the scan compares m_i'(u - v) with [lo_i, hi_i] directly, which
   // also keeps the rounding of a large, nearly cancelling u and v out of it.
   void set_row_bounds(int i, double lo, double hi) noexcept {
-    const double inverse_norm = inverse_norms_[i];
+    const double inverse_norm = ws_.inverse_norms[i];
     if (inverse_norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
-      lo_[i] = lo > 0.0 ? kInfinity : -kInfinity;
-      hi_[i] = hi < 0.0 ? -kInfinity : kInfinity;
+      ws_.lo[i] = lo > 0.0 ? kInfinity : -kInfinity;
+      ws_.hi[i] = hi < 0.0 ? -kInfinity : kInfinity;
       return;
     }
-    lo_[i] = lo * inverse_norm;
-    hi_[i] = hi * inverse_norm;
+    ws_.lo[i] = lo * inverse_norm;
+    ws_.hi[i] = hi * inverse_norm;
   }
   // The violation row i may keep: relative to the row's own bounds in the problem's units,
   // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (times 1 / |m_i|),
@@ -363,7 +348,7 @@ class DualActiveSetSolver {
   // violated more than every row before it in the scan, not for every row at every solve.
   double accepted_violation(int i) const noexcept {
     const auto finite_size = [](double bound) { return std::abs(bound) < kInfinity ? std::abs(bound) : 0.0; };
-    return primal_tolerance_ * std::max(inverse_norms_[i], std::max(finite_size(lo_[i]), finite_size(hi_[i])));
+    return ws_.primal_tolerance * std::max(ws_.inverse_norms[i], std::max(finite_size(ws_.lo[i]), finite_size(ws_.hi[i])));
   }
 
   // The side a row is held at, given its multiplier sign preference `current`.
@@ -380,58 +365,58 @@ class DualActiveSetSolver {
   // ---- warm start across changed H and A ------------------------------------------------------
 
   void save_working_set() noexcept {
-    saved_count_ = 0;
-    if (!factored_) return;
-    for (int k = 0; k < active_count_; ++k) {
-      const int c = active_[k];
-      SavedEntry& e = saved_[saved_count_++];
-      e.is_bound = c < n_;
-      e.key = c < n_ ? static_cast<std::uint32_t>(c) : previous_row_id_[c - n_];
-      e.side = side_[c];
+    ws_.saved_count = 0;
+    if (!ws_.factored) return;
+    for (int k = 0; k < ws_.active_count; ++k) {
+      const int c = ws_.active[k];
+      SavedEntry& e = ws_.saved[ws_.saved_count++];
+      e.is_bound = c < ws_.n;
+      e.key = c < ws_.n ? static_cast<std::uint32_t>(c) : ws_.previous_row_id[c - ws_.n];
+      e.side = ws_.side[c];
     }
   }
 
   void restore_working_set(const Problem& p) noexcept {
-    side_.fill(Side::kInactive);
-    active_count_ = 0;
-    dependent_entry_ = false;
-    for (int i = 0; i < m_; ++i) previous_row_id_[i] = p.row_id[i];
-    for (int s = 0; s < saved_count_; ++s) {
-      const SavedEntry& e = saved_[s];
+    ws_.side.fill(Side::kInactive);
+    ws_.active_count = 0;
+    ws_.dependent_entry = false;
+    for (int i = 0; i < ws_.m; ++i) ws_.previous_row_id[i] = p.row_id[i];
+    for (int s = 0; s < ws_.saved_count; ++s) {
+      const SavedEntry& e = ws_.saved[s];
       int c = -1;
       if (e.is_bound) {
-        if (static_cast<int>(e.key) < n_) c = static_cast<int>(e.key);
+        if (static_cast<int>(e.key) < ws_.n) c = static_cast<int>(e.key);
       } else {
-        for (int i = 0; i < m_; ++i)
+        for (int i = 0; i < ws_.m; ++i)
           if (p.row_id[i] == e.key) {
-            c = n_ + i;
+            c = ws_.n + i;
             break;
           }
       }
-      if (c < 0 || side_[c] != Side::kInactive || norms_[c] == 0.0) continue;
+      if (c < 0 || ws_.side[c] != Side::kInactive || ws_.norms[c] == 0.0) continue;
       const Side side = side_for(c, p, e.side);
-      if (side == Side::kInactive || active_count_ == dimension_) continue;
+      if (side == Side::kInactive || ws_.active_count == ws_.dimension) continue;
       if (!append_active(c)) continue;  // dependent on the rows restored before it
-      side_[c] = side;
-      lambda_[active_count_ - 1] = 0.0;
+      ws_.side[c] = side;
+      ws_.lambda[ws_.active_count - 1] = 0.0;
     }
   }
 
   // ---- the iteration ------------------------------------------------------------------------
 
   QpStatus run(const Problem& p, const QpSettings& settings) noexcept {
-    if (!proximal_) {
+    if (!ws_.proximal) {
       compute_row_bounds(p, p.f, settings);
       result_.status = iterate(settings, settings.max_iterations);
       recover_primal();
     } else {
       // Proximal point: min 0.5 x'Hx + f'x + eps/2 |x - x_k|^2, from x_0 = 0.
-      x_prox_.setZero(n_);
+      ws_.x_prox.setZero(ws_.n);
       result_.status = QpStatus::kIterationLimit;
       double previous_change = kInfinity;
       for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
         ++result_.proximal_iterations;
-        const VariableVector f_eff = p.f - proximal_eps_ * x_prox_;
+        const VariableVector f_eff = p.f - ws_.proximal_eps * ws_.x_prox;
         compute_row_bounds(p, f_eff, settings);
         const QpStatus inner = iterate(settings, settings.max_iterations - result_.iterations);
         recover_primal();
@@ -439,16 +424,16 @@ class DualActiveSetSolver {
           result_.status = inner;
           break;
         }
-        const double change = (result_.x - x_prox_).cwiseAbs().maxCoeff();
-        x_prox_ = result_.x;
+        const double change = (result_.x - ws_.x_prox).cwiseAbs().maxCoeff();
+        ws_.x_prox = result_.x;
         // x_k+1 solves the QP up to a stationarity residual of exactly eps (x_k+1 - x_k).
         // Along a flat direction rounding leaves a gradient of a few hundred eps of the
         // data, which the proximal term turns into a steady drift of gradient / eps per
         // iteration: stop once that residual is at the rounding level of the gradient
         // (|f| + scale |x|), as well as when x stops moving.
-        const double gradient_scale = std::max({1.0, p.f.cwiseAbs().maxCoeff(), proximal_scale_ * result_.x.cwiseAbs().maxCoeff()});
+        const double gradient_scale = std::max({1.0, p.f.cwiseAbs().maxCoeff(), ws_.proximal_scale * result_.x.cwiseAbs().maxCoeff()});
         if (change <= settings.proximal_tolerance * std::max(1.0, result_.x.cwiseAbs().maxCoeff()) ||
-            proximal_eps_ * change <= kStationarityFloor * gradient_scale) {
+            ws_.proximal_eps * change <= Workspace::kStationarityFloor * gradient_scale) {
           result_.status = QpStatus::kOptimal;
           break;
         }
@@ -457,9 +442,9 @@ class DualActiveSetSolver {
         // iteration moves x by about the same step and the method crawls: a step that did
         // not halve makes eps ten times smaller (down to kMinProximalWeight of the scale),
         // refactorized with the same working set.
-        if (change > 0.5 * previous_change && proximal_eps_ > 10.0 * kMinProximalWeight * proximal_scale_) {
-          proximal_eps_ *= 0.1;
-          if (!factorize(p.H, proximal_eps_)) {
+        if (change > 0.5 * previous_change && ws_.proximal_eps > 10.0 * Workspace::kMinProximalWeight * ws_.proximal_scale) {
+          ws_.proximal_eps *= 0.1;
+          if (!factorize(p.H, ws_.proximal_eps)) {
             result_.status = QpStatus::kNumericalFailure;
             break;
           }
@@ -473,8 +458,8 @@ class DualActiveSetSolver {
     // x'Hx = |R x|^2 - eps |x|^2 = |u - v|^2 - eps |x|^2 from the factors (R'R = H + eps I,
     // eps = 0 without the proximal term): O(n), and H is not read again. The soft rows'
     // penalties sum_i 0.5 rho_i s_i^2 are their slack coordinates' share of |u|^2.
-    const double proximal_term = proximal_ ? proximal_eps_ * result_.x.squaredNorm() : 0.0;
-    result_.objective = 0.5 * (w_.squaredNorm() - proximal_term + slack_coordinates_squared()) + p.f.dot(result_.x);
+    const double proximal_term = ws_.proximal ? ws_.proximal_eps * result_.x.squaredNorm() : 0.0;
+    result_.objective = 0.5 * (ws_.w.squaredNorm() - proximal_term + slack_coordinates_squared()) + p.f.dot(result_.x);
     recover_multipliers();
     if (result_.status == QpStatus::kOptimal) result_.status = verify(p, settings);
     return result_.status;
@@ -488,7 +473,7 @@ class DualActiveSetSolver {
   // The iteration tests the rows in the least-distance space, where a row's violation is
   // its violation in the problem's units over |m_i| and accepted_violation(i) its tolerance
   // over |m_i|: the same test, except that the scan passes over violations below its
-  // rounding floor (floor_, 45 eps (|u| + |v|)), and that a held row is only as exact as
+  // rounding floor (ws_.floor, 45 eps (|u| + |v|)), and that a held row is only as exact as
   // the rounding of w (held_rounding(), about |W| eps sum_k |lambda_k| where a nearly
   // dependent working set makes the terms lambda_k m_k of u cancel). Tiers, so that the
   // common case costs O(|W|):
@@ -511,8 +496,8 @@ class DualActiveSetSolver {
   //      and f.
   // x changes only in tier 3, so an answer that met its tolerances is the one it was.
   QpStatus verify(const Problem& p, const QpSettings& settings) noexcept {
-    const double smallest_accepted = primal_tolerance_ * min_inverse_norm_;
-    if (std::abs(result_.objective) < kInfinity && (floor_ <= smallest_accepted || !beyond_smallest_) &&
+    const double smallest_accepted = ws_.primal_tolerance * ws_.min_inverse_norm;
+    if (std::abs(result_.objective) < kInfinity && (ws_.floor <= smallest_accepted || !ws_.beyond_smallest) &&
         held_rows_guarded())
       return QpStatus::kOptimal;
     return verify_in_units(p, settings);
@@ -526,15 +511,15 @@ class DualActiveSetSolver {
     if (!(std::abs(result_.objective) < kInfinity)) result_.objective = objective_from_data(p);
     if (!(std::abs(result_.objective) < kInfinity)) return QpStatus::kInaccurate;
     // The scan's floor for a row outside the working set, the held rows' rounding for one in it.
-    const double rounding = std::max(floor_, held_rounding());
+    const double rounding = std::max(ws_.floor, held_rounding());
     bool met = true;
-    for (int c = 0; c < n_ + m_ && met; ++c)
+    for (int c = 0; c < ws_.n + ws_.m && met; ++c)
       if (checked_row(p, c) && !(rounding <= accepted_violation(c))) met = within_tolerance(p, c);
     if (met) return QpStatus::kOptimal;
     if (!refined_within_tolerance(p)) {
-      strict_ = true;
+      ws_.strict = true;
       const QpStatus strict = iterate(settings, settings.max_iterations - result_.iterations);
-      strict_ = false;
+      ws_.strict = false;
       if (strict != QpStatus::kOptimal) return QpStatus::kInaccurate;
       recover_primal();
       if (!result_.x.allFinite() || !refined_within_tolerance(p)) return QpStatus::kInaccurate;
@@ -549,7 +534,7 @@ class DualActiveSetSolver {
   // symmetric part of H counts in x'Hx.
   [[gnu::cold]] double objective_from_data(const Problem& p) const noexcept {
     double sum = 0.0;
-    for (int j = 0; j < n_; ++j) sum += result_.x[j] * (0.5 * p.H.row(j).dot(result_.x) + p.f[j]);
+    for (int j = 0; j < ws_.n; ++j) sum += result_.x[j] * (0.5 * p.H.row(j).dot(result_.x) + p.f[j]);
     return sum + 0.5 * slack_coordinates_squared();
   }
 
@@ -561,7 +546,7 @@ class DualActiveSetSolver {
   // makes them cancel. O(1): sum_k |lambda_k| is recover_multipliers()'s.
   double held_rounding() const noexcept {
     const double unit_roundoff = 0.5 * std::numeric_limits<double>::epsilon();
-    return unit_roundoff * ((active_count_ + 1) * (v_norm_ + lambda_sum_) + n_ * w_norm_);
+    return unit_roundoff * ((ws_.active_count + 1) * (ws_.v_norm + ws_.lambda_sum) + ws_.n * ws_.w_norm);
   }
 
   // Every row of the working set is held to within its accepted violation: its rounding
@@ -569,9 +554,9 @@ class DualActiveSetSolver {
   // a second pass over the working set.
   bool held_rows_guarded() const noexcept {
     const double rounding = held_rounding();
-    if (rounding <= primal_tolerance_ * min_inverse_norm_) return true;
+    if (rounding <= ws_.primal_tolerance * ws_.min_inverse_norm) return true;
     bool guarded = true;
-    for (int k = 0; k < active_count_; ++k) guarded &= rounding <= accepted_violation(active_[k]);
+    for (int k = 0; k < ws_.active_count; ++k) guarded &= rounding <= accepted_violation(ws_.active[k]);
     return guarded;
   }
 
@@ -580,7 +565,7 @@ class DualActiveSetSolver {
   // row meets its tolerance.
   [[gnu::cold]] bool refined_within_tolerance(const Problem& p) noexcept {
     set_held_bounds(p);
-    for (int step = 0; step < kVerifyRefinements; ++step) {
+    for (int step = 0; step < Workspace::kVerifyRefinements; ++step) {
       if (all_within_tolerance(p)) return true;
       refine_primal(p);
       set_held_bounds(p);
@@ -596,58 +581,58 @@ class DualActiveSetSolver {
   // again from w, whose rounding (eps |v| and more, amplified by R^-1) is what is refined
   // away. O(|W| n + n^2).
   [[gnu::cold]] void refine_primal(const Problem& p) noexcept {
-    const int r = active_count_;
+    const int r = ws_.active_count;
     for (int k = 0; k < r; ++k) {
-      const int c = active_[k];
-      const bool lower = side_[c] != Side::kUpper;  // kLower and kEquality: the lower bound
-      if (c >= n_ && p.soft_weight[c - n_] > 0.0) {
-        work_[k] = row_value(c, w_) - lambda_[k] * soft_share_[c] - (lower ? lo_[c] : hi_[c]);
-      } else if (c < n_) {
-        work_[k] = (result_.x[c] - (lower ? p.lb[c] : p.ub[c])) * inverse_norms_[c];
+      const int c = ws_.active[k];
+      const bool lower = ws_.side[c] != Side::kUpper;  // kLower and kEquality: the lower bound
+      if (c >= ws_.n && p.soft_weight[c - ws_.n] > 0.0) {
+        ws_.work[k] = row_value(c, ws_.w) - ws_.lambda[k] * ws_.soft_share[c] - (lower ? ws_.lo[c] : ws_.hi[c]);
+      } else if (c < ws_.n) {
+        ws_.work[k] = (result_.x[c] - (lower ? p.lb[c] : p.ub[c])) * ws_.inverse_norms[c];
       } else {
-        const int i = c - n_;
-        work_[k] = (p.A.row(i).dot(result_.x) - (lower ? p.lA[i] : p.uA[i])) * inverse_norms_[c];
+        const int i = c - ws_.n;
+        ws_.work[k] = (p.A.row(i).dot(result_.x) - (lower ? p.lA[i] : p.uA[i])) * ws_.inverse_norms[c];
       }
     }
-    for (int k = 0; k < r; ++k) work_[k] -= kernels::dot(address(l_, k, 0), work_.data(), k);
-    for (int k = 0; k < r; ++k) work_[k] /= d_[k];
-    back_substitute(work_.data(), r);
-    step_.setZero(n_);
+    for (int k = 0; k < r; ++k) ws_.work[k] -= kernels::dot(address(ws_.l, k, 0), ws_.work.data(), k);
+    for (int k = 0; k < r; ++k) ws_.work[k] /= ws_.d[k];
+    back_substitute(ws_.work.data(), r);
+    ws_.step.setZero(ws_.n);
     for (int k = 0; k < r; ++k) {
-      const int c = active_[k];
-      const int b = span_begin_[c];
-      lambda_[k] += work_[k];
-      kernels::axpy(-work_[k], address(normals_, c, b), step_.data() + b, span_end_[c] - b);
+      const int c = ws_.active[k];
+      const int b = ws_.span_begin[c];
+      ws_.lambda[k] += ws_.work[k];
+      kernels::axpy(-ws_.work[k], address(ws_.normals, c, b), ws_.step.data() + b, ws_.span_end[c] - b);
     }
-    w_ += step_;
-    for (int i = 0; i < n_; ++i) result_.x[i] += kernels::dot(address(r_inverse_, i, i), step_.data() + i, span_end_[i] - i);
+    ws_.w += ws_.step;
+    for (int i = 0; i < ws_.n; ++i) result_.x[i] += kernels::dot(address(ws_.r_inverse, i, i), ws_.step.data() + i, ws_.span_end[i] - i);
   }
 
   // x_j := its bound for every bound in the working set.
   [[gnu::cold]] void set_held_bounds(const Problem& p) noexcept {
-    for (int k = 0; k < active_count_; ++k) {
-      const int c = active_[k];
-      if (c < n_) result_.x[c] = side_[c] == Side::kUpper ? p.ub[c] : p.lb[c];  // kLower and kEquality: lb
+    for (int k = 0; k < ws_.active_count; ++k) {
+      const int c = ws_.active[k];
+      if (c < ws_.n) result_.x[c] = ws_.side[c] == Side::kUpper ? p.ub[c] : p.lb[c];  // kLower and kEquality: lb
     }
   }
 
   [[gnu::cold]] bool all_within_tolerance(const Problem& p) const noexcept {
-    for (int c = 0; c < n_ + m_; ++c)
+    for (int c = 0; c < ws_.n + ws_.m; ++c)
       if (checked_row(p, c) && !within_tolerance(p, c)) return false;
     return true;
   }
 
   // A row verify() checks: a bound or a hard row with a finite side (a soft row may be
   // violated by design, a free row cannot be).
-  // The problem's bounds, not lo_ and hi_: those are scaled by 1 / |m_i| and may overflow.
+  // The problem's bounds, not ws_.lo and ws_.hi: those are scaled by 1 / |m_i| and may overflow.
   bool checked_row(const Problem& p, int c) const noexcept {
-    if (c >= n_ && p.soft_weight[c - n_] > 0.0) return false;
-    const double lo = c < n_ ? p.lb[c] : p.lA[c - n_];
-    const double hi = c < n_ ? p.ub[c] : p.uA[c - n_];
+    if (c >= ws_.n && p.soft_weight[c - ws_.n] > 0.0) return false;
+    const double lo = c < ws_.n ? p.lb[c] : p.lA[c - ws_.n];
+    const double hi = c < ws_.n ? p.ub[c] : p.uA[c - ws_.n];
     return lo > -kInfinity || hi < kInfinity;
   }
 
-  // Constraint c at x in the problem's units: its violation at most primal_tolerance_
+  // Constraint c at x in the problem's units: its violation at most ws_.primal_tolerance
   // max(1, |finite lo|, |finite hi|), plus n eps sum_j |a_ij x_j| for a row (the rounding
   // of a'x in double, which no x of doubles beats where its terms dwarf its bounds). A row
   // of the working set is held at its bound: its distance from that bound counts, on both
@@ -658,31 +643,31 @@ class DualActiveSetSolver {
     double lo = 0.0;
     double hi = 0.0;
     double rounding = 0.0;
-    if (c < n_) {
+    if (c < ws_.n) {
       value = result_.x[c];
       lo = p.lb[c];
       hi = p.ub[c];
     } else {
-      const int i = c - n_;
+      const int i = c - ws_.n;
       double terms = 0.0;
-      for (int j = 0; j < n_; ++j) {
+      for (int j = 0; j < ws_.n; ++j) {
         const double t = p.A(i, j) * result_.x[j];
         value += t;
         terms += std::abs(t);
       }
       lo = p.lA[i];
       hi = p.uA[i];
-      rounding = n_ * std::numeric_limits<double>::epsilon() * terms;
+      rounding = ws_.n * std::numeric_limits<double>::epsilon() * terms;
     }
     const auto finite_size = [](double bound) { return std::abs(bound) < kInfinity ? std::abs(bound) : 0.0; };
-    const Side side = side_[c];
+    const Side side = ws_.side[c];
     const double miss = side == Side::kInactive ? std::max({lo - value, value - hi, 0.0})
                                                 : std::abs(value - (side == Side::kUpper ? hi : lo));
-    return miss <= primal_tolerance_ * std::max({1.0, finite_size(lo), finite_size(hi)}) + rounding;
+    return miss <= ws_.primal_tolerance * std::max({1.0, finite_size(lo), finite_size(hi)}) + rounding;
   }
 
   // The dual iteration on the current row bounds, from the current working set with
-  // multipliers lambda_ (dual feasible).
+  // multipliers ws_.lambda (dual feasible).
   QpStatus iterate(const QpSettings& settings, int budget) noexcept {
     bool refined = false;
     double best_distance = -1.0;  // the largest 0.5 |u|^2 (the dual objective) at a full step
@@ -694,7 +679,7 @@ class DualActiveSetSolver {
         return QpStatus::kIterationLimit;
       }
       ++result_.iterations;
-      if (dependent_entry_) {
+      if (ws_.dependent_entry) {
         if (!null_step(settings)) {
           drop_dependent_entry();
           return QpStatus::kInfeasible;
@@ -705,24 +690,24 @@ class DualActiveSetSolver {
       // Dual feasibility of lambda*: the first multiplier to reach zero on the way there.
       int blocking = -1;
       double step = 1.0;
-      for (int k = 0; k < active_count_; ++k) {
-        const Side s = side_[active_[k]];
-        const double target = lambda_star_[k];
+      for (int k = 0; k < ws_.active_count; ++k) {
+        const Side s = ws_.side[ws_.active[k]];
+        const double target = ws_.lambda_star[k];
         const bool wrong = (s == Side::kUpper && target < -settings.dual_tolerance) ||
                            (s == Side::kLower && target > settings.dual_tolerance);
         if (!wrong) continue;
-        const double t = lambda_[k] / (lambda_[k] - target);
+        const double t = ws_.lambda[k] / (ws_.lambda[k] - target);
         if (t < step) {
           step = t;
           blocking = k;
         }
       }
       if (blocking >= 0) {
-        for (int k = 0; k < active_count_; ++k) lambda_[k] += step * (lambda_star_[k] - lambda_[k]);
+        for (int k = 0; k < ws_.active_count; ++k) ws_.lambda[k] += step * (ws_.lambda_star[k] - ws_.lambda[k]);
         remove_active(blocking);
         continue;
       }
-      for (int k = 0; k < active_count_; ++k) lambda_[k] = lambda_star_[k];
+      for (int k = 0; k < ws_.active_count; ++k) ws_.lambda[k] = ws_.lambda_star[k];
       compute_u();
       // Cycling guard. Each full step raises the dual objective 0.5 |u|^2, unless nearly
       // dependent working-set rows (pivots just above the tolerance) make lambda* wrong by
@@ -731,17 +716,17 @@ class DualActiveSetSolver {
       // kMaxPivotTolerance) and the working set is factorized again from its rows, dropping
       // those that now depend on the rows before them: they enter again only through the
       // null-space step meant for dependent rows.
-      const double now = 0.5 * ((w_ + v_).squaredNorm() + slack_coordinates_squared());  // |u|^2 and the slacks'
-      stalled = now > best_distance + kProgressTolerance * std::max(1.0, now) ? 0 : stalled + 1;
+      const double now = 0.5 * ((ws_.w + ws_.v).squaredNorm() + slack_coordinates_squared());  // |u|^2 and the slacks'
+      stalled = now > best_distance + Workspace::kProgressTolerance * std::max(1.0, now) ? 0 : stalled + 1;
       best_distance = std::max(best_distance, now);
-      if (stalled >= kStallLimit && pivot_tolerance_ < kMaxPivotTolerance) {
-        pivot_tolerance_ = std::min(kMaxPivotTolerance, 1e3 * pivot_tolerance_);
+      if (stalled >= Workspace::kStallLimit && ws_.pivot_tolerance < Workspace::kMaxPivotTolerance) {
+        ws_.pivot_tolerance = std::min(Workspace::kMaxPivotTolerance, 1e3 * ws_.pivot_tolerance);
         refactorize_working_set();
         stalled = 0;
         continue;
       }
       Violation worst = most_violated();
-      if (worst.row < 0 && !refined && active_count_ > 0 && smallest_pivot() < kRefinementPivot) {
+      if (worst.row < 0 && !refined && ws_.active_count > 0 && smallest_pivot() < Workspace::kRefinementPivot) {
         // Nearly dependent working-set rows hold their bounds only to rounding amplified by
         // 1 / D: one step of iterative refinement of lambda, then the rows are checked again.
         refine_lambda(settings);
@@ -750,10 +735,10 @@ class DualActiveSetSolver {
       }
       if (worst.row < 0) return QpStatus::kOptimal;
       const int i = worst.row;
-      if (lo_[i] == kInfinity || hi_[i] == -kInfinity) return QpStatus::kInfeasible;  // zero row
-      entering_side_ = worst.side;
-      if (worst.side == Side::kEquality) entering_sign_ = worst.value > hi_[i] ? 1.0 : -1.0;
-      else entering_sign_ = worst.side == Side::kUpper ? 1.0 : -1.0;
+      if (ws_.lo[i] == kInfinity || ws_.hi[i] == -kInfinity) return QpStatus::kInfeasible;  // zero row
+      ws_.entering_side = worst.side;
+      if (worst.side == Side::kEquality) ws_.entering_sign = worst.value > ws_.hi[i] ? 1.0 : -1.0;
+      else ws_.entering_sign = worst.side == Side::kUpper ? 1.0 : -1.0;
       enter(i);
     }
   }
@@ -768,48 +753,48 @@ class DualActiveSetSolver {
   // (the normalized violation), among those violated beyond their tolerance. Rows in the
   // working set and free rows are not evaluated; an unbounded side gives -inf.
   // Where the floor exceeds the smallest accepted violation of any row (tol min_i 1 / |m_i|),
-  // it may hide a row violated beyond its tolerance: that scan records in beyond_smallest_
+  // it may hide a row violated beyond its tolerance: that scan records in ws_.beyond_smallest
   // whether a scanned row was violated by more than that smallest accepted violation, and
   // when no row is picked and none was, the floor hid none (verify() checks otherwise). The
   // other scans record nothing, and cost what they did.
   Violation most_violated() noexcept {
     const double floor = rounding_floor();
-    return floor <= primal_tolerance_ * min_inverse_norm_ ? scan<false>(floor) : scan<true>(floor);
+    return floor <= ws_.primal_tolerance * ws_.min_inverse_norm ? scan<false>(floor) : scan<true>(floor);
   }
   template <bool kRecordBeyond>
   Violation scan(double floor) noexcept {
     Violation worst;
-    const VariableVector& w = w_;
-    double worst_violation = strict_ ? 0.0 : floor;
-    const double smallest_accepted = primal_tolerance_ * min_inverse_norm_;
+    const VariableVector& w = ws_.w;
+    double worst_violation = ws_.strict ? 0.0 : floor;
+    const double smallest_accepted = ws_.primal_tolerance * ws_.min_inverse_norm;
     bool exceeded = false;  // an or, not a max: each row waits one cycle on the one before, not four
     const auto consider = [&](int i, double value) {
-      const double below = lo_[i] - value;
-      const double above = value - hi_[i];
+      const double below = ws_.lo[i] - value;
+      const double above = value - ws_.hi[i];
       const double violation = std::max(below, above);
       if constexpr (kRecordBeyond) exceeded |= violation > smallest_accepted;
       if (violation > worst_violation && violation > accepted_violation(i)) {
         worst_violation = violation;
         worst.row = i;
         worst.value = value;
-        worst.side = lo_[i] == hi_[i] ? Side::kEquality : (below > above ? Side::kLower : Side::kUpper);
+        worst.side = ws_.lo[i] == ws_.hi[i] ? Side::kEquality : (below > above ? Side::kLower : Side::kUpper);
       }
     };
     const auto wanted = [&](int i) {
-      return side_[i] == Side::kInactive && !(lo_[i] == -kInfinity && hi_[i] == kInfinity);
+      return ws_.side[i] == Side::kInactive && !(ws_.lo[i] == -kInfinity && ws_.hi[i] == kInfinity);
     };
-    const int c = n_ + m_;
-    for (int j = 0; j < n_; ++j)
+    const int c = ws_.n + ws_.m;
+    for (int j = 0; j < ws_.n; ++j)
       if (wanted(j)) consider(j, row_value(j, w));
     // General rows four at a time over their common span when all four are wanted.
-    int i = n_;
+    int i = ws_.n;
     for (; i + 4 <= c; i += 4) {
       if (wanted(i) && wanted(i + 1) && wanted(i + 2) && wanted(i + 3)) {
-        const int b = std::min({span_begin_[i], span_begin_[i + 1], span_begin_[i + 2], span_begin_[i + 3]});
-        const int e = std::max({span_end_[i], span_end_[i + 1], span_end_[i + 2], span_end_[i + 3]});
+        const int b = std::min({ws_.span_begin[i], ws_.span_begin[i + 1], ws_.span_begin[i + 2], ws_.span_begin[i + 3]});
+        const int e = std::max({ws_.span_end[i], ws_.span_end[i + 1], ws_.span_end[i + 2], ws_.span_end[i + 3]});
         double values[4];
-        kernels::dot_four(address(normals_, i, b), address(normals_, i + 1, b), address(normals_, i + 2, b),
-                          address(normals_, i + 3, b), w.data() + b, std::max(e - b, 0), values);
+        kernels::dot_four(address(ws_.normals, i, b), address(ws_.normals, i + 1, b), address(ws_.normals, i + 2, b),
+                          address(ws_.normals, i + 3, b), w.data() + b, std::max(e - b, 0), values);
         for (int k = 0; k < 4; ++k) consider(i + k, values[k]);
       } else {
         for (int k = i; k < i + 4; ++k)
@@ -818,20 +803,20 @@ class DualActiveSetSolver {
     }
     for (; i < c; ++i)
       if (wanted(i)) consider(i, row_value(i, w));
-    if constexpr (kRecordBeyond) beyond_smallest_ = exceeded;
+    if constexpr (kRecordBeyond) ws_.beyond_smallest = exceeded;
     return worst;
   }
 
   // No row is held to less than the rounding of its value: m_i'u and the bound offset
   // m_i'v carry errors of about eps (|u| + |v|), and when f is large u and v are large and
   // nearly cancel (x = R^-1 (u - v)); below that floor the iteration chases rounding. Kept
-  // in floor_ for verify(), which checks in the problem's units what the floor let pass.
+  // in ws_.floor for verify(), which checks in the problem's units what the floor let pass.
   double rounding_floor() noexcept {
-    double w_norm = w_.norm();
-    if (!(w_norm < kInfinity)) w_norm = norm_beyond_overflow(w_);
-    w_norm_ = w_norm;
-    floor_ = kRoundingFloor * (w_norm + 2.0 * v_norm_);  // |u| <= |w| + |v|
-    return floor_;
+    double w_norm = ws_.w.norm();
+    if (!(w_norm < kInfinity)) w_norm = norm_beyond_overflow(ws_.w);
+    ws_.w_norm = w_norm;
+    ws_.floor = Workspace::kRoundingFloor * (w_norm + 2.0 * ws_.v_norm);  // |u| <= |w| + |v|
+    return ws_.floor;
   }
 
   // |z| where |z|^2 overflowed (entries beyond about 1e154): scaled by its largest entry
@@ -844,64 +829,64 @@ class DualActiveSetSolver {
 
   // |u|^2 over the soft rows' own coordinates: lambda_k^2 times each row's share.
   double slack_coordinates_squared() const noexcept {
-    if (dimension_ == n_) return 0.0;  // no soft rows
+    if (ws_.dimension == ws_.n) return 0.0;  // no soft rows
     double sum = 0.0;
-    for (int k = 0; k < active_count_; ++k) sum += lambda_[k] * lambda_[k] * soft_share_[active_[k]];
+    for (int k = 0; k < ws_.active_count; ++k) sum += ws_.lambda[k] * ws_.lambda[k] * ws_.soft_share[ws_.active[k]];
     return sum;
   }
 
   double smallest_pivot() const noexcept {
     double d = 1.0;
-    for (int k = 0; k < active_count_; ++k) d = std::min(d, d_[k]);
+    for (int k = 0; k < ws_.active_count; ++k) d = std::min(d, ws_.d[k]);
     return d;
   }
 
   // lambda += (M_W M_W')^-1 (M_W u - b_W), then u = -M_W' lambda again; kept only when every
   // multiplier keeps its sign (the iteration stays dual feasible).
   void refine_lambda(const QpSettings& settings) noexcept {
-    const int r = active_count_;
-    const VariableVector& w = w_;
+    const int r = ws_.active_count;
+    const VariableVector& w = ws_.w;
     for (int k = 0; k < r; ++k) {
-      const int c = active_[k];
-      work_[k] = row_value(c, w) - lambda_[k] * soft_share_[c] - (side_[c] == Side::kLower ? lo_[c] : hi_[c]);
+      const int c = ws_.active[k];
+      ws_.work[k] = row_value(c, w) - ws_.lambda[k] * ws_.soft_share[c] - (ws_.side[c] == Side::kLower ? ws_.lo[c] : ws_.hi[c]);
     }
-    for (int k = 0; k < r; ++k) work_[k] -= kernels::dot(address(l_, k, 0), work_.data(), k);
-    for (int k = 0; k < r; ++k) work_[k] /= d_[k];
-    back_substitute(work_.data(), r);
+    for (int k = 0; k < r; ++k) ws_.work[k] -= kernels::dot(address(ws_.l, k, 0), ws_.work.data(), k);
+    for (int k = 0; k < r; ++k) ws_.work[k] /= ws_.d[k];
+    back_substitute(ws_.work.data(), r);
     for (int k = 0; k < r; ++k) {
-      const Side s = side_[active_[k]];
-      const double refined = lambda_[k] + work_[k];
+      const Side s = ws_.side[ws_.active[k]];
+      const double refined = ws_.lambda[k] + ws_.work[k];
       if ((s == Side::kUpper && refined < -settings.dual_tolerance) ||
           (s == Side::kLower && refined > settings.dual_tolerance))
         return;
     }
-    for (int k = 0; k < r; ++k) lambda_[k] += work_[k];
+    for (int k = 0; k < r; ++k) ws_.lambda[k] += ws_.work[k];
     compute_u();
   }
 
   // Rebuilds the LDL' factors of the working set from its rows in order; a row that has
   // become dependent on the rows before it leaves (its multiplier with it).
   void refactorize_working_set() noexcept {
-    const int r = active_count_;
+    const int r = ws_.active_count;
     std::array<int, kMaxWorkingSet> rows{};
     std::array<double, kMaxWorkingSet> multipliers{};
     for (int k = 0; k < r; ++k) {
-      rows[k] = active_[k];
-      multipliers[k] = lambda_[k];
+      rows[k] = ws_.active[k];
+      multipliers[k] = ws_.lambda[k];
     }
-    active_count_ = 0;
-    forward_count_ = 0;
+    ws_.active_count = 0;
+    ws_.forward_count = 0;
     for (int k = 0; k < r; ++k) {
       if (append_active(rows[k])) {
-        lambda_[active_count_ - 1] = multipliers[k];
+        ws_.lambda[ws_.active_count - 1] = multipliers[k];
       } else {
-        side_[rows[k]] = Side::kInactive;
+        ws_.side[rows[k]] = Side::kInactive;
       }
     }
     compute_u();
   }
 
-  // Adds row i, held at entering_side_, to the working set with multiplier 0. A row dependent
+  // Adds row i, held at ws_.entering_side, to the working set with multiplier 0. A row dependent
   // on the working set (or beyond a full one) enters too, as its last entry with its pivot
   // below tolerance:
   // null_step() then moves the multipliers along the null direction its L row gives and
@@ -909,34 +894,34 @@ class DualActiveSetSolver {
   // pivot into the ones of the remaining set, so the row's products are never computed twice.
   void enter(int i) noexcept {
     ++result_.working_set_changes;
-    const int r = active_count_;
+    const int r = ws_.active_count;
     if (!append_active(i)) {
-      for (int k = 0; k < r; ++k) l_(r, k) = new_row_[k];
-      l_(r, r) = 1.0;
-      d_[r] = r < dimension_ ? std::max(new_pivot_, 0.0) : 0.0;  // beyond a full set: exactly dependent
-      active_[r] = i;
-      active_count_ = r + 1;
-      dependent_entry_ = true;
+      for (int k = 0; k < r; ++k) ws_.l(r, k) = ws_.new_row[k];
+      ws_.l(r, r) = 1.0;
+      ws_.d[r] = r < ws_.dimension ? std::max(ws_.new_pivot, 0.0) : 0.0;  // beyond a full set: exactly dependent
+      ws_.active[r] = i;
+      ws_.active_count = r + 1;
+      ws_.dependent_entry = true;
     }
-    side_[i] = entering_side_;
-    lambda_[r] = 0.0;
+    ws_.side[i] = ws_.entering_side;
+    ws_.lambda[r] = 0.0;
   }
 
   // One step along the null direction of the dependent last entry: p_W = -sign L^-T l, with l
   // its L row, until the first multiplier reaches zero; that entry leaves. False when none
   // blocks: the dual is unbounded, the QP infeasible.
   bool null_step(const QpSettings& settings) noexcept {
-    const int r = active_count_ - 1;  // the dependent entry
-    for (int k = 0; k < r; ++k) direction_[k] = l_(r, k);
-    back_substitute(direction_.data(), r);
+    const int r = ws_.active_count - 1;  // the dependent entry
+    for (int k = 0; k < r; ++k) ws_.direction[k] = ws_.l(r, k);
+    back_substitute(ws_.direction.data(), r);
     int blocking = -1;
     double step = kInfinity;
     for (int k = 0; k < r; ++k) {
-      const double p = -entering_sign_ * direction_[k];
-      direction_[k] = p;
-      const Side s = side_[active_[k]];
+      const double p = -ws_.entering_sign * ws_.direction[k];
+      ws_.direction[k] = p;
+      const Side s = ws_.side[ws_.active[k]];
       if ((s == Side::kUpper && p < -settings.dual_tolerance) || (s == Side::kLower && p > settings.dual_tolerance)) {
-        const double t = -lambda_[k] / p;
+        const double t = -ws_.lambda[k] / p;
         if (t < step) {
           step = t;
           blocking = k;
@@ -944,92 +929,92 @@ class DualActiveSetSolver {
       }
     }
     if (blocking < 0) return false;
-    for (int k = 0; k < r; ++k) lambda_[k] += step * direction_[k];
-    lambda_[r] += step * entering_sign_;
+    for (int k = 0; k < r; ++k) ws_.lambda[k] += step * ws_.direction[k];
+    ws_.lambda[r] += step * ws_.entering_sign;
     remove_active(blocking);
-    dependent_entry_ = !(d_[active_count_ - 1] >= pivot_tolerance_);
+    ws_.dependent_entry = !(ws_.d[ws_.active_count - 1] >= ws_.pivot_tolerance);
     return true;
   }
 
   // A solve that ends with a dependent entry (infeasible, or out of iterations) leaves it out
   // of the working set it keeps.
   void drop_dependent_entry() noexcept {
-    if (!dependent_entry_) return;
-    dependent_entry_ = false;
-    remove_active(active_count_ - 1);
+    if (!ws_.dependent_entry) return;
+    ws_.dependent_entry = false;
+    remove_active(ws_.active_count - 1);
   }
 
   // ---- the working set's LDL' factors of M_W M_W' ---------------------------------------------
 
   // Appends row i as the last working-set entry; false (and nothing changed) when it is
   // linearly dependent on the entries (pivot below tolerance) or the working set already
-  // holds n rows. new_row_ and new_pivot_ keep its would-be L row l = D^-1 L^-1 g
+  // holds n rows. ws_.new_row and ws_.new_pivot keep its would-be L row l = D^-1 L^-1 g
   // (g_k = m_k'm_i) and pivot either way.
   bool append_active(int i) noexcept {
-    const int r = active_count_;
+    const int r = ws_.active_count;
     double d = 1.0;  // |m_i|^2 of a unit row, minus its projection on the working set
     for (int k = 0; k < r; ++k) {
-      // (L^-1 g)_k = g_k - sum_j<k L_kj D_j l_j, with work_ = D l.
-      const double y = dot_rows(active_[k], i) - kernels::dot(address(l_, k, 0), work_.data(), k);
-      work_[k] = y;
-      new_row_[k] = y / d_[k];
-      d -= y * new_row_[k];
+      // (L^-1 g)_k = g_k - sum_j<k L_kj D_j l_j, with ws_.work = D l.
+      const double y = dot_rows(ws_.active[k], i) - kernels::dot(address(ws_.l, k, 0), ws_.work.data(), k);
+      ws_.work[k] = y;
+      ws_.new_row[k] = y / ws_.d[k];
+      d -= y * ws_.new_row[k];
     }
-    new_pivot_ = d;
-    if (r == dimension_ || d < pivot_tolerance_) return false;
-    for (int k = 0; k < r; ++k) l_(r, k) = new_row_[k];
-    l_(r, r) = 1.0;
-    d_[r] = d;
-    active_[r] = i;
-    active_count_ = r + 1;
+    ws_.new_pivot = d;
+    if (r == ws_.dimension || d < ws_.pivot_tolerance) return false;
+    for (int k = 0; k < r; ++k) ws_.l(r, k) = ws_.new_row[k];
+    ws_.l(r, r) = 1.0;
+    ws_.d[r] = d;
+    ws_.active[r] = i;
+    ws_.active_count = r + 1;
     return true;
   }
 
   // Removes working-set entry k: rows below it take the rank-one update by D_k L_:k.
   void remove_active(int k) noexcept {
     ++result_.working_set_changes;
-    const int r = active_count_;
-    side_[active_[k]] = Side::kInactive;
-    double alpha = d_[k];
-    for (int i = k + 1; i < r; ++i) work_[i] = l_(i, k);
+    const int r = ws_.active_count;
+    ws_.side[ws_.active[k]] = Side::kInactive;
+    double alpha = ws_.d[k];
+    for (int i = k + 1; i < r; ++i) ws_.work[i] = ws_.l(i, k);
     for (int j = k + 1; j < r; ++j) {
-      const double p = work_[j];
-      const double d_new = d_[j] + alpha * p * p;
+      const double p = ws_.work[j];
+      const double d_new = ws_.d[j] + alpha * p * p;
       const double inverse = d_new > 0.0 ? 1.0 / d_new : 0.0;  // 0: the dependent entry, still dependent
       const double beta = alpha * p * inverse;
-      alpha = d_[j] * alpha * inverse;
-      d_[j] = d_new;
+      alpha = ws_.d[j] * alpha * inverse;
+      ws_.d[j] = d_new;
       for (int i = j + 1; i < r; ++i) {
-        work_[i] -= p * l_(i, j);
-        l_(i, j) += beta * work_[i];
+        ws_.work[i] -= p * ws_.l(i, j);
+        ws_.l(i, j) += beta * ws_.work[i];
       }
     }
     // Close the gap: entry k's row and column leave.
     for (int i = k; i < r - 1; ++i) {
-      active_[i] = active_[i + 1];
-      lambda_[i] = lambda_[i + 1];
-      d_[i] = d_[i + 1];
-      for (int j = 0; j < k; ++j) l_(i, j) = l_(i + 1, j);
-      for (int j = k; j < i; ++j) l_(i, j) = l_(i + 1, j + 1);
-      l_(i, i) = 1.0;
+      ws_.active[i] = ws_.active[i + 1];
+      ws_.lambda[i] = ws_.lambda[i + 1];
+      ws_.d[i] = ws_.d[i + 1];
+      for (int j = 0; j < k; ++j) ws_.l(i, j) = ws_.l(i + 1, j);
+      for (int j = k; j < i; ++j) ws_.l(i, j) = ws_.l(i + 1, j + 1);
+      ws_.l(i, i) = 1.0;
     }
-    active_count_ = r - 1;
-    forward_count_ = std::min(forward_count_, k);
+    ws_.active_count = r - 1;
+    ws_.forward_count = std::min(ws_.forward_count, k);
   }
 
   // lambda* = -(M_W M_W')^-1 b_W by the LDL' factors. The forward part y = L^-1 (-b_W) is
   // kept across iterations: entries before the first changed working-set row stay valid, so
   // after an append only its own entry is computed (O(|W|)).
   void solve_lambda_star() noexcept {
-    const int r = active_count_;
-    for (int k = forward_count_; k < r; ++k) {
-      const int c = active_[k];
-      const double b = (side_[c] == Side::kLower ? lo_[c] : hi_[c]) + row_value(c, v_);  // the held bound, offset
-      forward_[k] = -b - kernels::dot(address(l_, k, 0), forward_.data(), k);
+    const int r = ws_.active_count;
+    for (int k = ws_.forward_count; k < r; ++k) {
+      const int c = ws_.active[k];
+      const double b = (ws_.side[c] == Side::kLower ? ws_.lo[c] : ws_.hi[c]) + row_value(c, ws_.v);  // the held bound, offset
+      ws_.forward[k] = -b - kernels::dot(address(ws_.l, k, 0), ws_.forward.data(), k);
     }
-    forward_count_ = r;
-    for (int k = 0; k < r; ++k) lambda_star_[k] = forward_[k] / d_[k];
-    back_substitute(lambda_star_.data(), r);
+    ws_.forward_count = r;
+    for (int k = 0; k < r; ++k) ws_.lambda_star[k] = ws_.forward[k] / ws_.d[k];
+    back_substitute(ws_.lambda_star.data(), r);
   }
 
   // z := L^-T z over the first r entries, as updates along the rows of L, four rows at a
@@ -1038,10 +1023,10 @@ class DualActiveSetSolver {
   void back_substitute(double* z, int r) const noexcept {
     int k = r - 1;
     for (; k >= 4; k -= 4) {
-      const double* l0 = address(l_, k, 0);
-      const double* l1 = address(l_, k - 1, 0);
-      const double* l2 = address(l_, k - 2, 0);
-      const double* l3 = address(l_, k - 3, 0);
+      const double* l0 = address(ws_.l, k, 0);
+      const double* l1 = address(ws_.l, k - 1, 0);
+      const double* l2 = address(ws_.l, k - 2, 0);
+      const double* l3 = address(ws_.l, k - 3, 0);
       const double z0 = z[k];
       const double z1 = z[k - 1] - z0 * l0[k - 1];
       const double z2 = z[k - 2] - (z0 * l0[k - 2] + z1 * l1[k - 2]);
@@ -1051,7 +1036,7 @@ class DualActiveSetSolver {
       z[k - 3] = z3;
       kernels::subtract_four(z0, z1, z2, z3, l0, l1, l2, l3, z, k - 3);
     }
-    for (; k > 0; --k) kernels::axpy(-z[k], address(l_, k, 0), z, k);
+    for (; k > 0; --k) kernels::axpy(-z[k], address(ws_.l, k, 0), z, k);
   }
 
   // ---- primal quantities ----------------------------------------------------------------------
@@ -1059,116 +1044,50 @@ class DualActiveSetSolver {
   // w = u - v with u = -M_W' lambda (the point of the least-distance problem, shifted so
   // that x = R^-1 w).
   void compute_u() noexcept {
-    w_ = -v_;
-    for (int k = 0; k < active_count_; ++k) {
-      const int c = active_[k];
-      const int b = span_begin_[c];
-      kernels::axpy(-lambda_[k], address(normals_, c, b), w_.data() + b, span_end_[c] - b);
+    ws_.w = -ws_.v;
+    for (int k = 0; k < ws_.active_count; ++k) {
+      const int c = ws_.active[k];
+      const int b = ws_.span_begin[c];
+      kernels::axpy(-ws_.lambda[k], address(ws_.normals, c, b), ws_.w.data() + b, ws_.span_end[c] - b);
     }
   }
   // m_i'w over the row's nonzero span (one entry for a bound of a diagonal H).
   double row_value(int i, const VariableVector& w) const noexcept {
-    const int b = span_begin_[i];
-    const int length = span_end_[i] - b;
-    const double* normal = address(normals_, i, b);
+    const int b = ws_.span_begin[i];
+    const int length = ws_.span_end[i] - b;
+    const double* normal = address(ws_.normals, i, b);
     return length == 1 ? normal[0] * w[b] : kernels::dot(normal, w.data() + b, length);
   }
   double dot_rows(int a, int b) const noexcept {
-    const int begin = std::max(span_begin_[a], span_begin_[b]);
-    const int end = std::min(span_end_[a], span_end_[b]);
-    return end > begin ? kernels::dot(address(normals_, a, begin), address(normals_, b, begin), end - begin) : 0.0;
+    const int begin = std::max(ws_.span_begin[a], ws_.span_begin[b]);
+    const int end = std::min(ws_.span_end[a], ws_.span_end[b]);
+    return end > begin ? kernels::dot(address(ws_.normals, a, begin), address(ws_.normals, b, begin), end - begin) : 0.0;
   }
   // x = R^-1 (u - v).
   void recover_primal() noexcept {
-    const VariableVector& w = w_;
-    result_.x.resize(n_);
+    const VariableVector& w = ws_.w;
+    result_.x.resize(ws_.n);
     // Row i of R^-1 has bound i's normal's nonzeros.
-    for (int i = 0; i < n_; ++i) result_.x[i] = kernels::dot(address(r_inverse_, i, i), w.data() + i, span_end_[i] - i);
+    for (int i = 0; i < ws_.n; ++i) result_.x[i] = kernels::dot(address(ws_.r_inverse, i, i), w.data() + i, ws_.span_end[i] - i);
   }
   // z_j = lambda / |m_j| for bounds, y_i likewise for rows.
-  // Also keeps sum_k |lambda_k| in lambda_sum_ for held_rounding(), in the same pass.
+  // Also keeps sum_k |lambda_k| in ws_.lambda_sum for held_rounding(), in the same pass.
   void recover_multipliers() noexcept {
-    result_.bound_multipliers.setZero(n_);
-    result_.row_multipliers.setZero(m_);
+    result_.bound_multipliers.setZero(ws_.n);
+    result_.row_multipliers.setZero(ws_.m);
     double sum = 0.0;
-    for (int k = 0; k < active_count_; ++k) {
-      const int c = active_[k];
-      sum += std::abs(lambda_[k]);
-      const double value = lambda_[k] * inverse_norms_[c];
-      if (c < n_) result_.bound_multipliers[c] = value;
-      else result_.row_multipliers[c - n_] = value;
+    for (int k = 0; k < ws_.active_count; ++k) {
+      const int c = ws_.active[k];
+      sum += std::abs(ws_.lambda[k]);
+      const double value = ws_.lambda[k] * ws_.inverse_norms[c];
+      if (c < ws_.n) result_.bound_multipliers[c] = value;
+      else result_.row_multipliers[c - ws_.n] = value;
     }
-    lambda_sum_ = sum;
+    ws_.lambda_sum = sum;
   }
 
-  static constexpr int kStallLimit = 10;              // full steps without progress before refactorizing
-  static constexpr double kProgressTolerance = 1e-14;  // of 0.5 |u|^2, relative
-  static constexpr double kRefinementPivot = 1e-6;     // refine lambda below this D of a unit row
-  static constexpr double kMaxPivotTolerance = 1e-6;   // the cycling guard raises the pivot tolerance up to this
-  static constexpr int kVerifyRefinements = 3;         // refine_primal() steps of verify()'s last tier
-  static constexpr double kRoundingFloor = 1e-14;      // accepted violation per unit of |u| + |v|, about 45 eps
-  static constexpr double kMinProximalWeight = 1e-10;  // the smallest eps, relative to the scale of H
-  static constexpr double kStationarityFloor = 1e-12;  // proximal stop: residual per unit of the gradient, ~4500 eps
-
-  // Problem sizes and mode.
-  int n_ = 0;
-  int m_ = 0;
-  int dimension_ = 0;  // of the least-distance space: n plus one slack coordinate per soft row
-  bool proximal_ = false;
-  double proximal_eps_ = 0.0;    // eps of H + eps I in proximal mode
-  double proximal_scale_ = 1.0;  // the scale of H eps is relative to
-  bool factored_ = false;
-  double pivot_tolerance_ = 1e-12;  // settings.pivot_tolerance, raised by the cycling guard within a solve
-
-  // Factorizations of H and the least-distance rows.
-  SquareMatrix r_;          // H (+ eps I) = R'R
-  SquareMatrix r_inverse_;
-  std::array<int, kMaxVariables> r_row_end_{};  // one past the last nonzero of each row of R
-  NormalMatrix normals_;
-  ConstraintVector norms_;          // |m_i| before normalization
-  ConstraintVector inverse_norms_;  // 1 / |m_i|, 0 for a zero row
-  std::array<double, kMaxConstraints> soft_share_{};  // a soft row's own coordinate squared over |m_i|^2; 0 when hard
-  std::array<int, kMaxConstraints> span_begin_{};  // nonzero columns [begin, end) of each normal
-  std::array<int, kMaxConstraints> span_end_{};
-  ConstraintVector lo_;  // lA_i / |m_i| (lb_j for a bound), +-inf for a zero row
-  ConstraintVector hi_;
-  double primal_tolerance_ = 1e-9;  // settings.primal_tolerance of the solve
-  VariableVector v_;
-  double v_norm_ = 0.0;
-  double floor_ = 0.0;                // rounding_floor() of the last scan
-  double w_norm_ = 0.0;               // |w| of the last scan
-  double lambda_sum_ = 0.0;           // sum_k |lambda_k| at recover_multipliers()
-  bool strict_ = false;               // the scan ignores the floor (verify()'s last tier)
-  bool beyond_smallest_ = false;      // scan<true>: a row outside the working set violated by more than tol min_i 1 / |m_i|
-  double min_inverse_norm_ = 1.0;     // 1 / max_i |m_i|, at most 1 / |m_i| of every row (bounds included)
-
-  // Working set: entries, their multipliers and the LDL' factors of M_W M_W'.
-  std::array<int, kMaxEntries> active_{};
-  int active_count_ = 0;
-  std::array<Side, kMaxConstraints> side_{};
-  Side entering_side_ = Side::kInactive;
-  double entering_sign_ = 1.0;  // the direction the entering row's multiplier moves in
-  bool dependent_entry_ = false;  // the last entry depends on the others (pivot below tolerance)
-  WorkingMatrix l_ = WorkingMatrix::Zero();
-  std::array<double, kMaxEntries> d_{};
-  std::array<double, kMaxEntries> lambda_{};
-  WorkingVector forward_ = WorkingVector::Zero();  // L^-1 (-b_W), valid for the first forward_count_
-  int forward_count_ = 0;
-  WorkingVector lambda_star_ = WorkingVector::Zero();
-  WorkingVector new_row_ = WorkingVector::Zero();
-  double new_pivot_ = 0.0;  // the pivot D the row of new_row_ has, or would have
-  WorkingVector direction_ = WorkingVector::Zero();
-  WorkingVector work_ = WorkingVector::Zero();
-
-  // Warm start across changed H and A.
-  std::array<SavedEntry, kMaxWorkingSet> saved_{};
-  int saved_count_ = 0;
-  std::array<std::uint32_t, (kMaxRows > 0 ? kMaxRows : 1)> previous_row_id_{};
-
-  // Iterates.
-  VariableVector w_;  // u - v
-  VariableVector x_prox_;
-  VariableVector step_;  // refine_primal()'s step in the least-distance space
+  // Sizes, factors, working set and iterates (detail/dual_active_set_workspace.hpp).
+  Workspace ws_;
 
   // Results: status, x, objective, multipliers and the solve's counters.
   Result result_;
