@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "concerto/qp/detail/dual_active_set_workspace.hpp"
+#include "concerto/qp/detail/least_distance_form.hpp"
 #include "concerto/qp/qp_problem.hpp"
 #include "concerto/qp/qp_result.hpp"
 #include "concerto/qp/qp_settings.hpp"
@@ -94,7 +95,7 @@ class DualActiveSetSolver {
       ws_.proximal_eps = settings.proximal_weight * scale;
       if (!factorize(problem.H, ws_.proximal_eps)) return fail(QpStatus::kNumericalFailure, problem);
     }
-    compute_normals(problem);
+    detail::compute_normals(ws_, problem);
     ws_.factored = true;
     restore_working_set(problem);
     return run(problem, settings);
@@ -171,11 +172,10 @@ class DualActiveSetSolver {
     result_.proximal_iterations = 0;
   }
 
-  // The address of entry (i, j) of a row-major matrix, also one past a row's end (an empty
-  // run), where Eigen's checked operator() would assert.
-  template <typename Matrix>
-  static auto address(Matrix& m, int i, int j) noexcept {
-    return m.data() + static_cast<std::ptrdiff_t>(i) * m.outerStride() + j;
+  // H + eps I = R'R and R^-1 (detail/least_distance_form.hpp), counted.
+  bool factorize(const typename Problem::HessianMatrix& h, double eps) noexcept {
+    ++result_.factorizations;
+    return detail::factorize(ws_, h, eps);
   }
 
   // A solve that ends before the iteration: x and the multipliers zero with the problem's
@@ -213,142 +213,6 @@ class DualActiveSetSolver {
   template <typename Vector>
   static bool ordered(const Vector& lo, const Vector& hi) noexcept {
     return (lo.array() <= hi.array() && lo.array() < kInfinity && hi.array() > -kInfinity).all();
-  }
-
-  // Cholesky H + eps I = R'R, then R^-1 (both upper triangular, row-major). Both run in the
-  // right-looking form: every inner loop is an independent axpy along a contiguous row, none
-  // a dot product chained on the one before it. False on a pivot that is not positive
-  // relative to the largest diagonal entry.
-  bool factorize(const typename Problem::HessianMatrix& h, double eps) noexcept {
-    ++result_.factorizations;
-    const int n = ws_.n;
-    ws_.r.setZero(n, n);
-    double scale = 1.0;
-    for (int j = 0; j < n; ++j) scale = std::max(scale, std::abs(h(j, j)));
-    const double pivot_floor = 1e-14 * scale;
-    for (int i = 0; i < n; ++i) {
-      ws_.r(i, i) = h(i, i) + eps;
-      for (int k = i + 1; k < n; ++k) ws_.r(i, k) = 0.5 * (h(i, k) + h(k, i));  // symmetric part
-    }
-    for (int j = 0; j < n; ++j) {
-      const double d = ws_.r(j, j);
-      if (!(d > pivot_floor)) return false;
-      // Row j of R is final once its pivot is taken: keep where its nonzeros end (a diagonal
-      // or block-diagonal H leaves R and R^-1 as sparse).
-      int end = n;
-      while (end > j + 1 && ws_.r(j, end - 1) == 0.0) --end;
-      ws_.r_row_end[j] = end;
-      const double rjj = std::sqrt(d);
-      ws_.r(j, j) = rjj;
-      const double inverse = 1.0 / rjj;
-      for (int k = j + 1; k < end; ++k) ws_.r(j, k) *= inverse;
-      // Trailing rows: W(i, i:) -= R(j, i) R(j, i:).
-      for (int i = j + 1; i < end; ++i)
-        if (ws_.r(j, i) != 0.0) kernels::axpy(-ws_.r(j, i), address(ws_.r, j, i), address(ws_.r, i, i), end - i);
-    }
-    // Row i of R^-1 = (e_i - sum_k>i R(i, k) row k of R^-1) / R(i, i), from the last row up.
-    ws_.r_inverse.setZero(n, n);
-    for (int i = n - 1; i >= 0; --i) {
-      ws_.r_inverse(i, i) = 1.0;
-      for (int k = i + 1; k < ws_.r_row_end[i]; ++k)
-        if (ws_.r(i, k) != 0.0) kernels::axpy(-ws_.r(i, k), address(ws_.r_inverse, k, k), address(ws_.r_inverse, i, k), n - k);
-      const double inverse = 1.0 / ws_.r(i, i);
-      for (int k = i; k < n; ++k) ws_.r_inverse(i, k) *= inverse;
-    }
-    return true;
-  }
-
-  // Unit normals in the least-distance space: bounds first (rows of R^-1, upper triangular,
-  // so bound j's normal starts at column j), then the general rows a_i' R^-1 (a sum of the
-  // rows of R^-1). Each row's nonzero span [begin, end) is kept: a diagonal H makes a bound's
-  // normal e_j, a row of one robot in a block-diagonal H stays within that robot's columns.
-  void compute_normals(const Problem& p) noexcept {
-    const int n = ws_.n;
-    const int c = n + ws_.m;
-    ws_.normals.setZero(c, n);
-    ws_.norms.resize(c);
-    ws_.inverse_norms.resize(c);
-    for (int j = 0; j < n; ++j)
-      for (int k = j; k < n; ++k) ws_.normals(j, k) = ws_.r_inverse(j, k);
-    // Four rows at a time: each row of R^-1 is loaded once per four rows of A.
-    int i = 0;
-    for (; i + 4 <= ws_.m; i += 4)
-      for (int l = 0; l < n; ++l)
-        kernels::axpy_four(p.A(i, l), p.A(i + 1, l), p.A(i + 2, l), p.A(i + 3, l), address(ws_.r_inverse, l, l),
-                           address(ws_.normals, n + i, l), address(ws_.normals, n + i + 1, l),
-                           address(ws_.normals, n + i + 2, l), address(ws_.normals, n + i + 3, l), n - l);
-    for (; i < ws_.m; ++i)
-      for (int l = 0; l < n; ++l) kernels::axpy(p.A(i, l), address(ws_.r_inverse, l, l), address(ws_.normals, n + i, l), n - l);
-    // A soft row (weight rho) is the hard row a_i'x - s_i of a slack s_i with curvature rho;
-    // its least-distance normal has one more coordinate, -1 / sqrt(rho), of its own. That
-    // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
-    // another row, so the slack never appears as a variable (DAQP's soft constraints).
-    ws_.dimension = n;
-    double largest_norm = 0.0;
-    for (i = 0; i < c; ++i) {
-      const double rho = i < n ? 0.0 : p.soft_weight[i - n];
-      ws_.dimension += rho > 0.0 ? 1 : 0;
-      const double own = rho > 0.0 ? 1.0 / rho : 0.0;  // the slack coordinate's square
-      const double norm = std::sqrt(ws_.normals.row(i).squaredNorm() + own);
-      ws_.norms[i] = norm;
-      largest_norm = std::max(largest_norm, norm);
-      ws_.inverse_norms[i] = norm > 0.0 ? 1.0 / norm : 0.0;
-      ws_.soft_share[i] = norm > 0.0 ? own / (norm * norm) : 0.0;
-      if (norm > 0.0) ws_.normals.row(i) *= ws_.inverse_norms[i];
-      int begin = 0;
-      int end = n;
-      while (begin < n && ws_.normals(i, begin) == 0.0) ++begin;
-      while (end > begin && ws_.normals(i, end - 1) == 0.0) --end;
-      ws_.span_begin[i] = begin;
-      ws_.span_end[i] = end;
-    }
-    // 1 / max_i |m_i| <= 1 / |m_i| of every nonzero row (a soft row's norm counts its slack
-    // coordinate too: a larger norm, a smaller bound; zero rows do not change the maximum).
-    ws_.min_inverse_norm = 1.0 / largest_norm;
-  }
-
-  // ---- bounds of the least-distance rows -----------------------------------------------------
-
-  // For f_eff (f, or f - eps x_k in a proximal iteration): v = R^-T f_eff, every row's
-  // bounds lo_i / |m_i|, hi_i / |m_i| and its accepted violation. The row holds
-  // m_i'(u - v) in [lo_i, hi_i] / |m_i|.
-  void compute_row_bounds(const Problem& p, const VariableVector& f_eff, const QpSettings& settings) noexcept {
-    const int n = ws_.n;
-    // v = R^-T f = sum_k f_k (row k of R^-1)': independent updates, where a substitution
-    // with R' would chain every entry on the one before.
-    ws_.v.setZero(n);
-    for (int k = 0; k < n; ++k) kernels::axpy(f_eff[k], address(ws_.r_inverse, k, k), ws_.v.data() + k, ws_.span_end[k] - k);
-    ws_.v_norm = ws_.v.norm();
-    if (!(ws_.v_norm < kInfinity)) ws_.v_norm = norm_beyond_overflow(ws_.v);
-    const int c = n + ws_.m;
-    ws_.lo.resize(c);
-    ws_.hi.resize(c);
-    for (int j = 0; j < n; ++j) set_row_bounds(j, p.lb[j], p.ub[j]);
-    for (int i = 0; i < ws_.m; ++i) set_row_bounds(n + i, p.lA[i], p.uA[i]);
-    ws_.primal_tolerance = settings.primal_tolerance;
-    ws_.forward_count = 0;  // the working set's right-hand side changed
-  }
-  // Row i's bounds scaled to its unit normal. In the least-distance space the row holds
-  // m_i'u in [lo_i, hi_i] + m_i'v; the offset m_i'v is added only where a row is held (its
-  // bound in b_W), and the scan compares m_i'(u - v) with [lo_i, hi_i] directly, which
-  // also keeps the rounding of a large, nearly cancelling u and v out of it.
-  void set_row_bounds(int i, double lo, double hi) noexcept {
-    const double inverse_norm = ws_.inverse_norms[i];
-    if (inverse_norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
-      ws_.lo[i] = lo > 0.0 ? kInfinity : -kInfinity;
-      ws_.hi[i] = hi < 0.0 ? -kInfinity : kInfinity;
-      return;
-    }
-    ws_.lo[i] = lo * inverse_norm;
-    ws_.hi[i] = hi * inverse_norm;
-  }
-  // The violation row i may keep: relative to the row's own bounds in the problem's units,
-  // max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (times 1 / |m_i|),
-  // which is max(1 / |m_i|, |lo_i|, |hi_i|) of the scaled bounds. Evaluated only for a row
-  // violated more than every row before it in the scan, not for every row at every solve.
-  double accepted_violation(int i) const noexcept {
-    const auto finite_size = [](double bound) { return std::abs(bound) < kInfinity ? std::abs(bound) : 0.0; };
-    return ws_.primal_tolerance * std::max(ws_.inverse_norms[i], std::max(finite_size(ws_.lo[i]), finite_size(ws_.hi[i])));
   }
 
   // The side a row is held at, given its multiplier sign preference `current`.
@@ -406,9 +270,9 @@ class DualActiveSetSolver {
 
   QpStatus run(const Problem& p, const QpSettings& settings) noexcept {
     if (!ws_.proximal) {
-      compute_row_bounds(p, p.f, settings);
+      detail::compute_row_bounds(ws_, p, p.f, settings);
       result_.status = iterate(settings, settings.max_iterations);
-      recover_primal();
+      detail::recover_primal(ws_, result_.x);
     } else {
       // Proximal point: min 0.5 x'Hx + f'x + eps/2 |x - x_k|^2, from x_0 = 0.
       ws_.x_prox.setZero(ws_.n);
@@ -417,9 +281,9 @@ class DualActiveSetSolver {
       for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
         ++result_.proximal_iterations;
         const VariableVector f_eff = p.f - ws_.proximal_eps * ws_.x_prox;
-        compute_row_bounds(p, f_eff, settings);
+        detail::compute_row_bounds(ws_, p, f_eff, settings);
         const QpStatus inner = iterate(settings, settings.max_iterations - result_.iterations);
-        recover_primal();
+        detail::recover_primal(ws_, result_.x);
         if (inner != QpStatus::kOptimal) {
           result_.status = inner;
           break;
@@ -448,7 +312,7 @@ class DualActiveSetSolver {
             result_.status = QpStatus::kNumericalFailure;
             break;
           }
-          compute_normals(p);
+          detail::compute_normals(ws_, p);
           refactorize_working_set();
         }
         previous_change = change;
@@ -514,14 +378,14 @@ class DualActiveSetSolver {
     const double rounding = std::max(ws_.floor, held_rounding());
     bool met = true;
     for (int c = 0; c < ws_.n + ws_.m && met; ++c)
-      if (checked_row(p, c) && !(rounding <= accepted_violation(c))) met = within_tolerance(p, c);
+      if (checked_row(p, c) && !(rounding <= detail::accepted_violation(ws_, c))) met = within_tolerance(p, c);
     if (met) return QpStatus::kOptimal;
     if (!refined_within_tolerance(p)) {
       ws_.strict = true;
       const QpStatus strict = iterate(settings, settings.max_iterations - result_.iterations);
       ws_.strict = false;
       if (strict != QpStatus::kOptimal) return QpStatus::kInaccurate;
-      recover_primal();
+      detail::recover_primal(ws_, result_.x);
       if (!result_.x.allFinite() || !refined_within_tolerance(p)) return QpStatus::kInaccurate;
     }
     recover_multipliers();
@@ -556,7 +420,7 @@ class DualActiveSetSolver {
     const double rounding = held_rounding();
     if (rounding <= ws_.primal_tolerance * ws_.min_inverse_norm) return true;
     bool guarded = true;
-    for (int k = 0; k < ws_.active_count; ++k) guarded &= rounding <= accepted_violation(ws_.active[k]);
+    for (int k = 0; k < ws_.active_count; ++k) guarded &= rounding <= detail::accepted_violation(ws_, ws_.active[k]);
     return guarded;
   }
 
@@ -586,7 +450,7 @@ class DualActiveSetSolver {
       const int c = ws_.active[k];
       const bool lower = ws_.side[c] != Side::kUpper;  // kLower and kEquality: the lower bound
       if (c >= ws_.n && p.soft_weight[c - ws_.n] > 0.0) {
-        ws_.work[k] = row_value(c, ws_.w) - ws_.lambda[k] * ws_.soft_share[c] - (lower ? ws_.lo[c] : ws_.hi[c]);
+        ws_.work[k] = detail::row_value(ws_, c, ws_.w) - ws_.lambda[k] * ws_.soft_share[c] - (lower ? ws_.lo[c] : ws_.hi[c]);
       } else if (c < ws_.n) {
         ws_.work[k] = (result_.x[c] - (lower ? p.lb[c] : p.ub[c])) * ws_.inverse_norms[c];
       } else {
@@ -594,7 +458,7 @@ class DualActiveSetSolver {
         ws_.work[k] = (p.A.row(i).dot(result_.x) - (lower ? p.lA[i] : p.uA[i])) * ws_.inverse_norms[c];
       }
     }
-    for (int k = 0; k < r; ++k) ws_.work[k] -= kernels::dot(address(ws_.l, k, 0), ws_.work.data(), k);
+    for (int k = 0; k < r; ++k) ws_.work[k] -= kernels::dot(detail::address(ws_.l, k, 0), ws_.work.data(), k);
     for (int k = 0; k < r; ++k) ws_.work[k] /= ws_.d[k];
     back_substitute(ws_.work.data(), r);
     ws_.step.setZero(ws_.n);
@@ -602,10 +466,10 @@ class DualActiveSetSolver {
       const int c = ws_.active[k];
       const int b = ws_.span_begin[c];
       ws_.lambda[k] += ws_.work[k];
-      kernels::axpy(-ws_.work[k], address(ws_.normals, c, b), ws_.step.data() + b, ws_.span_end[c] - b);
+      kernels::axpy(-ws_.work[k], detail::address(ws_.normals, c, b), ws_.step.data() + b, ws_.span_end[c] - b);
     }
     ws_.w += ws_.step;
-    for (int i = 0; i < ws_.n; ++i) result_.x[i] += kernels::dot(address(ws_.r_inverse, i, i), ws_.step.data() + i, ws_.span_end[i] - i);
+    for (int i = 0; i < ws_.n; ++i) result_.x[i] += kernels::dot(detail::address(ws_.r_inverse, i, i), ws_.step.data() + i, ws_.span_end[i] - i);
   }
 
   // x_j := its bound for every bound in the working set.
@@ -773,7 +637,7 @@ class DualActiveSetSolver {
       const double above = value - ws_.hi[i];
       const double violation = std::max(below, above);
       if constexpr (kRecordBeyond) exceeded |= violation > smallest_accepted;
-      if (violation > worst_violation && violation > accepted_violation(i)) {
+      if (violation > worst_violation && violation > detail::accepted_violation(ws_, i)) {
         worst_violation = violation;
         worst.row = i;
         worst.value = value;
@@ -785,7 +649,7 @@ class DualActiveSetSolver {
     };
     const int c = ws_.n + ws_.m;
     for (int j = 0; j < ws_.n; ++j)
-      if (wanted(j)) consider(j, row_value(j, w));
+      if (wanted(j)) consider(j, detail::row_value(ws_, j, w));
     // General rows four at a time over their common span when all four are wanted.
     int i = ws_.n;
     for (; i + 4 <= c; i += 4) {
@@ -793,16 +657,16 @@ class DualActiveSetSolver {
         const int b = std::min({ws_.span_begin[i], ws_.span_begin[i + 1], ws_.span_begin[i + 2], ws_.span_begin[i + 3]});
         const int e = std::max({ws_.span_end[i], ws_.span_end[i + 1], ws_.span_end[i + 2], ws_.span_end[i + 3]});
         double values[4];
-        kernels::dot_four(address(ws_.normals, i, b), address(ws_.normals, i + 1, b), address(ws_.normals, i + 2, b),
-                          address(ws_.normals, i + 3, b), w.data() + b, std::max(e - b, 0), values);
+        kernels::dot_four(detail::address(ws_.normals, i, b), detail::address(ws_.normals, i + 1, b), detail::address(ws_.normals, i + 2, b),
+                          detail::address(ws_.normals, i + 3, b), w.data() + b, std::max(e - b, 0), values);
         for (int k = 0; k < 4; ++k) consider(i + k, values[k]);
       } else {
         for (int k = i; k < i + 4; ++k)
-          if (wanted(k)) consider(k, row_value(k, w));
+          if (wanted(k)) consider(k, detail::row_value(ws_, k, w));
       }
     }
     for (; i < c; ++i)
-      if (wanted(i)) consider(i, row_value(i, w));
+      if (wanted(i)) consider(i, detail::row_value(ws_, i, w));
     if constexpr (kRecordBeyond) ws_.beyond_smallest = exceeded;
     return worst;
   }
@@ -813,18 +677,10 @@ class DualActiveSetSolver {
   // in ws_.floor for verify(), which checks in the problem's units what the floor let pass.
   double rounding_floor() noexcept {
     double w_norm = ws_.w.norm();
-    if (!(w_norm < kInfinity)) w_norm = norm_beyond_overflow(ws_.w);
+    if (!(w_norm < kInfinity)) w_norm = detail::norm_beyond_overflow(ws_.w);
     ws_.w_norm = w_norm;
     ws_.floor = Workspace::kRoundingFloor * (w_norm + 2.0 * ws_.v_norm);  // |u| <= |w| + |v|
     return ws_.floor;
-  }
-
-  // |z| where |z|^2 overflowed (entries beyond about 1e154): scaled by its largest entry
-  // first. Out of line, so that the scans it serves keep their size.
-  [[gnu::cold, gnu::noinline]] static double norm_beyond_overflow(const VariableVector& z) noexcept {
-    const double largest = z.cwiseAbs().maxCoeff();
-    if (!(largest < kInfinity)) return largest;  // inf (or NaN)
-    return largest * (z / largest).norm();
   }
 
   // |u|^2 over the soft rows' own coordinates: lambda_k^2 times each row's share.
@@ -848,9 +704,9 @@ class DualActiveSetSolver {
     const VariableVector& w = ws_.w;
     for (int k = 0; k < r; ++k) {
       const int c = ws_.active[k];
-      ws_.work[k] = row_value(c, w) - ws_.lambda[k] * ws_.soft_share[c] - (ws_.side[c] == Side::kLower ? ws_.lo[c] : ws_.hi[c]);
+      ws_.work[k] = detail::row_value(ws_, c, w) - ws_.lambda[k] * ws_.soft_share[c] - (ws_.side[c] == Side::kLower ? ws_.lo[c] : ws_.hi[c]);
     }
-    for (int k = 0; k < r; ++k) ws_.work[k] -= kernels::dot(address(ws_.l, k, 0), ws_.work.data(), k);
+    for (int k = 0; k < r; ++k) ws_.work[k] -= kernels::dot(detail::address(ws_.l, k, 0), ws_.work.data(), k);
     for (int k = 0; k < r; ++k) ws_.work[k] /= ws_.d[k];
     back_substitute(ws_.work.data(), r);
     for (int k = 0; k < r; ++k) {
@@ -955,7 +811,7 @@ class DualActiveSetSolver {
     double d = 1.0;  // |m_i|^2 of a unit row, minus its projection on the working set
     for (int k = 0; k < r; ++k) {
       // (L^-1 g)_k = g_k - sum_j<k L_kj D_j l_j, with ws_.work = D l.
-      const double y = dot_rows(ws_.active[k], i) - kernels::dot(address(ws_.l, k, 0), ws_.work.data(), k);
+      const double y = detail::dot_rows(ws_, ws_.active[k], i) - kernels::dot(detail::address(ws_.l, k, 0), ws_.work.data(), k);
       ws_.work[k] = y;
       ws_.new_row[k] = y / ws_.d[k];
       d -= y * ws_.new_row[k];
@@ -1009,8 +865,8 @@ class DualActiveSetSolver {
     const int r = ws_.active_count;
     for (int k = ws_.forward_count; k < r; ++k) {
       const int c = ws_.active[k];
-      const double b = (ws_.side[c] == Side::kLower ? ws_.lo[c] : ws_.hi[c]) + row_value(c, ws_.v);  // the held bound, offset
-      ws_.forward[k] = -b - kernels::dot(address(ws_.l, k, 0), ws_.forward.data(), k);
+      const double b = (ws_.side[c] == Side::kLower ? ws_.lo[c] : ws_.hi[c]) + detail::row_value(ws_, c, ws_.v);  // the held bound, offset
+      ws_.forward[k] = -b - kernels::dot(detail::address(ws_.l, k, 0), ws_.forward.data(), k);
     }
     ws_.forward_count = r;
     for (int k = 0; k < r; ++k) ws_.lambda_star[k] = ws_.forward[k] / ws_.d[k];
@@ -1023,10 +879,10 @@ class DualActiveSetSolver {
   void back_substitute(double* z, int r) const noexcept {
     int k = r - 1;
     for (; k >= 4; k -= 4) {
-      const double* l0 = address(ws_.l, k, 0);
-      const double* l1 = address(ws_.l, k - 1, 0);
-      const double* l2 = address(ws_.l, k - 2, 0);
-      const double* l3 = address(ws_.l, k - 3, 0);
+      const double* l0 = detail::address(ws_.l, k, 0);
+      const double* l1 = detail::address(ws_.l, k - 1, 0);
+      const double* l2 = detail::address(ws_.l, k - 2, 0);
+      const double* l3 = detail::address(ws_.l, k - 3, 0);
       const double z0 = z[k];
       const double z1 = z[k - 1] - z0 * l0[k - 1];
       const double z2 = z[k - 2] - (z0 * l0[k - 2] + z1 * l1[k - 2]);
@@ -1036,7 +892,7 @@ class DualActiveSetSolver {
       z[k - 3] = z3;
       kernels::subtract_four(z0, z1, z2, z3, l0, l1, l2, l3, z, k - 3);
     }
-    for (; k > 0; --k) kernels::axpy(-z[k], address(ws_.l, k, 0), z, k);
+    for (; k > 0; --k) kernels::axpy(-z[k], detail::address(ws_.l, k, 0), z, k);
   }
 
   // ---- primal quantities ----------------------------------------------------------------------
@@ -1048,27 +904,8 @@ class DualActiveSetSolver {
     for (int k = 0; k < ws_.active_count; ++k) {
       const int c = ws_.active[k];
       const int b = ws_.span_begin[c];
-      kernels::axpy(-ws_.lambda[k], address(ws_.normals, c, b), ws_.w.data() + b, ws_.span_end[c] - b);
+      kernels::axpy(-ws_.lambda[k], detail::address(ws_.normals, c, b), ws_.w.data() + b, ws_.span_end[c] - b);
     }
-  }
-  // m_i'w over the row's nonzero span (one entry for a bound of a diagonal H).
-  double row_value(int i, const VariableVector& w) const noexcept {
-    const int b = ws_.span_begin[i];
-    const int length = ws_.span_end[i] - b;
-    const double* normal = address(ws_.normals, i, b);
-    return length == 1 ? normal[0] * w[b] : kernels::dot(normal, w.data() + b, length);
-  }
-  double dot_rows(int a, int b) const noexcept {
-    const int begin = std::max(ws_.span_begin[a], ws_.span_begin[b]);
-    const int end = std::min(ws_.span_end[a], ws_.span_end[b]);
-    return end > begin ? kernels::dot(address(ws_.normals, a, begin), address(ws_.normals, b, begin), end - begin) : 0.0;
-  }
-  // x = R^-1 (u - v).
-  void recover_primal() noexcept {
-    const VariableVector& w = ws_.w;
-    result_.x.resize(ws_.n);
-    // Row i of R^-1 has bound i's normal's nonzeros.
-    for (int i = 0; i < ws_.n; ++i) result_.x[i] = kernels::dot(address(ws_.r_inverse, i, i), w.data() + i, ws_.span_end[i] - i);
   }
   // z_j = lambda / |m_j| for bounds, y_i likewise for rows.
   // Also keeps sum_k |lambda_k| in ws_.lambda_sum for held_rounding(), in the same pass.

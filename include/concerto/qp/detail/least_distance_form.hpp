@@ -1,0 +1,198 @@
+// The least-distance form of a QP: H (+ eps I) = R'R and R^-1, the unit normals of the bounds
+// and rows with their nonzero spans, the rows' scaled bounds, and x = R^-1 w back from it.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include "concerto/qp/qp_problem.hpp"
+#include "concerto/qp/qp_settings.hpp"
+#include "concerto/qp/small_vector_kernels.hpp"
+
+// Free functions over detail::DualActiveSetWorkspace (dual_active_set_workspace.hpp), passed
+// as ws; the solver (dual_active_set_solver.hpp) calls them.
+namespace concerto::qp::detail {
+
+// The address of entry (i, j) of a row-major matrix, also one past a row's end (an empty
+// run), where Eigen's checked operator() would assert.
+template <typename Matrix>
+auto address(Matrix& m, int i, int j) noexcept {
+  return m.data() + static_cast<std::ptrdiff_t>(i) * m.outerStride() + j;
+}
+
+// Cholesky H + eps I = R'R, then R^-1 (both upper triangular, row-major). Both run in the
+// right-looking form: every inner loop is an independent axpy along a contiguous row, none
+// a dot product chained on the one before it. False on a pivot that is not positive
+// relative to the largest diagonal entry.
+template <class Ws, class Hessian>
+bool factorize(Ws& ws, const Hessian& h, double eps) noexcept {
+  const int n = ws.n;
+  ws.r.setZero(n, n);
+  double scale = 1.0;
+  for (int j = 0; j < n; ++j) scale = std::max(scale, std::abs(h(j, j)));
+  const double pivot_floor = 1e-14 * scale;
+  for (int i = 0; i < n; ++i) {
+    ws.r(i, i) = h(i, i) + eps;
+    for (int k = i + 1; k < n; ++k) ws.r(i, k) = 0.5 * (h(i, k) + h(k, i));  // symmetric part
+  }
+  for (int j = 0; j < n; ++j) {
+    const double d = ws.r(j, j);
+    if (!(d > pivot_floor)) return false;
+    // Row j of R is final once its pivot is taken: keep where its nonzeros end (a diagonal
+    // or block-diagonal H leaves R and R^-1 as sparse).
+    int end = n;
+    while (end > j + 1 && ws.r(j, end - 1) == 0.0) --end;
+    ws.r_row_end[j] = end;
+    const double rjj = std::sqrt(d);
+    ws.r(j, j) = rjj;
+    const double inverse = 1.0 / rjj;
+    for (int k = j + 1; k < end; ++k) ws.r(j, k) *= inverse;
+    // Trailing rows: W(i, i:) -= R(j, i) R(j, i:).
+    for (int i = j + 1; i < end; ++i)
+      if (ws.r(j, i) != 0.0) kernels::axpy(-ws.r(j, i), address(ws.r, j, i), address(ws.r, i, i), end - i);
+  }
+  // Row i of R^-1 = (e_i - sum_k>i R(i, k) row k of R^-1) / R(i, i), from the last row up.
+  ws.r_inverse.setZero(n, n);
+  for (int i = n - 1; i >= 0; --i) {
+    ws.r_inverse(i, i) = 1.0;
+    for (int k = i + 1; k < ws.r_row_end[i]; ++k)
+      if (ws.r(i, k) != 0.0) kernels::axpy(-ws.r(i, k), address(ws.r_inverse, k, k), address(ws.r_inverse, i, k), n - k);
+    const double inverse = 1.0 / ws.r(i, i);
+    for (int k = i; k < n; ++k) ws.r_inverse(i, k) *= inverse;
+  }
+  return true;
+}
+
+// Unit normals in the least-distance space: bounds first (rows of R^-1, upper triangular,
+// so bound j's normal starts at column j), then the general rows a_i' R^-1 (a sum of the
+// rows of R^-1). Each row's nonzero span [begin, end) is kept: a diagonal H makes a bound's
+// normal e_j, a row of one robot in a block-diagonal H stays within that robot's columns.
+template <class Ws, class Problem>
+void compute_normals(Ws& ws, const Problem& p) noexcept {
+  const int n = ws.n;
+  const int c = n + ws.m;
+  ws.normals.setZero(c, n);
+  ws.norms.resize(c);
+  ws.inverse_norms.resize(c);
+  for (int j = 0; j < n; ++j)
+    for (int k = j; k < n; ++k) ws.normals(j, k) = ws.r_inverse(j, k);
+  // Four rows at a time: each row of R^-1 is loaded once per four rows of A.
+  int i = 0;
+  for (; i + 4 <= ws.m; i += 4)
+    for (int l = 0; l < n; ++l)
+      kernels::axpy_four(p.A(i, l), p.A(i + 1, l), p.A(i + 2, l), p.A(i + 3, l), address(ws.r_inverse, l, l),
+                         address(ws.normals, n + i, l), address(ws.normals, n + i + 1, l),
+                         address(ws.normals, n + i + 2, l), address(ws.normals, n + i + 3, l), n - l);
+  for (; i < ws.m; ++i)
+    for (int l = 0; l < n; ++l) kernels::axpy(p.A(i, l), address(ws.r_inverse, l, l), address(ws.normals, n + i, l), n - l);
+  // A soft row (weight rho) is the hard row a_i'x - s_i of a slack s_i with curvature rho;
+  // its least-distance normal has one more coordinate, -1 / sqrt(rho), of its own. That
+  // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
+  // another row, so the slack never appears as a variable (DAQP's soft constraints).
+  ws.dimension = n;
+  double largest_norm = 0.0;
+  for (i = 0; i < c; ++i) {
+    const double rho = i < n ? 0.0 : p.soft_weight[i - n];
+    ws.dimension += rho > 0.0 ? 1 : 0;
+    const double own = rho > 0.0 ? 1.0 / rho : 0.0;  // the slack coordinate's square
+    const double norm = std::sqrt(ws.normals.row(i).squaredNorm() + own);
+    ws.norms[i] = norm;
+    largest_norm = std::max(largest_norm, norm);
+    ws.inverse_norms[i] = norm > 0.0 ? 1.0 / norm : 0.0;
+    ws.soft_share[i] = norm > 0.0 ? own / (norm * norm) : 0.0;
+    if (norm > 0.0) ws.normals.row(i) *= ws.inverse_norms[i];
+    int begin = 0;
+    int end = n;
+    while (begin < n && ws.normals(i, begin) == 0.0) ++begin;
+    while (end > begin && ws.normals(i, end - 1) == 0.0) --end;
+    ws.span_begin[i] = begin;
+    ws.span_end[i] = end;
+  }
+  // 1 / max_i |m_i| <= 1 / |m_i| of every nonzero row (a soft row's norm counts its slack
+  // coordinate too: a larger norm, a smaller bound; zero rows do not change the maximum).
+  ws.min_inverse_norm = 1.0 / largest_norm;
+}
+
+// |z| where |z|^2 overflowed (entries beyond about 1e154): scaled by its largest entry
+// first. Out of line, so that the scans it serves keep their size.
+template <class Vector>
+[[gnu::cold, gnu::noinline]] double norm_beyond_overflow(const Vector& z) noexcept {
+  const double largest = z.cwiseAbs().maxCoeff();
+  if (!(largest < kInfinity)) return largest;  // inf (or NaN)
+  return largest * (z / largest).norm();
+}
+
+// For f_eff (f, or f - eps x_k in a proximal iteration): v = R^-T f_eff, every row's
+// bounds lo_i / |m_i|, hi_i / |m_i| and its accepted violation. The row holds
+// m_i'(u - v) in [lo_i, hi_i] / |m_i|.
+template <class Ws, class Problem, class Vector>
+void compute_row_bounds(Ws& ws, const Problem& p, const Vector& f_eff, const QpSettings& settings) noexcept {
+  const int n = ws.n;
+  // v = R^-T f = sum_k f_k (row k of R^-1)': independent updates, where a substitution
+  // with R' would chain every entry on the one before.
+  ws.v.setZero(n);
+  for (int k = 0; k < n; ++k) kernels::axpy(f_eff[k], address(ws.r_inverse, k, k), ws.v.data() + k, ws.span_end[k] - k);
+  ws.v_norm = ws.v.norm();
+  if (!(ws.v_norm < kInfinity)) ws.v_norm = norm_beyond_overflow(ws.v);
+  const int c = n + ws.m;
+  ws.lo.resize(c);
+  ws.hi.resize(c);
+  for (int j = 0; j < n; ++j) set_row_bounds(ws, j, p.lb[j], p.ub[j]);
+  for (int i = 0; i < ws.m; ++i) set_row_bounds(ws, n + i, p.lA[i], p.uA[i]);
+  ws.primal_tolerance = settings.primal_tolerance;
+  ws.forward_count = 0;  // the working set's right-hand side changed
+}
+
+// Row i's bounds scaled to its unit normal. In the least-distance space the row holds
+// m_i'u in [lo_i, hi_i] + m_i'v; the offset m_i'v is added only where a row is held (its
+// bound in b_W), and the scan compares m_i'(u - v) with [lo_i, hi_i] directly, which
+// also keeps the rounding of a large, nearly cancelling u and v out of it.
+template <class Ws>
+void set_row_bounds(Ws& ws, int i, double lo, double hi) noexcept {
+  const double inverse_norm = ws.inverse_norms[i];
+  if (inverse_norm == 0.0) {  // a zero row of A: 0 in [lo, hi] or the problem is infeasible
+    ws.lo[i] = lo > 0.0 ? kInfinity : -kInfinity;
+    ws.hi[i] = hi < 0.0 ? -kInfinity : kInfinity;
+    return;
+  }
+  ws.lo[i] = lo * inverse_norm;
+  ws.hi[i] = hi * inverse_norm;
+}
+
+// The violation row i may keep: relative to the row's own bounds in the problem's units,
+// max(1, |lo|, |hi|) over the finite ones, mapped into the normalized row (times 1 / |m_i|),
+// which is max(1 / |m_i|, |lo_i|, |hi_i|) of the scaled bounds. Evaluated only for a row
+// violated more than every row before it in the scan, not for every row at every solve.
+template <class Ws>
+double accepted_violation(const Ws& ws, int i) noexcept {
+  const auto finite_size = [](double bound) { return std::abs(bound) < kInfinity ? std::abs(bound) : 0.0; };
+  return ws.primal_tolerance * std::max(ws.inverse_norms[i], std::max(finite_size(ws.lo[i]), finite_size(ws.hi[i])));
+}
+
+// m_i'w over the row's nonzero span (one entry for a bound of a diagonal H).
+template <class Ws, class Vector>
+double row_value(const Ws& ws, int i, const Vector& w) noexcept {
+  const int b = ws.span_begin[i];
+  const int length = ws.span_end[i] - b;
+  const double* normal = address(ws.normals, i, b);
+  return length == 1 ? normal[0] * w[b] : kernels::dot(normal, w.data() + b, length);
+}
+
+template <class Ws>
+double dot_rows(const Ws& ws, int a, int b) noexcept {
+  const int begin = std::max(ws.span_begin[a], ws.span_begin[b]);
+  const int end = std::min(ws.span_end[a], ws.span_end[b]);
+  return end > begin ? kernels::dot(address(ws.normals, a, begin), address(ws.normals, b, begin), end - begin) : 0.0;
+}
+
+// x = R^-1 (u - v).
+template <class Ws, class Vector>
+void recover_primal(const Ws& ws, Vector& x) noexcept {
+  const auto& w = ws.w;
+  x.resize(ws.n);
+  // Row i of R^-1 has bound i's normal's nonzeros.
+  for (int i = 0; i < ws.n; ++i) x[i] = kernels::dot(address(ws.r_inverse, i, i), w.data() + i, ws.span_end[i] - i);
+}
+
+}  // namespace concerto::qp::detail
