@@ -13,6 +13,7 @@
 
 #include "concerto/qp/detail/dual_active_set_workspace.hpp"
 #include "concerto/qp/detail/least_distance_form.hpp"
+#include "concerto/qp/detail/working_set_factors.hpp"
 #include "concerto/qp/qp_problem.hpp"
 #include "concerto/qp/qp_result.hpp"
 #include "concerto/qp/qp_settings.hpp"
@@ -178,6 +179,12 @@ class DualActiveSetSolver {
     return detail::factorize(ws_, h, eps);
   }
 
+  // Removes working-set entry k (detail/working_set_factors.hpp), counted.
+  void remove_active(int k) noexcept {
+    ++result_.working_set_changes;
+    detail::remove_active(ws_, k);
+  }
+
   // A solve that ends before the iteration: x and the multipliers zero with the problem's
   // sizes (its n = f.size() and m = lA.size(), whatever else is wrong with it).
   QpStatus fail(QpStatus s, const Problem& p) noexcept {
@@ -260,7 +267,7 @@ class DualActiveSetSolver {
       if (c < 0 || ws_.side[c] != Side::kInactive || ws_.norms[c] == 0.0) continue;
       const Side side = side_for(c, p, e.side);
       if (side == Side::kInactive || ws_.active_count == ws_.dimension) continue;
-      if (!append_active(c)) continue;  // dependent on the rows restored before it
+      if (!detail::append_active(ws_, c)) continue;  // dependent on the rows restored before it
       ws_.side[c] = side;
       ws_.lambda[ws_.active_count - 1] = 0.0;
     }
@@ -313,7 +320,7 @@ class DualActiveSetSolver {
             break;
           }
           detail::compute_normals(ws_, p);
-          refactorize_working_set();
+          detail::refactorize_working_set(ws_);
         }
         previous_change = change;
       }
@@ -460,7 +467,7 @@ class DualActiveSetSolver {
     }
     for (int k = 0; k < r; ++k) ws_.work[k] -= kernels::dot(detail::address(ws_.l, k, 0), ws_.work.data(), k);
     for (int k = 0; k < r; ++k) ws_.work[k] /= ws_.d[k];
-    back_substitute(ws_.work.data(), r);
+    detail::back_substitute(ws_, ws_.work.data(), r);
     ws_.step.setZero(ws_.n);
     for (int k = 0; k < r; ++k) {
       const int c = ws_.active[k];
@@ -539,7 +546,7 @@ class DualActiveSetSolver {
     for (;;) {
       if (budget-- <= 0) {
         drop_dependent_entry();
-        compute_u();
+        detail::compute_u(ws_);
         return QpStatus::kIterationLimit;
       }
       ++result_.iterations;
@@ -550,7 +557,7 @@ class DualActiveSetSolver {
         }
         continue;
       }
-      solve_lambda_star();
+      detail::solve_lambda_star(ws_);
       // Dual feasibility of lambda*: the first multiplier to reach zero on the way there.
       int blocking = -1;
       double step = 1.0;
@@ -572,7 +579,7 @@ class DualActiveSetSolver {
         continue;
       }
       for (int k = 0; k < ws_.active_count; ++k) ws_.lambda[k] = ws_.lambda_star[k];
-      compute_u();
+      detail::compute_u(ws_);
       // Cycling guard. Each full step raises the dual objective 0.5 |u|^2, unless nearly
       // dependent working-set rows (pivots just above the tolerance) make lambda* wrong by
       // rounding and the iteration circles. After kStallLimit full steps without raising the
@@ -585,7 +592,7 @@ class DualActiveSetSolver {
       best_distance = std::max(best_distance, now);
       if (stalled >= Workspace::kStallLimit && ws_.pivot_tolerance < Workspace::kMaxPivotTolerance) {
         ws_.pivot_tolerance = std::min(Workspace::kMaxPivotTolerance, 1e3 * ws_.pivot_tolerance);
-        refactorize_working_set();
+        detail::refactorize_working_set(ws_);
         stalled = 0;
         continue;
       }
@@ -708,7 +715,7 @@ class DualActiveSetSolver {
     }
     for (int k = 0; k < r; ++k) ws_.work[k] -= kernels::dot(detail::address(ws_.l, k, 0), ws_.work.data(), k);
     for (int k = 0; k < r; ++k) ws_.work[k] /= ws_.d[k];
-    back_substitute(ws_.work.data(), r);
+    detail::back_substitute(ws_, ws_.work.data(), r);
     for (int k = 0; k < r; ++k) {
       const Side s = ws_.side[ws_.active[k]];
       const double refined = ws_.lambda[k] + ws_.work[k];
@@ -717,29 +724,7 @@ class DualActiveSetSolver {
         return;
     }
     for (int k = 0; k < r; ++k) ws_.lambda[k] += ws_.work[k];
-    compute_u();
-  }
-
-  // Rebuilds the LDL' factors of the working set from its rows in order; a row that has
-  // become dependent on the rows before it leaves (its multiplier with it).
-  void refactorize_working_set() noexcept {
-    const int r = ws_.active_count;
-    std::array<int, kMaxWorkingSet> rows{};
-    std::array<double, kMaxWorkingSet> multipliers{};
-    for (int k = 0; k < r; ++k) {
-      rows[k] = ws_.active[k];
-      multipliers[k] = ws_.lambda[k];
-    }
-    ws_.active_count = 0;
-    ws_.forward_count = 0;
-    for (int k = 0; k < r; ++k) {
-      if (append_active(rows[k])) {
-        ws_.lambda[ws_.active_count - 1] = multipliers[k];
-      } else {
-        ws_.side[rows[k]] = Side::kInactive;
-      }
-    }
-    compute_u();
+    detail::compute_u(ws_);
   }
 
   // Adds row i, held at ws_.entering_side, to the working set with multiplier 0. A row dependent
@@ -751,7 +736,7 @@ class DualActiveSetSolver {
   void enter(int i) noexcept {
     ++result_.working_set_changes;
     const int r = ws_.active_count;
-    if (!append_active(i)) {
+    if (!detail::append_active(ws_, i)) {
       for (int k = 0; k < r; ++k) ws_.l(r, k) = ws_.new_row[k];
       ws_.l(r, r) = 1.0;
       ws_.d[r] = r < ws_.dimension ? std::max(ws_.new_pivot, 0.0) : 0.0;  // beyond a full set: exactly dependent
@@ -769,7 +754,7 @@ class DualActiveSetSolver {
   bool null_step(const QpSettings& settings) noexcept {
     const int r = ws_.active_count - 1;  // the dependent entry
     for (int k = 0; k < r; ++k) ws_.direction[k] = ws_.l(r, k);
-    back_substitute(ws_.direction.data(), r);
+    detail::back_substitute(ws_, ws_.direction.data(), r);
     int blocking = -1;
     double step = kInfinity;
     for (int k = 0; k < r; ++k) {
@@ -800,113 +785,8 @@ class DualActiveSetSolver {
     remove_active(ws_.active_count - 1);
   }
 
-  // ---- the working set's LDL' factors of M_W M_W' ---------------------------------------------
-
-  // Appends row i as the last working-set entry; false (and nothing changed) when it is
-  // linearly dependent on the entries (pivot below tolerance) or the working set already
-  // holds n rows. ws_.new_row and ws_.new_pivot keep its would-be L row l = D^-1 L^-1 g
-  // (g_k = m_k'm_i) and pivot either way.
-  bool append_active(int i) noexcept {
-    const int r = ws_.active_count;
-    double d = 1.0;  // |m_i|^2 of a unit row, minus its projection on the working set
-    for (int k = 0; k < r; ++k) {
-      // (L^-1 g)_k = g_k - sum_j<k L_kj D_j l_j, with ws_.work = D l.
-      const double y = detail::dot_rows(ws_, ws_.active[k], i) - kernels::dot(detail::address(ws_.l, k, 0), ws_.work.data(), k);
-      ws_.work[k] = y;
-      ws_.new_row[k] = y / ws_.d[k];
-      d -= y * ws_.new_row[k];
-    }
-    ws_.new_pivot = d;
-    if (r == ws_.dimension || d < ws_.pivot_tolerance) return false;
-    for (int k = 0; k < r; ++k) ws_.l(r, k) = ws_.new_row[k];
-    ws_.l(r, r) = 1.0;
-    ws_.d[r] = d;
-    ws_.active[r] = i;
-    ws_.active_count = r + 1;
-    return true;
-  }
-
-  // Removes working-set entry k: rows below it take the rank-one update by D_k L_:k.
-  void remove_active(int k) noexcept {
-    ++result_.working_set_changes;
-    const int r = ws_.active_count;
-    ws_.side[ws_.active[k]] = Side::kInactive;
-    double alpha = ws_.d[k];
-    for (int i = k + 1; i < r; ++i) ws_.work[i] = ws_.l(i, k);
-    for (int j = k + 1; j < r; ++j) {
-      const double p = ws_.work[j];
-      const double d_new = ws_.d[j] + alpha * p * p;
-      const double inverse = d_new > 0.0 ? 1.0 / d_new : 0.0;  // 0: the dependent entry, still dependent
-      const double beta = alpha * p * inverse;
-      alpha = ws_.d[j] * alpha * inverse;
-      ws_.d[j] = d_new;
-      for (int i = j + 1; i < r; ++i) {
-        ws_.work[i] -= p * ws_.l(i, j);
-        ws_.l(i, j) += beta * ws_.work[i];
-      }
-    }
-    // Close the gap: entry k's row and column leave.
-    for (int i = k; i < r - 1; ++i) {
-      ws_.active[i] = ws_.active[i + 1];
-      ws_.lambda[i] = ws_.lambda[i + 1];
-      ws_.d[i] = ws_.d[i + 1];
-      for (int j = 0; j < k; ++j) ws_.l(i, j) = ws_.l(i + 1, j);
-      for (int j = k; j < i; ++j) ws_.l(i, j) = ws_.l(i + 1, j + 1);
-      ws_.l(i, i) = 1.0;
-    }
-    ws_.active_count = r - 1;
-    ws_.forward_count = std::min(ws_.forward_count, k);
-  }
-
-  // lambda* = -(M_W M_W')^-1 b_W by the LDL' factors. The forward part y = L^-1 (-b_W) is
-  // kept across iterations: entries before the first changed working-set row stay valid, so
-  // after an append only its own entry is computed (O(|W|)).
-  void solve_lambda_star() noexcept {
-    const int r = ws_.active_count;
-    for (int k = ws_.forward_count; k < r; ++k) {
-      const int c = ws_.active[k];
-      const double b = (ws_.side[c] == Side::kLower ? ws_.lo[c] : ws_.hi[c]) + detail::row_value(ws_, c, ws_.v);  // the held bound, offset
-      ws_.forward[k] = -b - kernels::dot(detail::address(ws_.l, k, 0), ws_.forward.data(), k);
-    }
-    ws_.forward_count = r;
-    for (int k = 0; k < r; ++k) ws_.lambda_star[k] = ws_.forward[k] / ws_.d[k];
-    back_substitute(ws_.lambda_star.data(), r);
-  }
-
-  // z := L^-T z over the first r entries, as updates along the rows of L, four rows at a
-  // time: their 4 x 4 triangle resolved in registers, then one pass over the entries before
-  // them (a chain of single-row updates would store and reload z once per row).
-  void back_substitute(double* z, int r) const noexcept {
-    int k = r - 1;
-    for (; k >= 4; k -= 4) {
-      const double* l0 = detail::address(ws_.l, k, 0);
-      const double* l1 = detail::address(ws_.l, k - 1, 0);
-      const double* l2 = detail::address(ws_.l, k - 2, 0);
-      const double* l3 = detail::address(ws_.l, k - 3, 0);
-      const double z0 = z[k];
-      const double z1 = z[k - 1] - z0 * l0[k - 1];
-      const double z2 = z[k - 2] - (z0 * l0[k - 2] + z1 * l1[k - 2]);
-      const double z3 = z[k - 3] - ((z0 * l0[k - 3] + z1 * l1[k - 3]) + z2 * l2[k - 3]);
-      z[k - 1] = z1;
-      z[k - 2] = z2;
-      z[k - 3] = z3;
-      kernels::subtract_four(z0, z1, z2, z3, l0, l1, l2, l3, z, k - 3);
-    }
-    for (; k > 0; --k) kernels::axpy(-z[k], detail::address(ws_.l, k, 0), z, k);
-  }
-
   // ---- primal quantities ----------------------------------------------------------------------
 
-  // w = u - v with u = -M_W' lambda (the point of the least-distance problem, shifted so
-  // that x = R^-1 w).
-  void compute_u() noexcept {
-    ws_.w = -ws_.v;
-    for (int k = 0; k < ws_.active_count; ++k) {
-      const int c = ws_.active[k];
-      const int b = ws_.span_begin[c];
-      kernels::axpy(-ws_.lambda[k], detail::address(ws_.normals, c, b), ws_.w.data() + b, ws_.span_end[c] - b);
-    }
-  }
   // z_j = lambda / |m_j| for bounds, y_i likewise for rows.
   // Also keeps sum_k |lambda_k| in ws_.lambda_sum for held_rounding(), in the same pass.
   void recover_multipliers() noexcept {
