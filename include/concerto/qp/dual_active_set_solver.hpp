@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "concerto/qp/detail/dual_active_set_workspace.hpp"
+#include "concerto/qp/detail/dual_iteration.hpp"
 #include "concerto/qp/detail/least_distance_form.hpp"
 #include "concerto/qp/detail/working_set_factors.hpp"
 #include "concerto/qp/qp_problem.hpp"
@@ -278,7 +279,7 @@ class DualActiveSetSolver {
   QpStatus run(const Problem& p, const QpSettings& settings) noexcept {
     if (!ws_.proximal) {
       detail::compute_row_bounds(ws_, p, p.f, settings);
-      result_.status = iterate(settings, settings.max_iterations);
+      result_.status = detail::iterate(ws_, result_, settings, settings.max_iterations);
       detail::recover_primal(ws_, result_.x);
     } else {
       // Proximal point: min 0.5 x'Hx + f'x + eps/2 |x - x_k|^2, from x_0 = 0.
@@ -289,7 +290,7 @@ class DualActiveSetSolver {
         ++result_.proximal_iterations;
         const VariableVector f_eff = p.f - ws_.proximal_eps * ws_.x_prox;
         detail::compute_row_bounds(ws_, p, f_eff, settings);
-        const QpStatus inner = iterate(settings, settings.max_iterations - result_.iterations);
+        const QpStatus inner = detail::iterate(ws_, result_, settings, settings.max_iterations - result_.iterations);
         detail::recover_primal(ws_, result_.x);
         if (inner != QpStatus::kOptimal) {
           result_.status = inner;
@@ -330,7 +331,7 @@ class DualActiveSetSolver {
     // eps = 0 without the proximal term): O(n), and H is not read again. The soft rows'
     // penalties sum_i 0.5 rho_i s_i^2 are their slack coordinates' share of |u|^2.
     const double proximal_term = ws_.proximal ? ws_.proximal_eps * result_.x.squaredNorm() : 0.0;
-    result_.objective = 0.5 * (ws_.w.squaredNorm() - proximal_term + slack_coordinates_squared()) + p.f.dot(result_.x);
+    result_.objective = 0.5 * (ws_.w.squaredNorm() - proximal_term + detail::slack_coordinates_squared(ws_)) + p.f.dot(result_.x);
     recover_multipliers();
     if (result_.status == QpStatus::kOptimal) result_.status = verify(p, settings);
     return result_.status;
@@ -389,7 +390,7 @@ class DualActiveSetSolver {
     if (met) return QpStatus::kOptimal;
     if (!refined_within_tolerance(p)) {
       ws_.strict = true;
-      const QpStatus strict = iterate(settings, settings.max_iterations - result_.iterations);
+      const QpStatus strict = detail::iterate(ws_, result_, settings, settings.max_iterations - result_.iterations);
       ws_.strict = false;
       if (strict != QpStatus::kOptimal) return QpStatus::kInaccurate;
       detail::recover_primal(ws_, result_.x);
@@ -406,7 +407,7 @@ class DualActiveSetSolver {
   [[gnu::cold]] double objective_from_data(const Problem& p) const noexcept {
     double sum = 0.0;
     for (int j = 0; j < ws_.n; ++j) sum += result_.x[j] * (0.5 * p.H.row(j).dot(result_.x) + p.f[j]);
-    return sum + 0.5 * slack_coordinates_squared();
+    return sum + 0.5 * detail::slack_coordinates_squared(ws_);
   }
 
   // How far rounding may move a held row's value m_c'w off its bound in the least-distance
@@ -535,254 +536,6 @@ class DualActiveSetSolver {
     const double miss = side == Side::kInactive ? std::max({lo - value, value - hi, 0.0})
                                                 : std::abs(value - (side == Side::kUpper ? hi : lo));
     return miss <= ws_.primal_tolerance * std::max({1.0, finite_size(lo), finite_size(hi)}) + rounding;
-  }
-
-  // The dual iteration on the current row bounds, from the current working set with
-  // multipliers ws_.lambda (dual feasible).
-  QpStatus iterate(const QpSettings& settings, int budget) noexcept {
-    bool refined = false;
-    double best_distance = -1.0;  // the largest 0.5 |u|^2 (the dual objective) at a full step
-    int stalled = 0;              // full steps since it last rose
-    for (;;) {
-      if (budget-- <= 0) {
-        drop_dependent_entry();
-        detail::compute_u(ws_);
-        return QpStatus::kIterationLimit;
-      }
-      ++result_.iterations;
-      if (ws_.dependent_entry) {
-        if (!null_step(settings)) {
-          drop_dependent_entry();
-          return QpStatus::kInfeasible;
-        }
-        continue;
-      }
-      detail::solve_lambda_star(ws_);
-      // Dual feasibility of lambda*: the first multiplier to reach zero on the way there.
-      int blocking = -1;
-      double step = 1.0;
-      for (int k = 0; k < ws_.active_count; ++k) {
-        const Side s = ws_.side[ws_.active[k]];
-        const double target = ws_.lambda_star[k];
-        const bool wrong = (s == Side::kUpper && target < -settings.dual_tolerance) ||
-                           (s == Side::kLower && target > settings.dual_tolerance);
-        if (!wrong) continue;
-        const double t = ws_.lambda[k] / (ws_.lambda[k] - target);
-        if (t < step) {
-          step = t;
-          blocking = k;
-        }
-      }
-      if (blocking >= 0) {
-        for (int k = 0; k < ws_.active_count; ++k) ws_.lambda[k] += step * (ws_.lambda_star[k] - ws_.lambda[k]);
-        remove_active(blocking);
-        continue;
-      }
-      for (int k = 0; k < ws_.active_count; ++k) ws_.lambda[k] = ws_.lambda_star[k];
-      detail::compute_u(ws_);
-      // Cycling guard. Each full step raises the dual objective 0.5 |u|^2, unless nearly
-      // dependent working-set rows (pivots just above the tolerance) make lambda* wrong by
-      // rounding and the iteration circles. After kStallLimit full steps without raising the
-      // best value, rows count as dependent from a pivot 1000 times larger (up to
-      // kMaxPivotTolerance) and the working set is factorized again from its rows, dropping
-      // those that now depend on the rows before them: they enter again only through the
-      // null-space step meant for dependent rows.
-      const double now = 0.5 * ((ws_.w + ws_.v).squaredNorm() + slack_coordinates_squared());  // |u|^2 and the slacks'
-      stalled = now > best_distance + Workspace::kProgressTolerance * std::max(1.0, now) ? 0 : stalled + 1;
-      best_distance = std::max(best_distance, now);
-      if (stalled >= Workspace::kStallLimit && ws_.pivot_tolerance < Workspace::kMaxPivotTolerance) {
-        ws_.pivot_tolerance = std::min(Workspace::kMaxPivotTolerance, 1e3 * ws_.pivot_tolerance);
-        detail::refactorize_working_set(ws_);
-        stalled = 0;
-        continue;
-      }
-      Violation worst = most_violated();
-      if (worst.row < 0 && !refined && ws_.active_count > 0 && smallest_pivot() < Workspace::kRefinementPivot) {
-        // Nearly dependent working-set rows hold their bounds only to rounding amplified by
-        // 1 / D: one step of iterative refinement of lambda, then the rows are checked again.
-        refine_lambda(settings);
-        refined = true;
-        worst = most_violated();
-      }
-      if (worst.row < 0) return QpStatus::kOptimal;
-      const int i = worst.row;
-      if (ws_.lo[i] == kInfinity || ws_.hi[i] == -kInfinity) return QpStatus::kInfeasible;  // zero row
-      ws_.entering_side = worst.side;
-      if (worst.side == Side::kEquality) ws_.entering_sign = worst.value > ws_.hi[i] ? 1.0 : -1.0;
-      else ws_.entering_sign = worst.side == Side::kUpper ? 1.0 : -1.0;
-      enter(i);
-    }
-  }
-
-  struct Violation {
-    int row = -1;  // -1: none beyond its tolerance
-    Side side = Side::kInactive;
-    double value = 0.0;  // m_i'(u - v)
-  };
-
-  // The row outside the working set farthest from its bounds in the least-distance space
-  // (the normalized violation), among those violated beyond their tolerance. Rows in the
-  // working set and free rows are not evaluated; an unbounded side gives -inf.
-  // Where the floor exceeds the smallest accepted violation of any row (tol min_i 1 / |m_i|),
-  // it may hide a row violated beyond its tolerance: that scan records in ws_.beyond_smallest
-  // whether a scanned row was violated by more than that smallest accepted violation, and
-  // when no row is picked and none was, the floor hid none (verify() checks otherwise). The
-  // other scans record nothing, and cost what they did.
-  Violation most_violated() noexcept {
-    const double floor = rounding_floor();
-    return floor <= ws_.primal_tolerance * ws_.min_inverse_norm ? scan<false>(floor) : scan<true>(floor);
-  }
-  template <bool kRecordBeyond>
-  Violation scan(double floor) noexcept {
-    Violation worst;
-    const VariableVector& w = ws_.w;
-    double worst_violation = ws_.strict ? 0.0 : floor;
-    const double smallest_accepted = ws_.primal_tolerance * ws_.min_inverse_norm;
-    bool exceeded = false;  // an or, not a max: each row waits one cycle on the one before, not four
-    const auto consider = [&](int i, double value) {
-      const double below = ws_.lo[i] - value;
-      const double above = value - ws_.hi[i];
-      const double violation = std::max(below, above);
-      if constexpr (kRecordBeyond) exceeded |= violation > smallest_accepted;
-      if (violation > worst_violation && violation > detail::accepted_violation(ws_, i)) {
-        worst_violation = violation;
-        worst.row = i;
-        worst.value = value;
-        worst.side = ws_.lo[i] == ws_.hi[i] ? Side::kEquality : (below > above ? Side::kLower : Side::kUpper);
-      }
-    };
-    const auto wanted = [&](int i) {
-      return ws_.side[i] == Side::kInactive && !(ws_.lo[i] == -kInfinity && ws_.hi[i] == kInfinity);
-    };
-    const int c = ws_.n + ws_.m;
-    for (int j = 0; j < ws_.n; ++j)
-      if (wanted(j)) consider(j, detail::row_value(ws_, j, w));
-    // General rows four at a time over their common span when all four are wanted.
-    int i = ws_.n;
-    for (; i + 4 <= c; i += 4) {
-      if (wanted(i) && wanted(i + 1) && wanted(i + 2) && wanted(i + 3)) {
-        const int b = std::min({ws_.span_begin[i], ws_.span_begin[i + 1], ws_.span_begin[i + 2], ws_.span_begin[i + 3]});
-        const int e = std::max({ws_.span_end[i], ws_.span_end[i + 1], ws_.span_end[i + 2], ws_.span_end[i + 3]});
-        double values[4];
-        kernels::dot_four(detail::address(ws_.normals, i, b), detail::address(ws_.normals, i + 1, b), detail::address(ws_.normals, i + 2, b),
-                          detail::address(ws_.normals, i + 3, b), w.data() + b, std::max(e - b, 0), values);
-        for (int k = 0; k < 4; ++k) consider(i + k, values[k]);
-      } else {
-        for (int k = i; k < i + 4; ++k)
-          if (wanted(k)) consider(k, detail::row_value(ws_, k, w));
-      }
-    }
-    for (; i < c; ++i)
-      if (wanted(i)) consider(i, detail::row_value(ws_, i, w));
-    if constexpr (kRecordBeyond) ws_.beyond_smallest = exceeded;
-    return worst;
-  }
-
-  // No row is held to less than the rounding of its value: m_i'u and the bound offset
-  // m_i'v carry errors of about eps (|u| + |v|), and when f is large u and v are large and
-  // nearly cancel (x = R^-1 (u - v)); below that floor the iteration chases rounding. Kept
-  // in ws_.floor for verify(), which checks in the problem's units what the floor let pass.
-  double rounding_floor() noexcept {
-    double w_norm = ws_.w.norm();
-    if (!(w_norm < kInfinity)) w_norm = detail::norm_beyond_overflow(ws_.w);
-    ws_.w_norm = w_norm;
-    ws_.floor = Workspace::kRoundingFloor * (w_norm + 2.0 * ws_.v_norm);  // |u| <= |w| + |v|
-    return ws_.floor;
-  }
-
-  // |u|^2 over the soft rows' own coordinates: lambda_k^2 times each row's share.
-  double slack_coordinates_squared() const noexcept {
-    if (ws_.dimension == ws_.n) return 0.0;  // no soft rows
-    double sum = 0.0;
-    for (int k = 0; k < ws_.active_count; ++k) sum += ws_.lambda[k] * ws_.lambda[k] * ws_.soft_share[ws_.active[k]];
-    return sum;
-  }
-
-  double smallest_pivot() const noexcept {
-    double d = 1.0;
-    for (int k = 0; k < ws_.active_count; ++k) d = std::min(d, ws_.d[k]);
-    return d;
-  }
-
-  // lambda += (M_W M_W')^-1 (M_W u - b_W), then u = -M_W' lambda again; kept only when every
-  // multiplier keeps its sign (the iteration stays dual feasible).
-  void refine_lambda(const QpSettings& settings) noexcept {
-    const int r = ws_.active_count;
-    const VariableVector& w = ws_.w;
-    for (int k = 0; k < r; ++k) {
-      const int c = ws_.active[k];
-      ws_.work[k] = detail::row_value(ws_, c, w) - ws_.lambda[k] * ws_.soft_share[c] - (ws_.side[c] == Side::kLower ? ws_.lo[c] : ws_.hi[c]);
-    }
-    for (int k = 0; k < r; ++k) ws_.work[k] -= kernels::dot(detail::address(ws_.l, k, 0), ws_.work.data(), k);
-    for (int k = 0; k < r; ++k) ws_.work[k] /= ws_.d[k];
-    detail::back_substitute(ws_, ws_.work.data(), r);
-    for (int k = 0; k < r; ++k) {
-      const Side s = ws_.side[ws_.active[k]];
-      const double refined = ws_.lambda[k] + ws_.work[k];
-      if ((s == Side::kUpper && refined < -settings.dual_tolerance) ||
-          (s == Side::kLower && refined > settings.dual_tolerance))
-        return;
-    }
-    for (int k = 0; k < r; ++k) ws_.lambda[k] += ws_.work[k];
-    detail::compute_u(ws_);
-  }
-
-  // Adds row i, held at ws_.entering_side, to the working set with multiplier 0. A row dependent
-  // on the working set (or beyond a full one) enters too, as its last entry with its pivot
-  // below tolerance:
-  // null_step() then moves the multipliers along the null direction its L row gives and
-  // removes the first to reach zero, and the removal's rank-one update turns that L row and
-  // pivot into the ones of the remaining set, so the row's products are never computed twice.
-  void enter(int i) noexcept {
-    ++result_.working_set_changes;
-    const int r = ws_.active_count;
-    if (!detail::append_active(ws_, i)) {
-      for (int k = 0; k < r; ++k) ws_.l(r, k) = ws_.new_row[k];
-      ws_.l(r, r) = 1.0;
-      ws_.d[r] = r < ws_.dimension ? std::max(ws_.new_pivot, 0.0) : 0.0;  // beyond a full set: exactly dependent
-      ws_.active[r] = i;
-      ws_.active_count = r + 1;
-      ws_.dependent_entry = true;
-    }
-    ws_.side[i] = ws_.entering_side;
-    ws_.lambda[r] = 0.0;
-  }
-
-  // One step along the null direction of the dependent last entry: p_W = -sign L^-T l, with l
-  // its L row, until the first multiplier reaches zero; that entry leaves. False when none
-  // blocks: the dual is unbounded, the QP infeasible.
-  bool null_step(const QpSettings& settings) noexcept {
-    const int r = ws_.active_count - 1;  // the dependent entry
-    for (int k = 0; k < r; ++k) ws_.direction[k] = ws_.l(r, k);
-    detail::back_substitute(ws_, ws_.direction.data(), r);
-    int blocking = -1;
-    double step = kInfinity;
-    for (int k = 0; k < r; ++k) {
-      const double p = -ws_.entering_sign * ws_.direction[k];
-      ws_.direction[k] = p;
-      const Side s = ws_.side[ws_.active[k]];
-      if ((s == Side::kUpper && p < -settings.dual_tolerance) || (s == Side::kLower && p > settings.dual_tolerance)) {
-        const double t = -ws_.lambda[k] / p;
-        if (t < step) {
-          step = t;
-          blocking = k;
-        }
-      }
-    }
-    if (blocking < 0) return false;
-    for (int k = 0; k < r; ++k) ws_.lambda[k] += step * ws_.direction[k];
-    ws_.lambda[r] += step * ws_.entering_sign;
-    remove_active(blocking);
-    ws_.dependent_entry = !(ws_.d[ws_.active_count - 1] >= ws_.pivot_tolerance);
-    return true;
-  }
-
-  // A solve that ends with a dependent entry (infeasible, or out of iterations) leaves it out
-  // of the working set it keeps.
-  void drop_dependent_entry() noexcept {
-    if (!ws_.dependent_entry) return;
-    ws_.dependent_entry = false;
-    remove_active(ws_.active_count - 1);
   }
 
   // ---- primal quantities ----------------------------------------------------------------------
