@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "concerto/qp/detail/dual_active_set_workspace.hpp"
 #include "concerto/qp/detail/least_distance_form.hpp"
 #include "concerto/qp/detail/working_set_factors.hpp"
 #include "concerto/qp/qp_settings.hpp"

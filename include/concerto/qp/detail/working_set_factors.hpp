@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 
+#include "concerto/qp/detail/dual_active_set_workspace.hpp"
 #include "concerto/qp/detail/least_distance_form.hpp"
 #include "concerto/qp/small_vector_kernels.hpp"
 
