@@ -15,6 +15,7 @@
 #include "concerto/qp/detail/dual_active_set_workspace.hpp"
 #include "concerto/qp/detail/dual_iteration.hpp"
 #include "concerto/qp/detail/least_distance_form.hpp"
+#include "concerto/qp/detail/proximal_path.hpp"
 #include "concerto/qp/detail/working_set_factors.hpp"
 #include "concerto/qp/qp_problem.hpp"
 #include "concerto/qp/qp_result.hpp"
@@ -55,6 +56,10 @@ namespace concerto::qp {
 // The settings are checked first (QpSettings::check(), kInvalidSettings).
 // kMaxSoftRows bounds how many rows of a problem may be soft (each soft row in the working
 // set adds one to its capacity, its slack coordinate a dimension of its own).
+// Layout: this class validates, warm starts and sequences a solve; the storage is
+// detail/dual_active_set_workspace.hpp, the pieces detail/least_distance_form.hpp (R, R^-1,
+// normals), detail/working_set_factors.hpp (LDL' of M_W M_W'), detail/dual_iteration.hpp,
+// detail/proximal_path.hpp and detail/answer_check.hpp; the values qp_result.hpp.
 template <int kMaxVariables, int kMaxRows, int kMaxSoftRows = 0>
 class DualActiveSetSolver {
  public:
@@ -86,16 +91,8 @@ class DualActiveSetSolver {
     ws_.proximal = false;
     if (!factorize(problem.H, 0.0)) {
       ws_.proximal = true;  // positive semidefinite (or indefinite: then the proximal solve fails)
-      // eps relative to the scale of H: an absolute eps far below H's large entries makes the
-      // least-distance rows nearly dependent (a working set with condition 1/eps), and the
-      // rows the solution holds lose their digits.
-      // A soft row adds the curvature rho_i a_i a_i' through its slack: it counts too.
-      double scale = 1.0;
-      for (int j = 0; j < ws_.n; ++j) scale = std::max(scale, std::abs(problem.H(j, j)));
-      for (int i = 0; i < ws_.m; ++i)
-        if (problem.soft_weight[i] > 0.0) scale = std::max(scale, problem.soft_weight[i] * problem.A.row(i).squaredNorm());
-      ws_.proximal_scale = scale;
-      ws_.proximal_eps = settings.proximal_weight * scale;
+      ws_.proximal_scale = detail::proximal_scale(problem);
+      ws_.proximal_eps = settings.proximal_weight * ws_.proximal_scale;
       if (!factorize(problem.H, ws_.proximal_eps)) return fail(QpStatus::kNumericalFailure, problem);
     }
     detail::compute_normals(ws_, problem);
@@ -151,7 +148,8 @@ class DualActiveSetSolver {
   [[nodiscard]] const VariableVector& x() const noexcept { return result_.x; }
   // 0.5 x'Hx + f'x of the problem as given (without any proximal term).
   [[nodiscard]] double objective() const noexcept { return result_.objective; }
-  // Working-set changes of the last solve, summed over proximal iterations.
+  // Passes of the dual iteration in the last solve, summed over proximal iterations (the
+  // unit of QpSettings::max_iterations; result() has the working-set changes).
   [[nodiscard]] int iterations() const noexcept { return result_.iterations; }
   // Multipliers with H x + f + A' y + z = 0: z_j > 0 where x_j is held at its upper bound,
   // < 0 at its lower bound, 0 where it is free; y likewise for the rows.
@@ -177,8 +175,7 @@ class DualActiveSetSolver {
 
   // H + eps I = R'R and R^-1 (detail/least_distance_form.hpp), counted.
   bool factorize(const typename Problem::HessianMatrix& h, double eps) noexcept {
-    ++result_.factorizations;
-    return detail::factorize(ws_, h, eps);
+    return detail::factorize_counted(ws_, result_, h, eps);
   }
 
   // Removes working-set entry k (detail/working_set_factors.hpp), counted.
@@ -283,49 +280,7 @@ class DualActiveSetSolver {
       result_.status = detail::iterate(ws_, result_, settings, settings.max_iterations);
       detail::recover_primal(ws_, result_.x);
     } else {
-      // Proximal point: min 0.5 x'Hx + f'x + eps/2 |x - x_k|^2, from x_0 = 0.
-      ws_.x_prox.setZero(ws_.n);
-      result_.status = QpStatus::kIterationLimit;
-      double previous_change = kInfinity;
-      for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
-        ++result_.proximal_iterations;
-        const VariableVector f_eff = p.f - ws_.proximal_eps * ws_.x_prox;
-        detail::compute_row_bounds(ws_, p, f_eff, settings);
-        const QpStatus inner = detail::iterate(ws_, result_, settings, settings.max_iterations - result_.iterations);
-        detail::recover_primal(ws_, result_.x);
-        if (inner != QpStatus::kOptimal) {
-          result_.status = inner;
-          break;
-        }
-        const double change = (result_.x - ws_.x_prox).cwiseAbs().maxCoeff();
-        ws_.x_prox = result_.x;
-        // x_k+1 solves the QP up to a stationarity residual of exactly eps (x_k+1 - x_k).
-        // Along a flat direction rounding leaves a gradient of a few hundred eps of the
-        // data, which the proximal term turns into a steady drift of gradient / eps per
-        // iteration: stop once that residual is at the rounding level of the gradient
-        // (|f| + scale |x|), as well as when x stops moving.
-        const double gradient_scale = std::max({1.0, p.f.cwiseAbs().maxCoeff(), ws_.proximal_scale * result_.x.cwiseAbs().maxCoeff()});
-        if (change <= settings.proximal_tolerance * std::max(1.0, result_.x.cwiseAbs().maxCoeff()) ||
-            ws_.proximal_eps * change <= Workspace::kStationarityFloor * gradient_scale) {
-          result_.status = QpStatus::kOptimal;
-          break;
-        }
-        // Where the objective's curvature along the path to the optimum is far below eps
-        // (a soft row nearly orthogonal to the directions the bounds leave free), each
-        // iteration moves x by about the same step and the method crawls: a step that did
-        // not halve makes eps ten times smaller (down to kMinProximalWeight of the scale),
-        // refactorized with the same working set.
-        if (change > 0.5 * previous_change && ws_.proximal_eps > 10.0 * Workspace::kMinProximalWeight * ws_.proximal_scale) {
-          ws_.proximal_eps *= 0.1;
-          if (!factorize(p.H, ws_.proximal_eps)) {
-            result_.status = QpStatus::kNumericalFailure;
-            break;
-          }
-          detail::compute_normals(ws_, p);
-          detail::refactorize_working_set(ws_);
-        }
-        previous_change = change;
-      }
+      result_.status = detail::run_proximal(ws_, result_, p, settings);
     }
     if (result_.status == QpStatus::kOptimal && !result_.x.allFinite()) result_.status = QpStatus::kNumericalFailure;
     // x'Hx = |R x|^2 - eps |x|^2 = |u - v|^2 - eps |x|^2 from the factors (R'R = H + eps I,
