@@ -62,6 +62,7 @@ struct DualActiveSetWorkspace {
   SquareMatrix r;          // H (+ eps I) = R'R
   SquareMatrix r_inverse;
   std::array<int, kMaxVariables> r_row_end{};  // one past the last nonzero of each row of R
+  std::array<int, kMaxVariables> r_inverse_row_end{};  // one past the last possible nonzero of each row of R^-1
   NormalMatrix normals;
   ConstraintVector norms;          // |m_i| before normalization
   ConstraintVector inverse_norms;  // 1 / |m_i|, 0 for a zero row

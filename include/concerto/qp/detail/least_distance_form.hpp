@@ -53,13 +53,22 @@ bool factorize(Ws& ws, const Hessian& h, double eps) noexcept {
       if (ws.r(j, i) != 0.0) kernels::axpy(-ws.r(j, i), address(ws.r, j, i), address(ws.r, i, i), end - i);
   }
   // Row i of R^-1 = (e_i - sum_k>i R(i, k) row k of R^-1) / R(i, i), from the last row up.
+  // Its nonzeros lie in [i, e_i) with e_i the largest end of row i of R and of the rows k
+  // of R^-1 it sums: every run below stops there (an axpy of an exact zero changes nothing,
+  // so the factors are the dense computation's bit for bit), which makes R^-1 of a diagonal
+  // H cost n entries and of a block-diagonal H its blocks.
   ws.r_inverse.setZero(n, n);
   for (int i = n - 1; i >= 0; --i) {
     ws.r_inverse(i, i) = 1.0;
+    int end = i + 1;
     for (int k = i + 1; k < ws.r_row_end[i]; ++k)
-      if (ws.r(i, k) != 0.0) kernels::axpy(-ws.r(i, k), address(ws.r_inverse, k, k), address(ws.r_inverse, i, k), n - k);
+      if (ws.r(i, k) != 0.0) {
+        kernels::axpy(-ws.r(i, k), address(ws.r_inverse, k, k), address(ws.r_inverse, i, k), ws.r_inverse_row_end[k] - k);
+        end = std::max(end, ws.r_inverse_row_end[k]);
+      }
+    ws.r_inverse_row_end[i] = end;
     const double inverse = 1.0 / ws.r(i, i);
-    for (int k = i; k < n; ++k) ws.r_inverse(i, k) *= inverse;
+    for (int k = i; k < end; ++k) ws.r_inverse(i, k) *= inverse;
   }
   return true;
 }
@@ -76,16 +85,26 @@ void compute_normals(Ws& ws, const Problem& p) noexcept {
   ws.norms.resize(c);
   ws.inverse_norms.resize(c);
   for (int j = 0; j < n; ++j)
-    for (int k = j; k < n; ++k) ws.normals(j, k) = ws.r_inverse(j, k);
-  // Four rows at a time: each row of R^-1 is loaded once per four rows of A.
+    for (int k = j; k < ws.r_inverse_row_end[j]; ++k) ws.normals(j, k) = ws.r_inverse(j, k);
+  // Four rows at a time: each row of R^-1 is loaded once per four rows of A, over its
+  // nonzero run only, and not at all where the four rows have no entry in its column (the
+  // skipped terms are exact zeros: the same normals as the dense sums).
   int i = 0;
   for (; i + 4 <= ws.m; i += 4)
-    for (int l = 0; l < n; ++l)
-      kernels::axpy_four(p.A(i, l), p.A(i + 1, l), p.A(i + 2, l), p.A(i + 3, l), address(ws.r_inverse, l, l),
-                         address(ws.normals, n + i, l), address(ws.normals, n + i + 1, l),
-                         address(ws.normals, n + i + 2, l), address(ws.normals, n + i + 3, l), n - l);
+    for (int l = 0; l < n; ++l) {
+      const double a0 = p.A(i, l);
+      const double a1 = p.A(i + 1, l);
+      const double a2 = p.A(i + 2, l);
+      const double a3 = p.A(i + 3, l);
+      if (a0 == 0.0 && a1 == 0.0 && a2 == 0.0 && a3 == 0.0) continue;
+      kernels::axpy_four(a0, a1, a2, a3, address(ws.r_inverse, l, l), address(ws.normals, n + i, l),
+                         address(ws.normals, n + i + 1, l), address(ws.normals, n + i + 2, l),
+                         address(ws.normals, n + i + 3, l), ws.r_inverse_row_end[l] - l);
+    }
   for (; i < ws.m; ++i)
-    for (int l = 0; l < n; ++l) kernels::axpy(p.A(i, l), address(ws.r_inverse, l, l), address(ws.normals, n + i, l), n - l);
+    for (int l = 0; l < n; ++l)
+      if (p.A(i, l) != 0.0)
+        kernels::axpy(p.A(i, l), address(ws.r_inverse, l, l), address(ws.normals, n + i, l), ws.r_inverse_row_end[l] - l);
   // A soft row (weight rho) is the hard row a_i'x - s_i of a slack s_i with curvature rho;
   // its least-distance normal has one more coordinate, -1 / sqrt(rho), of its own. That
   // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
