@@ -185,6 +185,56 @@ TEST(HierarchicalSolver, WarmStartAcrossSolvesGivesTheColdAnswerInFewerIteration
   EXPECT_LT(warm_iterations, cold_iterations / 2) << warm_iterations << " warm, " << cold_iterations << " cold";
 }
 
+// A level whose rows already hold where the levels above left x costs no QP: there x
+// minimizes it (objective 0). Level 1: x0 + x1 <= 5 and x0 >= -1, both true at 0 clipped to
+// the bounds [0.5, 3]; level 2: x0 = 1, x1 = 2 (not at that point: solved). Level 3 (the last,
+// without regularization): x0 - x1 <= 0, true at level 2's answer: certified too. The answer
+// is the one the levels give solved one by one: x = (1, 2).
+TEST(HierarchicalSolver, ALevelThatHoldsAtTheLevelsAbovesPointCostsNoQp) {
+  auto p = std::make_unique<Problem>();
+  ASSERT_TRUE(p->resize(2, 0, 5));
+  p->hard.lb.setConstant(0.5);
+  p->hard.ub.setConstant(3.0);
+  p->J.row(0) << 1.0, 1.0;
+  p->hi[0] = 5.0;
+  p->J.row(1) << 1.0, 0.0;
+  p->lo[1] = -1.0;
+  p->level[0] = p->level[1] = 1;
+  p->J.row(2) << 1.0, 0.0;
+  p->lo[2] = p->hi[2] = 1.0;
+  p->J.row(3) << 0.0, 1.0;
+  p->lo[3] = p->hi[3] = 2.0;
+  p->level[2] = p->level[3] = 2;
+  p->J.row(4) << 1.0, -1.0;
+  p->hi[4] = 0.0;
+  p->level[4] = 3;
+  p->regularization = 0.0;
+  auto s = std::make_unique<Solver>();
+  ASSERT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  EXPECT_TRUE(s->level_report(1).solved_without_qp);
+  EXPECT_EQ(s->level_report(1).factorizations, 0);
+  EXPECT_FALSE(s->level_report(2).solved_without_qp);
+  EXPECT_EQ(s->level_report(2).factorizations, 1);  // two folded equalities: H positive definite
+  EXPECT_TRUE(s->level_report(3).solved_without_qp);
+  EXPECT_NEAR(s->x()[0], 1.0, 1e-9);
+  EXPECT_NEAR(s->x()[1], 2.0, 1e-9);
+  EXPECT_EQ(s->achieved(1), 0.0);
+  EXPECT_NEAR(s->achieved(2), 0.0, 1e-15);
+  EXPECT_EQ(s->achieved(3), 0.0);
+  // A row of level 1 that does not hold at the clipped 0 (x0 >= 0.6 > 0.5): level 1 is solved.
+  p->lo[1] = 0.6;
+  ASSERT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  EXPECT_FALSE(s->level_report(1).solved_without_qp);
+  EXPECT_GE(s->level_report(1).factorizations, 1);
+  EXPECT_NEAR(s->x()[0], 1.0, 1e-9);
+  EXPECT_NEAR(s->x()[1], 2.0, 1e-9);
+  // The last level with regularization is never certified (its objective is not 0 at x).
+  p->lo[1] = -1.0;
+  p->regularization = 1e-3;
+  ASSERT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  EXPECT_FALSE(s->level_report(3).solved_without_qp);
+}
+
 TEST(HierarchicalSolver, RejectsInvalidTaskRows) {
   auto p = std::make_unique<Problem>();
   ASSERT_TRUE(p->resize(2, 0, 1));

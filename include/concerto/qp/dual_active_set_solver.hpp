@@ -89,7 +89,10 @@ class DualActiveSetSolver {
     ws_.n = problem.variables();
     ws_.m = problem.rows();
     ws_.proximal = false;
-    if (!factorize(problem.H, 0.0)) {
+    // A zero on H's diagonal (a variable without curvature of its own, such as a level's
+    // velocities where only its rows' slacks are weighted) makes H singular: straight to the
+    // proximal path, without a Cholesky that must fail.
+    if (!(problem.H.diagonal().array() > 0.0).all() || !factorize(problem.H, 0.0)) {
       ws_.proximal = true;  // positive semidefinite (or indefinite: then the proximal solve fails)
       ws_.proximal_scale = detail::proximal_scale(problem);
       ws_.proximal_eps = settings.proximal_weight * ws_.proximal_scale;

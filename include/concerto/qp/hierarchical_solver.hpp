@@ -37,6 +37,15 @@ namespace concerto::qp {
 // above the last have curvature in x only from their equalities and take the proximal
 // iterations of the solver where that leaves H singular; the last one is strictly convex. Storage: one solver per level. Measured against the
 // former formulation with one slack variable per row and cold levels: bench/hierarchy_bench.
+// The work one priority level took in a solve.
+struct LevelReport {
+  bool solved_without_qp = false;  // its rows already held at the levels above's point
+  int iterations = 0;              // the level solve's counters (qp_result.hpp), 0 without one
+  int working_set_changes = 0;
+  int factorizations = 0;
+  int proximal_iterations = 0;
+};
+
 template <int kMaxVariables, int kMaxHardRows, int kMaxTaskRows, int kMaxLevels>
 class HierarchicalSolver {
  public:
@@ -55,6 +64,7 @@ class HierarchicalSolver {
     // Before any level: x zero with the problem's n, whatever fails below.
     x_.setZero(n);
     achieved_.fill(0.0);
+    reports_.fill(LevelReport{});
     // Each level's solver checks the settings too; checked here first because the freezing
     // below reads primal_tolerance itself.
     if (settings.check() != QpSettingsCheck::kOk) return status_ = QpStatus::kInvalidSettings;
@@ -73,19 +83,37 @@ class HierarchicalSolver {
       int level_rows = 0;
       for (int i = 0; i < t; ++i) level_rows += problem.level[static_cast<std::size_t>(i)] == l ? 1 : 0;
       if (level_rows == 0) continue;
-      build_level(problem, l, l == levels);
-      LevelSolver& solver = solvers_[static_cast<std::size_t>(l - 1)];
-      status_ = solver.solve(level_qp_, settings);
-      iterations_ += solver.iterations();
-      most_level_iterations_ = std::max(most_level_iterations_, solver.iterations());
-      if (status_ != QpStatus::kOptimal) {
-        solver.reset();  // the next solve of this level starts cold
-        return status_;
+      LevelReport& report = reports_[static_cast<std::size_t>(l - 1)];
+      report = LevelReport{};
+      // Where every row of the level already holds at the point the levels above reached
+      // (before the first level: 0 clipped to the bounds), that point is one of its optima:
+      // the level's objective is a sum of squared distances, zero there. No QP to solve; its
+      // solver keeps its working set for the next cycle that needs it.
+      const bool last = l == levels;
+      if (levels_solved_ == 0) x_ = x_.cwiseMax(problem.hard.lb).cwiseMin(problem.hard.ub);
+      if (!(last && problem.regularization > 0.0) && holds_at(problem, l, x_, settings)) {
+        report.solved_without_qp = true;
+      } else {
+        build_level(problem, l, last);
+        LevelSolver& solver = solvers_[static_cast<std::size_t>(l - 1)];
+        status_ = solver.solve(level_qp_, settings);
+        const auto& r = solver.result();
+        report.iterations = r.iterations;
+        report.working_set_changes = r.working_set_changes;
+        report.factorizations = r.factorizations;
+        report.proximal_iterations = r.proximal_iterations;
+        iterations_ += solver.iterations();
+        most_level_iterations_ = std::max(most_level_iterations_, solver.iterations());
+        if (status_ != QpStatus::kOptimal) {
+          solver.reset();  // the next solve of this level starts cold
+          if (levels_solved_ == 0) x_.setZero(n);
+          return status_;
+        }
+        // The level's solution within the hard bounds exactly (the solver holds them to its
+        // tolerance): the point the frozen rows below are measured at then satisfies the
+        // bounds too, so the levels below always have it as a feasible point.
+        x_ = solver.x().cwiseMax(problem.hard.lb).cwiseMin(problem.hard.ub);
       }
-      // The level's solution within the hard bounds exactly (the solver holds them to its
-      // tolerance): the point the frozen rows below are measured at then satisfies the
-      // bounds too, so the levels below always have it as a feasible point.
-      x_ = solver.x().cwiseMax(problem.hard.lb).cwiseMin(problem.hard.ub);
       // Freeze what this level achieved, for the levels below it.
       double achieved = 0.0;
       for (int i = 0; i < t; ++i) {
@@ -119,6 +147,9 @@ class HierarchicalSolver {
   // The most iterations one level took in the last solve (QpSettings::max_iterations caps
   // each level's).
   [[nodiscard]] int most_level_iterations() const noexcept { return most_level_iterations_; }
+  // What level l (1-based) of the last solve took: its solve's counters, or none when its
+  // rows already held at the point the levels above reached (solved_without_qp).
+  [[nodiscard]] const LevelReport& level_report(int level) const noexcept { return reports_[static_cast<std::size_t>(level - 1)]; }
   // The QP of level l (1-based) as the last solve() built it: the hard rows, the rows of
   // the levels above held to what they achieved, level l's inequality rows soft (weight
   // 2 w_i) and its equalities folded into H and f. For diagnostics (a dump of one cycle);
@@ -174,6 +205,31 @@ class HierarchicalSolver {
     }
   }
 
+  // x satisfies the hard bounds and rows (each row to the primal tolerance, as a solve
+  // holds it), the rows of the levels above l within their frozen intervals, and every row
+  // of level l within [lo, hi] exactly (an equality only at x with J x = r exactly). Then
+  // x minimizes level l (objective 0, multipliers 0: its KKT conditions hold exactly) and,
+  // the achieved values being those of every minimizer of the level, freezing them at x
+  // loses nothing. O((m + t) n).
+  [[nodiscard]] bool holds_at(const Problem& p, int l, const VariableVector& x, const QpSettings& settings) const noexcept {
+    const int m = p.hard.rows();
+    if ((x.array() < p.hard.lb.array()).any() || (x.array() > p.hard.ub.array()).any()) return false;
+    for (int i = 0; i < m; ++i) {
+      const double v = p.hard.A.row(i).dot(x);
+      const auto allowed = [&](double bound) { return settings.primal_tolerance * std::max(1.0, std::abs(bound)); };
+      if (v < p.hard.lA[i] - allowed(p.hard.lA[i]) || v > p.hard.uA[i] + allowed(p.hard.uA[i])) return false;
+    }
+    for (int i = 0; i < p.task_rows(); ++i) {
+      const int level = p.level[static_cast<std::size_t>(i)];
+      if (level > l) continue;
+      const double v = p.J.row(i).dot(x);
+      const double lo = level < l ? frozen_lo_[static_cast<std::size_t>(i)] : p.lo[i];
+      const double hi = level < l ? frozen_hi_[static_cast<std::size_t>(i)] : p.hi[i];
+      if (!(v >= lo && v <= hi)) return false;
+    }
+    return true;
+  }
+
   // An equality task row of the level being solved enters its objective through H and f
   // (no row); an inequality task row is a soft row.
   [[nodiscard]] static bool folded(const Problem& p, int i) noexcept { return p.lo[i] == p.hi[i]; }
@@ -186,6 +242,7 @@ class HierarchicalSolver {
   std::array<double, kMaxTaskRows> frozen_lo_{};
   std::array<double, kMaxTaskRows> frozen_hi_{};
   std::array<double, kMaxLevels> achieved_{};
+  std::array<LevelReport, kMaxLevels> reports_{};
   VariableVector x_;
   QpStatus status_ = QpStatus::kInvalidInput;
   int iterations_ = 0;

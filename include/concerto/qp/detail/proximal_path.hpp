@@ -35,13 +35,20 @@ bool factorize_counted(Ws& ws, Result& result, const Hessian& h, double eps) noe
   return factorize(ws, h, eps);
 }
 
-// Proximal point from x_0 = 0 with ws.proximal_eps set and H + eps I factorized: each outer
-// iteration solves the least-distance problem of f - eps x_k from the working set the last
-// one ended with. Leaves x in result.x and returns the status.
+// Proximal point with ws.proximal_eps set and H + eps I factorized: each outer iteration
+// solves the least-distance problem of f - eps x_k from the working set the last one ended
+// with. Leaves x in result.x and returns the status.
+// x_0 is 0 projected onto the bounds, where the first outer iteration from 0 would take
+// the bounds anyway: a level of the controller whose bounds (velocity limits around the
+// current motion) exclude 0 and whose rows hold there is then solved by one pass with an
+// empty working set, instead of entering each bound and iterating again from x_1 (on a dumped
+// level: 2 outer iterations and 7 passes before). Any x_0 gives an optimum; where the optima
+// are many (zero curvature along the rows' null space), the one nearest x_0 in the proximal
+// metric.
 template <class Ws, class Result, class Problem>
 QpStatus run_proximal(Ws& ws, Result& result, const Problem& p, const QpSettings& settings) noexcept {
   using VariableVector = typename Problem::VariableVector;
-  ws.x_prox.setZero(ws.n);
+  ws.x_prox = VariableVector::Zero(ws.n).cwiseMax(p.lb).cwiseMin(p.ub);
   double previous_change = kInfinity;
   for (int outer = 0; outer < settings.max_proximal_iterations; ++outer) {
     ++result.proximal_iterations;
