@@ -41,22 +41,17 @@ using StackSolver = qp::HierarchicalSolver<kStackVariables, kStackHardRows, kSta
 constexpr int kUntimed = 200;
 constexpr int kTimed = 5000;
 
-// The counters of the solver work of issue 17, where the solver has them: read through
-// `requires`, so this tool builds against a solver with or without them.
+// The solver's counts of its work (qp_result.hpp), summed over the timed solves.
 struct Counters {
-  bool available = false;
   long working_set_changes = 0;
   long factorizations = 0;
   long proximal_iterations = 0;
 };
 template <class S>
 void add_counters(const S& solver, Counters& c) {
-  if constexpr (requires { solver.working_set_changes(); solver.factorizations(); solver.proximal_iterations(); }) {
-    c.available = true;
-    c.working_set_changes += solver.working_set_changes();
-    c.factorizations += solver.factorizations();
-    c.proximal_iterations += solver.proximal_iterations();
-  }
+  c.working_set_changes += solver.working_set_changes();
+  c.factorizations += solver.factorizations();
+  c.proximal_iterations += solver.proximal_iterations();
 }
 
 // One line of MANIFEST.txt: file cycle phase role n m sha256 objective status iterations.
@@ -228,10 +223,9 @@ std::string cpu_model() {
 }
 
 void print_text(const std::vector<GroupResult>& results) {
-  const bool counters = std::any_of(results.begin(), results.end(), [](const GroupResult& g) { return g.counters.available; });
   std::printf("%-44s %-5s %10s %10s %10s %8s %8s %8s", "group / file", "start", "median_us", "p99_us", "max_us", "iters",
               "failures", "allocs");
-  if (counters) std::printf(" %8s %8s %8s", "ws_chg", "factor", "prox");
+  std::printf(" %8s %8s %8s", "ws_chg", "factor", "prox");
   std::printf("\n");
   for (const GroupResult& g : results) {
     const auto row = [&](const std::string& name, const bench::SolveFigures& f, bool group_row) {
@@ -239,17 +233,14 @@ void print_text(const std::vector<GroupResult>& results) {
                   f.max_us, f.mean_iterations, f.failures);
       if (group_row) {
         std::printf(" %8.3f", g.allocations_per_solve);
-        if (counters && g.counters.available)
-          std::printf(" %8.2f %8.2f %8.2f", double(g.counters.working_set_changes) / f.solves,
-                      double(g.counters.factorizations) / f.solves, double(g.counters.proximal_iterations) / f.solves);
+        std::printf(" %8.2f %8.2f %8.2f", double(g.counters.working_set_changes) / f.solves,
+                    double(g.counters.factorizations) / f.solves, double(g.counters.proximal_iterations) / f.solves);
       }
       std::printf("\n");
     };
     row(g.group + " (all files)", g.all, true);
     for (std::size_t k = 0; k < g.files.size(); ++k) row("  " + g.files[k], g.per_file[k], false);
   }
-  if (!counters)
-    std::printf("(working-set changes, factorizations and proximal iterations: not counted by this solver; iterations only)\n");
 }
 
 void print_figures_json(const bench::SolveFigures& f) {
@@ -265,9 +256,8 @@ void print_json(const std::vector<GroupResult>& results, const std::string& cpu)
     std::printf("  {\"group\": \"%s\", \"start\": \"%s\", ", g.group.c_str(), g.start.c_str());
     print_figures_json(g.all);
     std::printf(", \"allocations_per_solve\": %.3f", g.allocations_per_solve);
-    if (g.counters.available)
-      std::printf(", \"working_set_changes\": %ld, \"factorizations\": %ld, \"proximal_iterations\": %ld",
-                  g.counters.working_set_changes, g.counters.factorizations, g.counters.proximal_iterations);
+    std::printf(", \"working_set_changes\": %ld, \"factorizations\": %ld, \"proximal_iterations\": %ld",
+                g.counters.working_set_changes, g.counters.factorizations, g.counters.proximal_iterations);
     std::printf(", \"files\": [\n");
     for (std::size_t k = 0; k < g.files.size(); ++k) {
       std::printf("    {\"file\": \"%s\", ", g.files[k].c_str());

@@ -154,6 +154,10 @@ class DualActiveSetSolver {
   // Passes of the dual iteration in the last solve, summed over proximal iterations (the
   // unit of QpSettings::max_iterations; result() has the working-set changes).
   [[nodiscard]] int iterations() const noexcept { return result_.iterations; }
+  // The last solve's other counts of its work (qp_result.hpp).
+  [[nodiscard]] int working_set_changes() const noexcept { return result_.working_set_changes; }
+  [[nodiscard]] int factorizations() const noexcept { return result_.factorizations; }
+  [[nodiscard]] int proximal_iterations() const noexcept { return result_.proximal_iterations; }
   // Multipliers with H x + f + A' y + z = 0: z_j > 0 where x_j is held at its upper bound,
   // < 0 at its lower bound, 0 where it is free; y likewise for the rows.
   [[nodiscard]] const VariableVector& bound_multipliers() const noexcept { return result_.bound_multipliers; }

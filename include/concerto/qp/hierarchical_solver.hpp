@@ -144,6 +144,10 @@ class HierarchicalSolver {
   [[nodiscard]] double achieved(int level) const noexcept { return achieved_[static_cast<std::size_t>(level - 1)]; }
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   [[nodiscard]] int levels_solved() const noexcept { return levels_solved_; }
+  // The counts of level_report() summed over the levels of the last solve.
+  [[nodiscard]] int working_set_changes() const noexcept { return sum_of(&LevelReport::working_set_changes); }
+  [[nodiscard]] int factorizations() const noexcept { return sum_of(&LevelReport::factorizations); }
+  [[nodiscard]] int proximal_iterations() const noexcept { return sum_of(&LevelReport::proximal_iterations); }
   // The most iterations one level took in the last solve (QpSettings::max_iterations caps
   // each level's).
   [[nodiscard]] int most_level_iterations() const noexcept { return most_level_iterations_; }
@@ -203,6 +207,12 @@ class HierarchicalSolver {
       }
       ++row;
     }
+  }
+
+  [[nodiscard]] int sum_of(int LevelReport::*count) const noexcept {
+    int sum = 0;
+    for (const LevelReport& r : reports_) sum += r.*count;
+    return sum;
   }
 
   // x satisfies the hard bounds and rows (each row to the primal tolerance, as a solve
