@@ -25,3 +25,7 @@ concerto_add_test(scaling_test scaling_test.cpp)
 
 # QpSettings::check() and the solvers' refusal of settings outside their ranges.
 concerto_add_test(qp_settings_test qp_settings_test.cpp)
+
+# The controller's own QPs (bench/data/control_qp): optimal, and in no more iterations than pinned.
+concerto_add_test(control_qp_files_test control_qp_files_test.cpp)
+target_compile_definitions(control_qp_files_test PRIVATE CONCERTO_CONTROL_QP_DATA_DIR="${PROJECT_SOURCE_DIR}/bench/data/control_qp")
