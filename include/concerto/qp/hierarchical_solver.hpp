@@ -16,6 +16,15 @@
 
 namespace concerto::qp {
 
+// The work one priority level took in a solve.
+struct LevelReport {
+  bool solved_without_qp = false;  // its rows already held at the levels above's point
+  int iterations = 0;              // the level solve's counters (qp_result.hpp), 0 without one
+  int working_set_changes = 0;
+  int factorizations = 0;
+  int proximal_iterations = 0;
+};
+
 // Method. Level l is one QP in x: its equality rows (lo_i = hi_i = r_i) folded into the
 // objective, H += 2 w_i J_i'J_i, f -= 2 w_i r_i J_i (exactly w_i (J_i x - r_i)^2, no row),
 // its inequality rows soft (DualActiveSetSolver's soft rows, weight rho_i = 2 w_i: the slack
@@ -31,21 +40,16 @@ namespace concerto::qp {
 // Folding the equalities matters for robustness, not only speed: as soft rows beside a
 // small regularization their slack coordinates are tiny, so with active bounds they are
 // nearly dependent and rounding could fake a certificate of infeasibility.
-// Cost per level: one QP with n variables and m + t rows (t task rows in all, the level's
-// inequalities soft, its equalities none: t_l^eq n^2 flops to fold), warm started from the same level's working set of the previous solve (rows keyed
-// by identity, so a cycle whose data moved starts where the last one ended); the levels
-// above the last have curvature in x only from their equalities and take the proximal
-// iterations of the solver where that leaves H singular; the last one is strictly convex. Storage: one solver per level. Measured against the
+// Cost per level: none where every row of the level already holds at the point the levels
+// above reached (0 clipped to the bounds before the first; holds_at(), O((m + t) n)): that
+// point minimizes it, as the collision rows of arms apart are most cycles. Otherwise one QP
+// with n variables and m + t rows (t task rows in all, the level's inequalities soft, its
+// equalities none: t_l^eq n^2 flops to fold), warm started from the same level's working
+// set of the previous solve (rows keyed by identity, so a cycle whose data moved starts
+// where the last one ended); the levels above the last have curvature in x only from their
+// equalities and take the proximal iterations of the solver where that leaves H singular;
+// the last one is strictly convex. Storage: one solver per level. Measured against the
 // former formulation with one slack variable per row and cold levels: bench/hierarchy_bench.
-// The work one priority level took in a solve.
-struct LevelReport {
-  bool solved_without_qp = false;  // its rows already held at the levels above's point
-  int iterations = 0;              // the level solve's counters (qp_result.hpp), 0 without one
-  int working_set_changes = 0;
-  int factorizations = 0;
-  int proximal_iterations = 0;
-};
-
 template <int kMaxVariables, int kMaxHardRows, int kMaxTaskRows, int kMaxLevels>
 class HierarchicalSolver {
  public:
