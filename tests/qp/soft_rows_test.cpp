@@ -115,6 +115,53 @@ TEST(SoftRows, SolutionIsTheOptimumOfTheExplicitSlackProblem) {
   EXPECT_GT(violated_soft_rows, soft_rows / 10) << "the soft rows must really conflict";
 }
 
+// A working set of the problem's own equalities (restored first, as every solve now starts)
+// leaves a feasible QP feasible: the problem of seed 9101402 of the test above solved with
+// only its equalities, then whole by the same solver (its equalities restored with multiplier
+// 0). Before lambda was refined ahead of each scan of a nearly dependent working set, this
+// path entered a bound violated only by rounding (a pivot of 3e-8), found it dependent and
+// certified the QP infeasible; cold, the same QP was optimal.
+TEST(SoftRows, EqualitiesRestoredFirstKeepAFeasibleProblemFeasible) {
+  auto p = std::make_unique<Problem>();
+  auto equalities = std::make_unique<Problem>();
+  auto solver = std::make_unique<Solver>();
+  RandomQpOptions o;
+  o.max_variables = kMaxVariables;
+  o.max_rows = kMaxRows;
+  o.max_log10_cond = 5.0;
+  KnownSolution known;
+  std::mt19937_64 rng(9101402);
+  ASSERT_TRUE(make_random_qp(rng, o, *p, known));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < p->rows(); ++i) {  // the soft rows as the test above draws them
+    if (unit(rng) > 1.0 / 3.0 || p->A.row(i).cwiseAbs().maxCoeff() == 0.0) continue;
+    p->soft_weight[i] = std::pow(10.0, -2.0 + 4.0 * unit(rng));
+    const double shift = (unit(rng) - 0.5) * (1.0 + p->A.row(i).norm());
+    if (std::isfinite(p->lA[i])) p->lA[i] += shift;
+    if (std::isfinite(p->uA[i])) p->uA[i] += shift;
+  }
+  *equalities = *p;
+  int equality_count = 0;
+  for (int i = 0; i < p->rows(); ++i) {
+    if (p->lA[i] == p->uA[i]) {
+      ++equality_count;
+      continue;
+    }
+    equalities->lA[i] = -qp::kInfinity;
+    equalities->uA[i] = qp::kInfinity;
+  }
+  equalities->lb.setConstant(-qp::kInfinity);
+  equalities->ub.setConstant(qp::kInfinity);
+  ASSERT_EQ(equality_count, 4);
+  ASSERT_EQ(solver->solve(*equalities, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  ASSERT_EQ(solver->working_set_size(), 4);
+  ASSERT_EQ(solver->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  auto cold = std::make_unique<Solver>();
+  ASSERT_EQ(cold->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  EXPECT_LE((solver->x() - cold->x()).cwiseAbs().maxCoeff(), 1e-8 * std::max(1.0, cold->x().cwiseAbs().maxCoeff()));
+  EXPECT_NEAR(solver->objective(), cold->objective(), 1e-9 * std::max(1.0, std::abs(cold->objective())));
+}
+
 // min 0.5 x^2 with the hard row x <= 0 and the soft row x >= 1 (rho): the hard row wins,
 // x = 0, at the penalty 0.5 rho; never infeasible.
 TEST(SoftRows, HardRowWinsAgainstAConflictingSoftRow) {

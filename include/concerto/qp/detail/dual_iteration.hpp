@@ -207,7 +207,7 @@ void drop_dependent_entry(Ws& ws, Result& result) noexcept {
 // multipliers ws.lambda (dual feasible).
 template <class Ws, class Result>
 QpStatus iterate(Ws& ws, Result& result, const QpSettings& settings, int budget) noexcept {
-  bool refined = false;
+  int refined_at = -1;  // result.working_set_changes when lambda was last refined
   double best_distance = -1.0;  // the largest 0.5 |u|^2 (the dual objective) at a full step
   int stalled = 0;              // full steps since it last rose
   for (;;) {
@@ -264,11 +264,16 @@ QpStatus iterate(Ws& ws, Result& result, const QpSettings& settings, int budget)
       continue;
     }
     Violation worst = most_violated(ws);
-    if (worst.row < 0 && !refined && ws.active_count > 0 && smallest_pivot(ws) < Ws::kRefinementPivot) {
-      // Nearly dependent working-set rows hold their bounds only to rounding amplified by
-      // 1 / D: one step of iterative refinement of lambda, then the rows are checked again.
+    // Nearly dependent working-set rows (a pivot below kRefinementPivot) hold their bounds
+    // only to rounding amplified by 1 / D, and so does the scan's view of the others: one
+    // step of iterative refinement of lambda per working set, before its scan is trusted to
+    // pick the next row or to end the solve. (Refined only before ending, a working set of
+    // the problem's own equalities restored first, soft_rows_test seed 9101402, took a bound
+    // violated by rounding as entering, found it dependent, and certified a feasible QP
+    // infeasible.)
+    if (refined_at != result.working_set_changes && ws.active_count > 0 && smallest_pivot(ws) < Ws::kRefinementPivot) {
       refine_lambda(ws, settings);
-      refined = true;
+      refined_at = result.working_set_changes;
       worst = most_violated(ws);
     }
     if (worst.row < 0) return QpStatus::kOptimal;
