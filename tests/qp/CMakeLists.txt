@@ -29,3 +29,6 @@ concerto_add_test(qp_settings_test qp_settings_test.cpp)
 # The controller's own QPs (bench/data/control_qp): optimal, and in no more iterations than pinned.
 concerto_add_test(control_qp_files_test control_qp_files_test.cpp)
 target_compile_definitions(control_qp_files_test PRIVATE CONCERTO_CONTROL_QP_DATA_DIR="${PROJECT_SOURCE_DIR}/bench/data/control_qp")
+
+# The QPs of a control cycle by their structure (eTaSL's slack form): the work a solve takes.
+concerto_add_test(control_qp_test control_qp_test.cpp)

@@ -31,7 +31,7 @@ const std::string kData = CONCERTO_CONTROL_QP_DATA_DIR;
 // commit that added this test: cold (fresh solver) and warm (after the previous cycle's file:
 // a level's `prev` partner, the eTaSL window's previous cycle), equal or fewer allowed. The
 // level-1 files took 4-15 cold before the proximal path started at 0 projected onto the
-// bounds, the eTaSL files 40 (one pass per equality: the control-QP solver issue's next step).
+// bounds, the eTaSL files 40 before their equalities started in the working set.
 struct Pinned {
   const char* file;
   int cold;
@@ -78,25 +78,25 @@ constexpr Pinned kPinned[] = {
     {"levels/sync_3_cycle32799_level2.txt", 1, 1},
     {"levels/sync_4_cycle34880_level1.txt", 1, 1},
     {"levels/sync_4_cycle34880_level2.txt", 1, 1},
-    {"etasl/sync_window_02_cycle27599_etasl.txt", 40, 1},
-    {"etasl/sync_window_03_cycle27600_etasl.txt", 40, 1},
-    {"etasl/sync_window_04_cycle27601_etasl.txt", 40, 1},
-    {"etasl/sync_window_05_cycle27602_etasl.txt", 40, 1},
-    {"etasl/sync_window_06_cycle27603_etasl.txt", 40, 1},
-    {"etasl/sync_window_07_cycle27604_etasl.txt", 40, 1},
-    {"etasl/sync_window_08_cycle27605_etasl.txt", 40, 1},
-    {"etasl/sync_window_09_cycle27606_etasl.txt", 40, 1},
-    {"etasl/sync_window_10_cycle27607_etasl.txt", 40, 1},
-    {"etasl/sync_window_11_cycle27608_etasl.txt", 40, 1},
-    {"etasl/sync_window_12_cycle27609_etasl.txt", 40, 1},
-    {"etasl/sync_window_13_cycle27610_etasl.txt", 40, 1},
-    {"etasl/sync_window_14_cycle27611_etasl.txt", 40, 1},
-    {"etasl/sync_window_15_cycle27612_etasl.txt", 40, 1},
-    {"etasl/sync_window_16_cycle27613_etasl.txt", 40, 1},
-    {"etasl/sync_window_17_cycle27614_etasl.txt", 40, 1},
-    {"etasl/sync_window_18_cycle27615_etasl.txt", 40, 1},
-    {"etasl/sync_window_19_cycle27616_etasl.txt", 40, 1},
-    {"etasl/sync_window_20_cycle27617_etasl.txt", 40, 1},
+    {"etasl/sync_window_02_cycle27599_etasl.txt", 6, 1},
+    {"etasl/sync_window_03_cycle27600_etasl.txt", 6, 1},
+    {"etasl/sync_window_04_cycle27601_etasl.txt", 6, 1},
+    {"etasl/sync_window_05_cycle27602_etasl.txt", 6, 1},
+    {"etasl/sync_window_06_cycle27603_etasl.txt", 6, 1},
+    {"etasl/sync_window_07_cycle27604_etasl.txt", 6, 1},
+    {"etasl/sync_window_08_cycle27605_etasl.txt", 6, 1},
+    {"etasl/sync_window_09_cycle27606_etasl.txt", 6, 1},
+    {"etasl/sync_window_10_cycle27607_etasl.txt", 6, 1},
+    {"etasl/sync_window_11_cycle27608_etasl.txt", 6, 1},
+    {"etasl/sync_window_12_cycle27609_etasl.txt", 6, 1},
+    {"etasl/sync_window_13_cycle27610_etasl.txt", 6, 1},
+    {"etasl/sync_window_14_cycle27611_etasl.txt", 6, 1},
+    {"etasl/sync_window_15_cycle27612_etasl.txt", 6, 1},
+    {"etasl/sync_window_16_cycle27613_etasl.txt", 6, 1},
+    {"etasl/sync_window_17_cycle27614_etasl.txt", 6, 1},
+    {"etasl/sync_window_18_cycle27615_etasl.txt", 6, 1},
+    {"etasl/sync_window_19_cycle27616_etasl.txt", 6, 1},
+    {"etasl/sync_window_20_cycle27617_etasl.txt", 6, 1},
 };
 
 // The objectives MANIFEST.txt recorded (concerto-qp at the commit that wrote the data).

@@ -30,7 +30,8 @@ namespace concerto::qp {
 // (m = R^-T e_j, a row of R^-1) and per general row (m = R^-T a_i), each normalized to
 // unit length. The dual active-set iteration keeps a working set W of rows held at one
 // of their bounds and dual-feasible multipliers lambda (>= 0 at an upper bound, <= 0 at a
-// lower one, free for an equality), with u = -M_W' lambda:
+// lower one, free for an equality; the equality rows and fixed bounds are in it from the
+// start when they are linearly independent), with u = -M_W' lambda:
 //   1. solve (M_W M_W') lambda* = -b_W with the LDL' factors of M_W M_W' (the forward
 //      substitution kept across iterations: O(|W|) after an append);
 //   2. if lambda* has the right signs, take it; stop when no row is violated by more than
@@ -121,6 +122,7 @@ class DualActiveSetSolver {
       const Side wanted = side_for(c, problem, ws_.side[c]);
       if (wanted != ws_.side[c]) remove_active(k);
     }
+    activate_equalities(problem);  // rows whose bounds became equal
     return run(problem, settings);
   }
 
@@ -258,6 +260,7 @@ class DualActiveSetSolver {
     ws_.active_count = 0;
     ws_.dependent_entry = false;
     for (int i = 0; i < ws_.m; ++i) ws_.previous_row_id[i] = p.row_id[i];
+    activate_equalities(p);
     for (int s = 0; s < ws_.saved_count; ++s) {
       const SavedEntry& e = ws_.saved[s];
       int c = -1;
@@ -275,6 +278,30 @@ class DualActiveSetSolver {
       if (side == Side::kInactive || ws_.active_count == ws_.dimension) continue;
       if (!detail::append_active(ws_, c)) continue;  // dependent on the rows restored before it
       ws_.side[c] = side;
+      ws_.lambda[ws_.active_count - 1] = 0.0;
+    }
+  }
+
+  // Every equality row and fixed bound (lo == hi) not yet in the working set enters it, in
+  // index order, with multiplier 0, before the iteration: each is held at every solution,
+  // so the dual iteration would otherwise spend one pass (a lambda* solve and a scan of every
+  // row) per equality to find it (DAQP activates its equalities the same way). An equality's
+  // multiplier is free, so 0 keeps lambda dual feasible. Only a linearly independent set
+  // enters so: where one equality depends on the others (a pivot below the tolerance, or
+  // more of them than the working set holds: redundant or contradictory equalities), index
+  // order could pick a badly conditioned basis among them, so none enters here and the
+  // iteration takes them by violation as for any row (its null step certifies a
+  // contradiction). O(e (r s + r^2 / 2)) for e equalities, r entries, spans s.
+  void activate_equalities(const Problem& p) noexcept {
+    const int before = ws_.active_count;
+    for (int c = 0; c < ws_.n + ws_.m; ++c) {
+      const bool fixed = c < ws_.n ? p.lb[c] == p.ub[c] : p.lA[c - ws_.n] == p.uA[c - ws_.n];
+      if (!fixed || ws_.side[c] != Side::kInactive || ws_.norms[c] == 0.0) continue;
+      if (ws_.active_count == ws_.dimension || !detail::append_active(ws_, c)) {
+        while (ws_.active_count > before) ws_.side[ws_.active[--ws_.active_count]] = Side::kInactive;
+        return;
+      }
+      ws_.side[c] = Side::kEquality;
       ws_.lambda[ws_.active_count - 1] = 0.0;
     }
   }
