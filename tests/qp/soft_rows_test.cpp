@@ -69,33 +69,43 @@ Eigen::VectorXd extended_point(const Problem& p, const Eigen::VectorXd& x) {
   return xs;
 }
 
-TEST(SoftRows, SolutionIsTheOptimumOfTheExplicitSlackProblem) {
-  auto p = std::make_unique<Problem>();
-  auto q = std::make_unique<SlackProblem>();
-  auto solver = std::make_unique<Solver>();
-  auto slack_solver = std::make_unique<SlackSolver>();
+// The random problems of these tests: a seeded random QP (make_random_qp) with a third of its
+// rows soft, rho = 10^U(-2, 2), their targets moved so that soft rows conflict with the optimum
+// of the hard problem (x* holds every row). Returns the number of soft rows, -1 when the
+// generator's sizes exceed the capacity.
+int make_conflicting_soft_problem(std::uint64_t seed, Problem& p) {
   RandomQpOptions o;
   o.max_variables = kMaxVariables;
   o.max_rows = kMaxRows;
   o.max_log10_cond = 5.0;
   KnownSolution known;
+  std::mt19937_64 rng(seed);
+  if (!make_random_qp(rng, o, p, known)) return -1;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int soft_rows = 0;
+  for (int i = 0; i < p.rows(); ++i) {
+    if (unit(rng) > 1.0 / 3.0 || p.A.row(i).cwiseAbs().maxCoeff() == 0.0) continue;
+    p.soft_weight[i] = std::pow(10.0, -2.0 + 4.0 * unit(rng));
+    const double shift = (unit(rng) - 0.5) * (1.0 + p.A.row(i).norm());
+    if (std::isfinite(p.lA[i])) p.lA[i] += shift;
+    if (std::isfinite(p.uA[i])) p.uA[i] += shift;
+    ++soft_rows;
+  }
+  return soft_rows;
+}
+
+TEST(SoftRows, SolutionIsTheOptimumOfTheExplicitSlackProblem) {
+  auto p = std::make_unique<Problem>();
+  auto q = std::make_unique<SlackProblem>();
+  auto solver = std::make_unique<Solver>();
+  auto slack_solver = std::make_unique<SlackSolver>();
   int problems = 0;
   int soft_rows = 0;
   int violated_soft_rows = 0;
   for (std::uint64_t seed = 9100000; seed < 9100000 + 2000; ++seed) {
-    std::mt19937_64 rng(seed);
-    ASSERT_TRUE(make_random_qp(rng, o, *p, known));
-    // A third of the rows soft, rho = 10^U(-2, 2); the targets moved so that soft rows
-    // conflict with the optimum of the hard problem (x* holds every row).
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int i = 0; i < p->rows(); ++i) {
-      if (unit(rng) > 1.0 / 3.0 || p->A.row(i).cwiseAbs().maxCoeff() == 0.0) continue;
-      p->soft_weight[i] = std::pow(10.0, -2.0 + 4.0 * unit(rng));
-      const double shift = (unit(rng) - 0.5) * (1.0 + p->A.row(i).norm());
-      if (std::isfinite(p->lA[i])) p->lA[i] += shift;
-      if (std::isfinite(p->uA[i])) p->uA[i] += shift;
-      ++soft_rows;
-    }
+    const int soft = make_conflicting_soft_problem(seed, *p);
+    ASSERT_GE(soft, 0) << "seed " << seed;
+    soft_rows += soft;
     solver->reset();
     ASSERT_EQ(solver->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal) << "seed " << seed;
     make_slack_problem(*p, *q);
@@ -125,21 +135,7 @@ TEST(SoftRows, EqualitiesRestoredFirstKeepAFeasibleProblemFeasible) {
   auto p = std::make_unique<Problem>();
   auto equalities = std::make_unique<Problem>();
   auto solver = std::make_unique<Solver>();
-  RandomQpOptions o;
-  o.max_variables = kMaxVariables;
-  o.max_rows = kMaxRows;
-  o.max_log10_cond = 5.0;
-  KnownSolution known;
-  std::mt19937_64 rng(9101402);
-  ASSERT_TRUE(make_random_qp(rng, o, *p, known));
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int i = 0; i < p->rows(); ++i) {  // the soft rows as the test above draws them
-    if (unit(rng) > 1.0 / 3.0 || p->A.row(i).cwiseAbs().maxCoeff() == 0.0) continue;
-    p->soft_weight[i] = std::pow(10.0, -2.0 + 4.0 * unit(rng));
-    const double shift = (unit(rng) - 0.5) * (1.0 + p->A.row(i).norm());
-    if (std::isfinite(p->lA[i])) p->lA[i] += shift;
-    if (std::isfinite(p->uA[i])) p->uA[i] += shift;
-  }
+  ASSERT_GE(make_conflicting_soft_problem(9101402, *p), 0);
   *equalities = *p;
   int equality_count = 0;
   for (int i = 0; i < p->rows(); ++i) {
