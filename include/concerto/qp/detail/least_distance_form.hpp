@@ -3,8 +3,10 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include "concerto/qp/qp_problem.hpp"
 #include "concerto/qp/qp_settings.hpp"
@@ -21,6 +23,21 @@ auto address(Matrix& m, int i, int j) noexcept {
   return m.data() + static_cast<std::ptrdiff_t>(i) * m.outerStride() + j;
 }
 
+// True when H has no entry off its diagonal (a controller's slack form, a level whose
+// tasks touch disjoint variables): one pass over the columns, each contiguous.
+template <class Hessian>
+bool is_diagonal(const Hessian& h, int n) noexcept {
+  constexpr std::uint64_t kMagnitude = ~(std::uint64_t{1} << 63);  // -0 counts as zero
+  for (int j = 0; j < n; ++j) {
+    const double* column = h.data() + static_cast<std::ptrdiff_t>(j) * h.outerStride();
+    std::uint64_t bits = 0;  // the OR of the off-diagonal entries' magnitudes: a loop without branches
+    for (int i = 0; i < j; ++i) bits |= std::bit_cast<std::uint64_t>(column[i]) & kMagnitude;
+    for (int i = j + 1; i < n; ++i) bits |= std::bit_cast<std::uint64_t>(column[i]) & kMagnitude;
+    if (bits != 0) return false;
+  }
+  return true;
+}
+
 // Cholesky H + eps I = R'R, then R^-1 (both upper triangular, row-major). Both run in the
 // right-looking form: every inner loop is an independent axpy along a contiguous row, none
 // a dot product chained on the one before it. False on a pivot that is not positive
@@ -28,10 +45,22 @@ auto address(Matrix& m, int i, int j) noexcept {
 template <class Ws, class Hessian>
 bool factorize(Ws& ws, const Hessian& h, double eps) noexcept {
   const int n = ws.n;
-  ws.r.setZero(n, n);
+  ws.r.resize(n, n);  // the upper triangle is written below; the lower one is never read
+  ws.r_inverse.resize(n, n);
   double scale = 1.0;
   for (int j = 0; j < n; ++j) scale = std::max(scale, std::abs(h(j, j)));
   const double pivot_floor = 1e-14 * scale;
+  if (is_diagonal(h, n)) {  // R and R^-1 diagonal: n square roots, the same values as below
+    for (int j = 0; j < n; ++j) {
+      const double d = h(j, j) + eps;
+      if (!(d > pivot_floor)) return false;
+      ws.r(j, j) = std::sqrt(d);
+      ws.r_row_end[j] = j + 1;
+      ws.r_inverse(j, j) = 1.0 / ws.r(j, j);
+      ws.r_inverse_row_end[j] = j + 1;
+    }
+    return true;
+  }
   for (int i = 0; i < n; ++i) {
     ws.r(i, i) = h(i, i) + eps;
     for (int k = i + 1; k < n; ++k) ws.r(i, k) = 0.5 * (h(i, k) + h(k, i));  // symmetric part
@@ -56,17 +85,18 @@ bool factorize(Ws& ws, const Hessian& h, double eps) noexcept {
   // Its nonzeros lie in [i, e_i) with e_i the largest end of row i of R and of the rows k
   // of R^-1 it sums: every run below stops there (an axpy of an exact zero changes nothing,
   // so the factors are the dense computation's bit for bit), which makes R^-1 of a diagonal
-  // H cost n entries and of a block-diagonal H its blocks.
-  ws.r_inverse.setZero(n, n);
+  // H cost n entries and of a block-diagonal H its blocks. Only those runs are written, and
+  // nothing reads R^-1 outside them.
   for (int i = n - 1; i >= 0; --i) {
-    ws.r_inverse(i, i) = 1.0;
     int end = i + 1;
     for (int k = i + 1; k < ws.r_row_end[i]; ++k)
-      if (ws.r(i, k) != 0.0) {
-        kernels::axpy(-ws.r(i, k), address(ws.r_inverse, k, k), address(ws.r_inverse, i, k), ws.r_inverse_row_end[k] - k);
-        end = std::max(end, ws.r_inverse_row_end[k]);
-      }
+      if (ws.r(i, k) != 0.0) end = std::max(end, ws.r_inverse_row_end[k]);
     ws.r_inverse_row_end[i] = end;
+    ws.r_inverse(i, i) = 1.0;
+    for (int k = i + 1; k < end; ++k) ws.r_inverse(i, k) = 0.0;
+    for (int k = i + 1; k < ws.r_row_end[i]; ++k)
+      if (ws.r(i, k) != 0.0)
+        kernels::axpy(-ws.r(i, k), address(ws.r_inverse, k, k), address(ws.r_inverse, i, k), ws.r_inverse_row_end[k] - k);
     const double inverse = 1.0 / ws.r(i, i);
     for (int k = i; k < end; ++k) ws.r_inverse(i, k) *= inverse;
   }
@@ -77,15 +107,31 @@ bool factorize(Ws& ws, const Hessian& h, double eps) noexcept {
 // so bound j's normal starts at column j), then the general rows a_i' R^-1 (a sum of the
 // rows of R^-1). Each row's nonzero span [begin, end) is kept: a diagonal H makes a bound's
 // normal e_j, a row of one robot in a block-diagonal H stays within that robot's columns.
+// Every pass below runs over a row's possible nonzeros only (a bound's run of R^-1, a
+// general row's union of the runs its entries sum), so a diagonal H costs n + nnz(A), not
+// (n + m) n. Readers of a bound's normal stay inside its span (its other entries are not
+// written); a general row is zero outside its span (the four-row scan reads the union).
 template <class Ws, class Problem>
 void compute_normals(Ws& ws, const Problem& p) noexcept {
   const int n = ws.n;
   const int c = n + ws.m;
-  ws.normals.setZero(c, n);
+  ws.normals.resize(c, n);
+  ws.normals.bottomRows(ws.m).setZero();
   ws.norms.resize(c);
   ws.inverse_norms.resize(c);
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
     for (int k = j; k < ws.r_inverse_row_end[j]; ++k) ws.normals(j, k) = ws.r_inverse(j, k);
+    ws.span_begin[j] = j;
+    ws.span_end[j] = ws.r_inverse_row_end[j];
+  }
+  for (int i = n; i < c; ++i) {  // widened below by every entry the row sums
+    ws.span_begin[i] = n;
+    ws.span_end[i] = 0;
+  }
+  const auto widen = [&ws](int row, int l) {
+    ws.span_begin[row] = std::min(ws.span_begin[row], l);
+    ws.span_end[row] = std::max(ws.span_end[row], ws.r_inverse_row_end[l]);
+  };
   // Four rows at a time: each row of R^-1 is loaded once per four rows of A, over its
   // nonzero run only, and not at all where the four rows have no entry in its column (the
   // skipped terms are exact zeros: the same normals as the dense sums).
@@ -100,11 +146,17 @@ void compute_normals(Ws& ws, const Problem& p) noexcept {
       kernels::axpy_four(a0, a1, a2, a3, address(ws.r_inverse, l, l), address(ws.normals, n + i, l),
                          address(ws.normals, n + i + 1, l), address(ws.normals, n + i + 2, l),
                          address(ws.normals, n + i + 3, l), ws.r_inverse_row_end[l] - l);
+      if (a0 != 0.0) widen(n + i, l);
+      if (a1 != 0.0) widen(n + i + 1, l);
+      if (a2 != 0.0) widen(n + i + 2, l);
+      if (a3 != 0.0) widen(n + i + 3, l);
     }
   for (; i < ws.m; ++i)
     for (int l = 0; l < n; ++l)
-      if (p.A(i, l) != 0.0)
+      if (p.A(i, l) != 0.0) {
         kernels::axpy(p.A(i, l), address(ws.r_inverse, l, l), address(ws.normals, n + i, l), ws.r_inverse_row_end[l] - l);
+        widen(n + i, l);
+      }
   // A soft row (weight rho) is the hard row a_i'x - s_i of a slack s_i with curvature rho;
   // its least-distance normal has one more coordinate, -1 / sqrt(rho), of its own. That
   // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
@@ -112,21 +164,25 @@ void compute_normals(Ws& ws, const Problem& p) noexcept {
   ws.dimension = n;
   double largest_norm = 0.0;
   for (i = 0; i < c; ++i) {
+    // The span's ends trimmed of entries that cancelled to zero (an empty row: [n, n)).
+    int begin = ws.span_begin[i];
+    int end = ws.span_end[i];
+    while (begin < end && ws.normals(i, begin) == 0.0) ++begin;
+    while (end > begin && ws.normals(i, end - 1) == 0.0) --end;
+    if (begin == end) begin = end = n;
+    ws.span_begin[i] = begin;
+    ws.span_end[i] = end;
+    double* normal = address(ws.normals, i, begin);
     const double rho = i < n ? 0.0 : p.soft_weight[i - n];
     ws.dimension += rho > 0.0 ? 1 : 0;
     const double own = rho > 0.0 ? 1.0 / rho : 0.0;  // the slack coordinate's square
-    const double norm = std::sqrt(ws.normals.row(i).squaredNorm() + own);
+    const double norm = std::sqrt(kernels::dot(normal, normal, end - begin) + own);
     ws.norms[i] = norm;
     largest_norm = std::max(largest_norm, norm);
-    ws.inverse_norms[i] = norm > 0.0 ? 1.0 / norm : 0.0;
-    ws.soft_share[i] = norm > 0.0 ? own / (norm * norm) : 0.0;
-    if (norm > 0.0) ws.normals.row(i) *= ws.inverse_norms[i];
-    int begin = 0;
-    int end = n;
-    while (begin < n && ws.normals(i, begin) == 0.0) ++begin;
-    while (end > begin && ws.normals(i, end - 1) == 0.0) --end;
-    ws.span_begin[i] = begin;
-    ws.span_end[i] = end;
+    const double inverse = norm > 0.0 ? 1.0 / norm : 0.0;
+    ws.inverse_norms[i] = inverse;
+    ws.soft_share[i] = own > 0.0 ? own / (norm * norm) : 0.0;
+    for (int k = 0; k < end - begin; ++k) normal[k] *= inverse;  // empty for a zero row
   }
   // 1 / max_i |m_i| <= 1 / |m_i| of every nonzero row (a soft row's norm counts its slack
   // coordinate too: a larger norm, a smaller bound; zero rows do not change the maximum).
