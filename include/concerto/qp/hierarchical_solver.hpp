@@ -194,9 +194,7 @@ class HierarchicalSolver {
       const int level = p.level[static_cast<std::size_t>(i)];
       if (level > l) continue;
       if (level == l && folded(p, i)) {
-        // w (J_i x - r_i)^2 = x' (w J_i'J_i) x - 2 w r_i J_i x + const: into H and f.
-        out.H.noalias() += (2.0 * p.weight[i]) * p.J.row(i).transpose() * p.J.row(i);
-        out.f.noalias() -= (2.0 * p.weight[i] * p.lo[i]) * p.J.row(i).transpose();
+        fold_into(p, i, out);
         continue;
       }
       out.A.row(row) = p.J.row(i);
@@ -210,6 +208,28 @@ class HierarchicalSolver {
         out.soft_weight[row] = 2.0 * p.weight[i];
       }
       ++row;
+    }
+    // fold_into() wrote the lower triangle: H is symmetric.
+    for (int j = 0; j < n; ++j)
+      for (int k = j + 1; k < n; ++k) out.H(j, k) = out.H(k, j);
+  }
+
+  // w (J_i x - r_i)^2 = x' (w J_i'J_i) x - 2 w r_i J_i x + const: into H's lower triangle
+  // (contiguous columns) and f, over the run of J_i's nonzeros (a task of one robot touches
+  // its joints only: 7^2 / 2 products of the 16^2 of the full outer product).
+  static void fold_into(const Problem& p, int i, LevelQp& out) noexcept {
+    const int n = p.variables();
+    const double* row = p.J.data() + static_cast<std::ptrdiff_t>(i) * p.J.outerStride();
+    int begin = 0;
+    int end = n;
+    while (begin < end && row[begin] == 0.0) ++begin;
+    while (end > begin && row[end - 1] == 0.0) --end;
+    const double scale = 2.0 * p.weight[i];
+    const double linear = scale * p.lo[i];
+    for (int j = begin; j < end; ++j) {
+      const double scaled = scale * row[j];
+      for (int k = j; k < end; ++k) out.H(k, j) += scaled * row[k];
+      out.f[j] -= linear * row[j];
     }
   }
 

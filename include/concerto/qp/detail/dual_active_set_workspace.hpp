@@ -56,6 +56,7 @@ struct DualActiveSetWorkspace {
   double proximal_eps = 0.0;    // eps of H + eps I in proximal mode
   double proximal_scale = 1.0;  // the scale of H eps is relative to
   bool factored = false;
+  bool diagonal = false;  // H had no off-diagonal entry at the last factorization (R, R^-1 diagonal)
   double pivot_tolerance = 1e-12;  // settings.pivot_tolerance, raised by the cycling guard within a solve
 
   // Factorizations of H and the least-distance rows.

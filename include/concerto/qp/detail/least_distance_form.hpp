@@ -50,7 +50,8 @@ bool factorize(Ws& ws, const Hessian& h, double eps) noexcept {
   double scale = 1.0;
   for (int j = 0; j < n; ++j) scale = std::max(scale, std::abs(h(j, j)));
   const double pivot_floor = 1e-14 * scale;
-  if (is_diagonal(h, n)) {  // R and R^-1 diagonal: n square roots, the same values as below
+  ws.diagonal = is_diagonal(h, n);
+  if (ws.diagonal) {  // R and R^-1 diagonal: n square roots, the same values as below
     for (int j = 0; j < n; ++j) {
       const double d = h(j, j) + eps;
       if (!(d > pivot_floor)) return false;
@@ -103,6 +104,44 @@ bool factorize(Ws& ws, const Hessian& h, double eps) noexcept {
   return true;
 }
 
+// Each normal scaled to unit length, its span trimmed of entries that cancelled to zero, and
+// the least-distance space's dimension counted.
+template <class Ws, class Problem>
+void normalize_rows(Ws& ws, const Problem& p) noexcept {
+  const int n = ws.n;
+  const int c = n + ws.m;
+  // A soft row (weight rho) is the hard row a_i'x - s_i of a slack s_i with curvature rho;
+  // its least-distance normal has one more coordinate, -1 / sqrt(rho), of its own. That
+  // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
+  // another row, so the slack never appears as a variable (DAQP's soft constraints).
+  ws.dimension = n;
+  double largest_norm = 0.0;
+  for (int i = 0; i < c; ++i) {
+    // The span's ends trimmed of entries that cancelled to zero (an empty row: [n, n)).
+    int begin = ws.span_begin[i];
+    int end = ws.span_end[i];
+    while (begin < end && ws.normals(i, begin) == 0.0) ++begin;
+    while (end > begin && ws.normals(i, end - 1) == 0.0) --end;
+    if (begin == end) begin = end = n;
+    ws.span_begin[i] = begin;
+    ws.span_end[i] = end;
+    double* normal = address(ws.normals, i, begin);
+    const double rho = i < n ? 0.0 : p.soft_weight[i - n];
+    ws.dimension += rho > 0.0 ? 1 : 0;
+    const double own = rho > 0.0 ? 1.0 / rho : 0.0;  // the slack coordinate's square
+    const double norm = std::sqrt(kernels::dot(normal, normal, end - begin) + own);
+    ws.norms[i] = norm;
+    largest_norm = std::max(largest_norm, norm);
+    const double inverse = norm > 0.0 ? 1.0 / norm : 0.0;
+    ws.inverse_norms[i] = inverse;
+    ws.soft_share[i] = own > 0.0 ? own / (norm * norm) : 0.0;
+    for (int k = 0; k < end - begin; ++k) normal[k] *= inverse;  // empty for a zero row
+  }
+  // 1 / max_i |m_i| <= 1 / |m_i| of every nonzero row (a soft row's norm counts its slack
+  // coordinate too: a larger norm, a smaller bound; zero rows do not change the maximum).
+  ws.min_inverse_norm = 1.0 / largest_norm;
+}
+
 // Unit normals in the least-distance space: bounds first (rows of R^-1, upper triangular,
 // so bound j's normal starts at column j), then the general rows a_i' R^-1 (a sum of the
 // rows of R^-1). Each row's nonzero span [begin, end) is kept: a diagonal H makes a bound's
@@ -116,7 +155,6 @@ void compute_normals(Ws& ws, const Problem& p) noexcept {
   const int n = ws.n;
   const int c = n + ws.m;
   ws.normals.resize(c, n);
-  ws.normals.bottomRows(ws.m).setZero();
   ws.norms.resize(c);
   ws.inverse_norms.resize(c);
   for (int j = 0; j < n; ++j) {
@@ -124,6 +162,18 @@ void compute_normals(Ws& ws, const Problem& p) noexcept {
     ws.span_begin[j] = j;
     ws.span_end[j] = ws.r_inverse_row_end[j];
   }
+  if (ws.diagonal) {
+    // Row i's normal is a_i' R^-1 entry by entry (the sums below, without their zeros).
+    for (int i = 0; i < ws.m; ++i) {
+      double* normal = address(ws.normals, n + i, 0);
+      for (int l = 0; l < n; ++l) normal[l] = p.A(i, l) * ws.r_inverse(l, l);
+      ws.span_begin[n + i] = 0;
+      ws.span_end[n + i] = n;
+    }
+    normalize_rows(ws, p);
+    return;
+  }
+  ws.normals.bottomRows(ws.m).setZero();
   for (int i = n; i < c; ++i) {  // widened below by every entry the row sums
     ws.span_begin[i] = n;
     ws.span_end[i] = 0;
@@ -157,36 +207,7 @@ void compute_normals(Ws& ws, const Problem& p) noexcept {
         kernels::axpy(p.A(i, l), address(ws.r_inverse, l, l), address(ws.normals, n + i, l), ws.r_inverse_row_end[l] - l);
         widen(n + i, l);
       }
-  // A soft row (weight rho) is the hard row a_i'x - s_i of a slack s_i with curvature rho;
-  // its least-distance normal has one more coordinate, -1 / sqrt(rho), of its own. That
-  // coordinate is never shared: it adds 1 / rho to |m_i|^2 and nothing to a product with
-  // another row, so the slack never appears as a variable (DAQP's soft constraints).
-  ws.dimension = n;
-  double largest_norm = 0.0;
-  for (i = 0; i < c; ++i) {
-    // The span's ends trimmed of entries that cancelled to zero (an empty row: [n, n)).
-    int begin = ws.span_begin[i];
-    int end = ws.span_end[i];
-    while (begin < end && ws.normals(i, begin) == 0.0) ++begin;
-    while (end > begin && ws.normals(i, end - 1) == 0.0) --end;
-    if (begin == end) begin = end = n;
-    ws.span_begin[i] = begin;
-    ws.span_end[i] = end;
-    double* normal = address(ws.normals, i, begin);
-    const double rho = i < n ? 0.0 : p.soft_weight[i - n];
-    ws.dimension += rho > 0.0 ? 1 : 0;
-    const double own = rho > 0.0 ? 1.0 / rho : 0.0;  // the slack coordinate's square
-    const double norm = std::sqrt(kernels::dot(normal, normal, end - begin) + own);
-    ws.norms[i] = norm;
-    largest_norm = std::max(largest_norm, norm);
-    const double inverse = norm > 0.0 ? 1.0 / norm : 0.0;
-    ws.inverse_norms[i] = inverse;
-    ws.soft_share[i] = own > 0.0 ? own / (norm * norm) : 0.0;
-    for (int k = 0; k < end - begin; ++k) normal[k] *= inverse;  // empty for a zero row
-  }
-  // 1 / max_i |m_i| <= 1 / |m_i| of every nonzero row (a soft row's norm counts its slack
-  // coordinate too: a larger norm, a smaller bound; zero rows do not change the maximum).
-  ws.min_inverse_norm = 1.0 / largest_norm;
+  normalize_rows(ws, p);
 }
 
 // |z| where |z|^2 overflowed (entries beyond about 1e154): scaled by its largest entry
