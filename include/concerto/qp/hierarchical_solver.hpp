@@ -73,12 +73,13 @@ class HierarchicalSolver {
     // below reads primal_tolerance itself.
     if (settings.check() != QpSettingsCheck::kOk) return status_ = QpStatus::kInvalidSettings;
     if (levels < 1 || levels > kMaxLevels || problem.J.rows() != t || problem.J.cols() != n ||
-        problem.hi.size() != t || problem.weight.size() != t || !(problem.regularization >= 0.0))
+        problem.hi.size() != t || problem.weight.size() != t || !(problem.regularization >= 0.0) ||
+        !((problem.J.array() * 0.0).sum() == 0.0))  // every entry finite: x * 0 is NaN for inf and NaN only
       return status_ = QpStatus::kInvalidInput;
     for (int i = 0; i < t; ++i) {
       const int l = problem.level[static_cast<std::size_t>(i)];
       if (l < 1 || !(problem.weight[i] > 0.0) || !std::isfinite(problem.weight[i]) || std::isnan(problem.lo[i]) ||
-          std::isnan(problem.hi[i]) || problem.lo[i] > problem.hi[i] || !problem.J.row(i).allFinite())
+          std::isnan(problem.hi[i]) || problem.lo[i] > problem.hi[i])
         return status_ = QpStatus::kInvalidInput;
       frozen_lo_[static_cast<std::size_t>(i)] = problem.lo[i];
       frozen_hi_[static_cast<std::size_t>(i)] = problem.hi[i];
@@ -180,15 +181,23 @@ class HierarchicalSolver {
       const int level = p.level[static_cast<std::size_t>(i)];
       rows += level < l || (level == l && !folded(p, i)) ? 1 : 0;
     }
-    (void)out.resize(n, rows);
+    // Every entry of A, lA, uA and of the task rows' ids is written below: only H, f and the
+    // soft weights start at zero (QpProblem::resize() would also zero A, rows x n entries).
+    out.H.setZero(n, n);
     out.H.diagonal().setConstant(last ? 2.0 * p.regularization : 0.0);
+    out.f.setZero(n);
     out.lb = p.hard.lb;
     out.ub = p.hard.ub;
+    out.A.resize(rows, n);
+    out.lA.resize(rows);
+    out.uA.resize(rows);
+    out.soft_weight.setZero(rows);
     if (m > 0) {
       out.A.topRows(m) = p.hard.A;
       out.lA.head(m) = p.hard.lA;
       out.uA.head(m) = p.hard.uA;
     }
+    for (int i = 0; i < m; ++i) out.row_id[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(i);
     int row = m;
     for (int i = 0; i < t; ++i) {
       const int level = p.level[static_cast<std::size_t>(i)];
