@@ -161,6 +161,33 @@ TEST(ControlQp, EtaslCycleWarmTakesNoMoreChangesThanCold) {
   }
 }
 
+// A diagonal H takes the factorization's diagonal path (n square roots); one entry off the
+// diagonal, on one side only, must not: H is read as its symmetric part, so the cycle with
+// c below the diagonal between two slacks and 0 above solves as the one with c / 2 on both
+// sides, and not as the diagonal cycle (whose answer the entry moves far beyond tolerance).
+TEST(ControlQp, AnEntryOffTheDiagonalOnOneSideIsReadAsTheSymmetricPart) {
+  std::mt19937_64 rng(3);
+  auto diagonal = std::make_unique<Problem>();
+  make_etasl_cycle(rng, 1, *diagonal);
+  auto one_sided = std::make_unique<Problem>(*diagonal);
+  auto symmetric = std::make_unique<Problem>(*diagonal);
+  const int a = kColumns;  // the first two task rows' slacks
+  const int b = kColumns + 1;
+  const double c = std::min(diagonal->H(a, a), diagonal->H(b, b));  // H stays positive definite
+  one_sided->H(b, a) = c;
+  symmetric->H(b, a) = symmetric->H(a, b) = 0.5 * c;
+  auto solve = [](const Problem& p) {
+    auto s = std::make_unique<Solver>();
+    EXPECT_EQ(s->solve(p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+    return Eigen::VectorXd(s->x());
+  };
+  const Eigen::VectorXd x_diagonal = solve(*diagonal);
+  const Eigen::VectorXd x_one_sided = solve(*one_sided);
+  const Eigen::VectorXd x_symmetric = solve(*symmetric);
+  EXPECT_LE((x_one_sided - x_symmetric).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((x_one_sided - x_diagonal).cwiseAbs().maxCoeff(), 1e-6);
+}
+
 // Equalities that start in the working set and depend on each other: a redundant consistent
 // one (the sum of two others) leaves the answer optimal; a contradictory one (the same sum,
 // another right-hand side) is certified infeasible, as when equalities entered one by one.

@@ -235,6 +235,63 @@ TEST(HierarchicalSolver, ALevelThatHoldsAtTheLevelsAbovesPointCostsNoQp) {
   EXPECT_FALSE(s->level_report(3).solved_without_qp);
 }
 
+// A level's equality rows are folded into its QP as sum_i 2 w_i J_i'J_i (H) and
+// -sum_i 2 w_i r_i J_i (f), each over its row's nonzero run: against the dense sums over
+// rows whose runs start, end and break anywhere (one entry, interior zeros, the full width),
+// H symmetric exactly, its inequality rows the only rows of the level's QP.
+TEST(HierarchicalSolver, ALevelsEqualitiesFoldIntoItsHessianAsTheirWeightedGram) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto p = std::make_unique<Problem>();
+  constexpr int n = kN;
+  constexpr int kEqualities = 7;
+  ASSERT_TRUE(p->resize(n, 0, kEqualities + 3));
+  p->hard.lb.setConstant(-10.0);
+  p->hard.ub.setConstant(10.0);
+  const int runs[kEqualities][2] = {{0, 3}, {2, 6}, {5, 8}, {0, 8}, {4, 5}, {1, 7}, {7, 8}};
+  for (int i = 0; i < kEqualities; ++i) {
+    for (int j = runs[i][0]; j < runs[i][1]; ++j) p->J(i, j) = unit(rng);
+    p->lo[i] = p->hi[i] = unit(rng);
+    p->weight[i] = 1.0 + 99.0 * std::abs(unit(rng));
+    p->level[i] = 2;
+  }
+  p->J(5, 3) = 0.0;  // a zero inside a run
+  for (int i = kEqualities; i < kEqualities + 2; ++i) {  // level 2's inequalities: rows of its QP
+    for (int j = 0; j < n; ++j) p->J(i, j) = unit(rng);
+    p->lo[i] = -qp::kInfinity;
+    p->hi[i] = 0.5;
+    p->level[i] = 2;
+  }
+  p->J(kEqualities + 2, 0) = 1.0;  // level 3 below it, so level 2 is not the regularized last
+  p->lo[kEqualities + 2] = p->hi[kEqualities + 2] = 0.0;
+  p->level[kEqualities + 2] = 3;
+  p->regularization = 1e-3;
+  auto s = std::make_unique<Solver>();
+  ASSERT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
+  auto level = std::make_unique<Solver::LevelQp>();
+  s->level_problem(*p, 2, *level);
+
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < kEqualities; ++i) {
+    const Eigen::VectorXd row = p->J.row(i).transpose();
+    h += 2.0 * p->weight[i] * row * row.transpose();
+    f -= 2.0 * p->weight[i] * p->lo[i] * row;
+  }
+  ASSERT_EQ(level->variables(), n);
+  EXPECT_EQ(level->rows(), 2);
+  EXPECT_TRUE(level->H == level->H.transpose());
+  EXPECT_LE((level->H - h).cwiseAbs().maxCoeff(), 1e-14 * h.cwiseAbs().maxCoeff());
+  EXPECT_LE((level->f - f).cwiseAbs().maxCoeff(), 1e-14 * f.cwiseAbs().maxCoeff());
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k < n; ++k) {
+      if (h(j, k) == 0.0) {
+        EXPECT_EQ(level->H(j, k), 0.0) << j << ", " << k;  // outside every run: untouched
+      }
+    }
+  }
+}
+
 TEST(HierarchicalSolver, RejectsInvalidTaskRows) {
   auto p = std::make_unique<Problem>();
   ASSERT_TRUE(p->resize(2, 0, 1));
@@ -252,6 +309,10 @@ TEST(HierarchicalSolver, RejectsInvalidTaskRows) {
   p->level[0] = 1;
   p->J(0, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+  p->J(0, 1) = -std::numeric_limits<double>::infinity();
+  EXPECT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kInvalidInput);
+  p->J(0, 1) = 0.0;
+  EXPECT_EQ(s->solve(*p, qp::QpSettings{}), qp::QpStatus::kOptimal);
 }
 
 // x() after invalid input has the refused problem's n and is zero, not the last solution.
