@@ -24,16 +24,24 @@ auto address(Matrix& m, int i, int j) noexcept {
 }
 
 // True when H has no entry off its diagonal (a controller's slack form, a level whose
-// tasks touch disjoint variables): one pass over the columns, each contiguous.
+// tasks touch disjoint variables). Column-major and packed (stride n), the entries between
+// two diagonal ones are one contiguous run of n: n - 1 runs the compiler vectorizes.
 template <class Hessian>
 bool is_diagonal(const Hessian& h, int n) noexcept {
   constexpr std::uint64_t kMagnitude = ~(std::uint64_t{1} << 63);  // -0 counts as zero
+  const auto any_nonzero = [](const double* run, std::ptrdiff_t length) {
+    std::uint64_t bits = 0;  // the OR of the magnitudes: a loop without branches
+    for (std::ptrdiff_t i = 0; i < length; ++i) bits |= std::bit_cast<std::uint64_t>(run[i]) & kMagnitude;
+    return bits != 0;
+  };
+  const std::ptrdiff_t stride = h.outerStride();
   for (int j = 0; j < n; ++j) {
-    const double* column = h.data() + static_cast<std::ptrdiff_t>(j) * h.outerStride();
-    std::uint64_t bits = 0;  // the OR of the off-diagonal entries' magnitudes: a loop without branches
-    for (int i = 0; i < j; ++i) bits |= std::bit_cast<std::uint64_t>(column[i]) & kMagnitude;
-    for (int i = j + 1; i < n; ++i) bits |= std::bit_cast<std::uint64_t>(column[i]) & kMagnitude;
-    if (bits != 0) return false;
+    const double* column = h.data() + j * stride;
+    if (stride == n) {
+      if (j + 1 < n && any_nonzero(column + j + 1, n)) return false;  // below (j, j) to above (j + 1, j + 1)
+    } else if (any_nonzero(column, j) || any_nonzero(column + j + 1, n - j - 1)) {
+      return false;
+    }
   }
   return true;
 }
