@@ -52,6 +52,18 @@ inline void dot_four(const double* a0, const double* a1, const double* a2, const
   out[3] = s3;
 }
 
+// x[i] *= alpha over n entries, four at a time (a row's normalization, a few to a few dozen).
+inline void scale(double alpha, double* __restrict x, int n) noexcept {
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    x[i] *= alpha;
+    x[i + 1] *= alpha;
+    x[i + 2] *= alpha;
+    x[i + 3] *= alpha;
+  }
+  for (; i < n; ++i) x[i] *= alpha;
+}
+
 // y[i] += alpha x[i] over n entries; x and y do not overlap.
 inline void axpy(double alpha, const double* __restrict x, double* __restrict y, int n) noexcept {
   int i = 0;

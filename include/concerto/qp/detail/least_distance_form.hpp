@@ -143,7 +143,7 @@ void normalize_rows(Ws& ws, const Problem& p) noexcept {
     const double inverse = norm > 0.0 ? 1.0 / norm : 0.0;
     ws.inverse_norms[i] = inverse;
     ws.soft_share[i] = own > 0.0 ? own / (norm * norm) : 0.0;
-    for (int k = 0; k < end - begin; ++k) normal[k] *= inverse;  // empty for a zero row
+    kernels::scale(inverse, normal, end - begin);  // nothing for a zero row
   }
   // 1 / max_i |m_i| <= 1 / |m_i| of every nonzero row (a soft row's norm counts its slack
   // coordinate too: a larger norm, a smaller bound; zero rows do not change the maximum).
@@ -182,14 +182,17 @@ void compute_normals(Ws& ws, const Problem& p) noexcept {
     return;
   }
   ws.normals.bottomRows(ws.m).setZero();
-  for (int i = n; i < c; ++i) {  // widened below by every entry the row sums
-    ws.span_begin[i] = n;
-    ws.span_end[i] = 0;
+  // Row i sums the runs [l, e_l) of R^-1 of its nonzeros a_il: its span starts at its first
+  // nonzero and ends at the largest e_l (found at once where R^-1 is dense: e_l = n).
+  for (int i = 0; i < ws.m; ++i) {
+    int begin = 0;
+    while (begin < n && p.A(i, begin) == 0.0) ++begin;
+    int end = begin;
+    for (int l = begin; l < n && end < n; ++l)
+      if (p.A(i, l) != 0.0) end = std::max(end, ws.r_inverse_row_end[l]);
+    ws.span_begin[n + i] = begin;
+    ws.span_end[n + i] = end;
   }
-  const auto widen = [&ws](int row, int l) {
-    ws.span_begin[row] = std::min(ws.span_begin[row], l);
-    ws.span_end[row] = std::max(ws.span_end[row], ws.r_inverse_row_end[l]);
-  };
   // Four rows at a time: each row of R^-1 is loaded once per four rows of A, over its
   // nonzero run only, and not at all where the four rows have no entry in its column (the
   // skipped terms are exact zeros: the same normals as the dense sums).
@@ -204,17 +207,11 @@ void compute_normals(Ws& ws, const Problem& p) noexcept {
       kernels::axpy_four(a0, a1, a2, a3, address(ws.r_inverse, l, l), address(ws.normals, n + i, l),
                          address(ws.normals, n + i + 1, l), address(ws.normals, n + i + 2, l),
                          address(ws.normals, n + i + 3, l), ws.r_inverse_row_end[l] - l);
-      if (a0 != 0.0) widen(n + i, l);
-      if (a1 != 0.0) widen(n + i + 1, l);
-      if (a2 != 0.0) widen(n + i + 2, l);
-      if (a3 != 0.0) widen(n + i + 3, l);
     }
   for (; i < ws.m; ++i)
     for (int l = 0; l < n; ++l)
-      if (p.A(i, l) != 0.0) {
+      if (p.A(i, l) != 0.0)
         kernels::axpy(p.A(i, l), address(ws.r_inverse, l, l), address(ws.normals, n + i, l), ws.r_inverse_row_end[l] - l);
-        widen(n + i, l);
-      }
   normalize_rows(ws, p);
 }
 
