@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "concerto/qp/qp_problem.hpp"
 #include "concerto/qp/qp_settings.hpp"
@@ -24,24 +25,19 @@ auto address(Matrix& m, int i, int j) noexcept {
 }
 
 // True when H has no entry off its diagonal (a controller's slack form, a level whose
-// tasks touch disjoint variables). Column-major and packed (stride n), the entries between
-// two diagonal ones are one contiguous run of n: n - 1 runs the compiler vectorizes.
+// tasks touch disjoint variables). H is a plain column-major matrix, packed (stride n): the
+// entries between two diagonal ones are one contiguous run of n, n - 1 runs the compiler
+// vectorizes.
 template <class Hessian>
 bool is_diagonal(const Hessian& h, int n) noexcept {
+  static_assert(!Hessian::IsRowMajor && std::is_base_of_v<Eigen::PlainObjectBase<Hessian>, Hessian>,
+                "a packed column-major H (QpProblem::HessianMatrix)");
   constexpr std::uint64_t kMagnitude = ~(std::uint64_t{1} << 63);  // -0 counts as zero
-  const auto any_nonzero = [](const double* run, std::ptrdiff_t length) {
+  for (int j = 0; j + 1 < n; ++j) {
+    const double* run = h.data() + static_cast<std::ptrdiff_t>(j) * n + j + 1;  // below (j, j) to above (j + 1, j + 1)
     std::uint64_t bits = 0;  // the OR of the magnitudes: a loop without branches
-    for (std::ptrdiff_t i = 0; i < length; ++i) bits |= std::bit_cast<std::uint64_t>(run[i]) & kMagnitude;
-    return bits != 0;
-  };
-  const std::ptrdiff_t stride = h.outerStride();
-  for (int j = 0; j < n; ++j) {
-    const double* column = h.data() + j * stride;
-    if (stride == n) {
-      if (j + 1 < n && any_nonzero(column + j + 1, n)) return false;  // below (j, j) to above (j + 1, j + 1)
-    } else if (any_nonzero(column, j) || any_nonzero(column + j + 1, n - j - 1)) {
-      return false;
-    }
+    for (int i = 0; i < n; ++i) bits |= std::bit_cast<std::uint64_t>(run[i]) & kMagnitude;
+    if (bits != 0) return false;
   }
   return true;
 }
